@@ -329,7 +329,7 @@ def _rightmost_roots(dde, k, taus, nodes, complete_to) -> Spectrum:
     semisimple = zero_root_semisimple(dde, taus)
     if not taus or max(taus) == 0.0:
         M, complete = 0, -math.inf
-        found = _polished_candidates(dde, k, taus, 0, norms, scale, c, semisimple)
+        found, unresolved = _polished_candidates(dde, k, taus, 0, norms, scale, c, semisimple)
     else:
         if nodes:
             M = nodes
@@ -339,7 +339,7 @@ def _rightmost_roots(dde, k, taus, nodes, complete_to) -> Spectrum:
         else:
             M = default_nodes(dde, taus)
         while True:
-            found = _polished_candidates(dde, k, taus, M, norms, scale, c, semisimple)
+            found, unresolved = _polished_candidates(dde, k, taus, M, norms, scale, c, semisimple)
             complete = completeness_bound(dde, M, taus)
             needed = sorted((s.real for s, _ in found), reverse=True)
             target = needed[k - 1] if len(needed) >= k else -math.inf
@@ -352,6 +352,10 @@ def _rightmost_roots(dde, k, taus, nodes, complete_to) -> Spectrum:
     found.sort(key=lambda sr: (-sr[0].real, abs(sr[0].imag)))
     if len(found) > k and found[k - 1][0].imag != 0 and found[k][0] == found[k - 1][0].conjugate():
         k += 1                             # keep conjugate pairs together
+    # the promise of complete_above holds for the list as returned: a root cut off here, or
+    # an approximation that was never resolved into a root, raises the bound to its real part
+    cut = [r.real for r, _ in found[k:]]
+    complete = max([complete, unresolved, *cut])
     found = found[:k]
     roots = np.array([s for s, _ in found], dtype=complex)
     abscissa = float(roots.real.max()) if len(roots) else -math.inf
@@ -366,7 +370,10 @@ def _polished_candidates(dde, k, taus, M, norms, scale, c, semisimple):
     """Distinct roots from the approximations (collocation with M intervals, or exact
     eigenvalues of A + sum B_k when M == 0): polished, kept when the residual is small, the
     zero root excluded. Real matrices: roots come in conjugate pairs, so only the upper
-    half-plane is polished and conjugates are added. Returns [(root, residual)]."""
+    half-plane is polished and conjugates are added. Returns ([(root, residual)], unresolved):
+    unresolved bounds the real parts of the candidates that were not turned into a listed root
+    (not polished because k roots lie to their right, or whose Newton iteration failed), so
+    a genuine root near one of them has real part at most that (-inf if none)."""
     N = dde.n_states
     if M == 0:
         ev, V = np.linalg.eig(dde.coupling_sum)
@@ -387,9 +394,18 @@ def _polished_candidates(dde, k, taus, M, norms, scale, c, semisimple):
     candidates.sort(key=lambda sv: -sv[0].real)
     found: list[tuple[complex, float]] = []
     zero_tol = 1e-9 * scale
-    for s0, v0 in candidates:
+    unresolved = -math.inf
+
+    def skip(s0):
+        nonlocal unresolved
+        unresolved = max(unresolved, s0.real + 1e-6 * (1.0 + abs(s0)))
+
+    for i, (s0, v0) in enumerate(candidates):
         if len(found) >= k and s0.real < min(r.real for r, _ in found) - 1e-6 * (1 + abs(s0)):
-            break                          # no remaining candidate can be among the k rightmost
+            # no remaining candidate can be among the k rightmost; the next few are polished
+            # only to bound what is left out (their approximation's real part may be off)
+            unresolved = max(unresolved, _left_out(dde, candidates[i:i + 4], found, taus, norms))
+            break
         if any(abs(s0 - r) <= 1e-6 * (1.0 + abs(r)) for r, _ in found):
             continue                       # another copy of a (multiple) root already found
         if M == 0:
@@ -397,8 +413,10 @@ def _polished_candidates(dde, k, taus, M, norms, scale, c, semisimple):
         else:
             s, _, res = polish(dde, s0, None, taus, norms=norms)
             if abs(s - s0) > 0.05 * (1.0 + abs(s0)):
-                continue                   # Newton left for another root: s0 was not this one
+                skip(s0)                   # Newton left for another root: s0 was not this one
+                continue
         if not np.isfinite(s) or res > ROOT_RESIDUAL_TOL:
+            skip(s0)
             continue
         if c and abs(s) < zero_tol and semisimple:
             continue                       # converged onto the known zero root
@@ -409,7 +427,24 @@ def _polished_candidates(dde, k, taus, M, norms, scale, c, semisimple):
         found.append((s, res))
         if s.imag != 0.0:
             found.append((s.conjugate(), res))
-    return found
+    return found, unresolved
+
+
+def _left_out(dde, candidates, found, taus, norms) -> float:
+    """An upper bound on the real part of the roots that the candidates (approximations not
+    polished because k roots lie to their right, sorted by decreasing real part) stand for:
+    the polished real part where Newton converges to a root not yet listed, else the
+    approximation's real part with a margin; below the last candidate, its margin."""
+    bound = -math.inf
+    for s0, _ in candidates:
+        s, _, res = polish(dde, s0, None, taus, norms=norms) if len(taus) else (s0, None, 0.0)
+        near = np.isfinite(s) and res <= ROOT_RESIDUAL_TOL and abs(s - s0) <= 0.05 * (1.0 + abs(s0))
+        listed = near and any(abs(s - r) <= 1e-8 * (1.0 + abs(s)) for r, _ in found)
+        if near and not listed:
+            bound = max(bound, s.real)
+        elif not listed:
+            bound = max(bound, s0.real + 1e-3 * (1.0 + abs(s0)))
+    return bound
 
 
 def geometric_multiplicity(dde: LinearDDE, s: complex, taus=None, rtol: float = 1e-8) -> int:
@@ -448,7 +483,7 @@ def abscissa_along_ray(dde: LinearDDE, scales, nodes: int = 40, track: int = 4) 
             M = min(nodes, default_nodes(dde, taus))
             semisimple = zero_root_semisimple(dde, taus)
             roots = [s for s, _ in _polished_candidates(dde, track, taus, M, norms, scale, c,
-                                                          semisimple)]
+                                                          semisimple)[0]]
             for s0 in previous:
                 s1, _, res = polish(dde, s0, None, taus, norms=norms)
                 if res <= ROOT_RESIDUAL_TOL and not (c and abs(s1) < 1e-9 * scale):

@@ -113,3 +113,20 @@ def test_abscissa_along_ray_matches_rightmost_roots():
     curve = abscissa_along_ray(dde, scales)
     for r, a in zip(scales[1:], curve[1:]):
         assert np.isclose(a, rightmost_roots(dde, k=2, taus=[r]).spectral_abscissa, atol=1e-9)
+
+
+@pytest.mark.parametrize("name, k", [("gu_p192.yaml", 1), ("gu_p192.yaml", 3), ("gu_p193.yaml", 2),
+                                     ("peet_example_d.yaml", 1), ("scalar_hayes.yaml", 1),
+                                     ("paper_three_arms.yaml", 2)])
+def test_complete_above_is_a_promise_about_the_returned_list(name, k):
+    """Every root that a second, much finer computation finds to the right of the bound is
+    in the (short) list: cutting the list to k roots raises the bound (issue: the bound was
+    computed for every polished root and the list then cut to k)."""
+    path = EXAMPLES / name if (EXAMPLES / name).exists() else EXAMPLES / "benchmarks" / name
+    dde = delaystab.derive(path).numeric()
+    short = rightmost_roots(dde, k=k)
+    fine = rightmost_roots(dde, k=60, nodes=120)
+    for s in fine.roots[fine.roots.real > short.complete_above]:
+        assert np.min(np.abs(short.roots - s)) < 1e-8 * (1 + abs(s)), (s, short.complete_above)
+    # and the bound is not vacuous: the k-th listed root lies right of it
+    assert short.roots.real.min() > short.complete_above
