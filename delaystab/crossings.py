@@ -50,12 +50,17 @@ import scipy.linalg
 from threadpoolctl import threadpool_limits
 
 from .dde import LinearDDE
-from .spectrum import ABSCISSA_TOL, ROOT_RESIDUAL_TOL, rightmost_roots
+from .spectrum import ABSCISSA_TOL, ROOT_RESIDUAL_TOL, rightmost_roots, trusted_radius
 
 #: The Kronecker-sum method is used (method "auto") when the pencil has at most this size.
 KRONECKER_MAX_SIZE = 400
 #: Evaluation budget of the sweep (eigendecompositions of M(phi)).
 SWEEP_BUDGET = 20000
+#: Two polished crossing points closer than this (relative, in phi and omega) are one: at a
+#: tangency the solution is double and Newton stops about sqrt(eps) from it.
+DUPLICATE_TOL = 1e-7
+#: A root tendency whose real part is below this (relative) is resolved by counting roots.
+AMBIGUOUS_RATE = 1e-6
 
 
 # --------------------------------------------------------------------------- results
@@ -149,9 +154,16 @@ class DelayStability:
         delays are incommensurate and only [0, scale_max] was examined)."""
         if not self.stable_at_zero:
             return False
-        if any(c.direction != 0 for c in self.crossings):
+        if self.crossings:                  # a root reaches the axis (crossing or touching)
             return False
         return True if self.complete else None
+
+    @property
+    def touches_tau(self) -> list[float]:
+        """The delays [s] of the largest delay, up to scale_max, at which a root touches the
+        imaginary axis and returns (direction 0): the system is not asymptotically stable
+        there, though it may be on both sides."""
+        return [c.tau for c in self.crossings if c.direction == 0 and c.scale <= self.scale_max]
 
     @property
     def margin_scale(self) -> float | None:
@@ -191,6 +203,7 @@ class DelayStability:
             "ray_scale_intervals": [[lo, hi] for lo, hi in self.intervals],
             "crossing_frequencies": list(self.frequencies),
             "crossings": [c.to_json() for c in self.crossings],
+            "touching_delays": self.touches_tau,
             "unstable_roots_at_tau0": self.unstable_at_zero,
             "checks": [c.to_json() for c in self.checks],
             "consistent": self.consistent,
@@ -345,14 +358,63 @@ def polish_crossing(dde: LinearDDE, ray: _Ray, phi: float, omega: float, v=None,
     return phi, omega, v, float(res)
 
 
-def _directions(dde: LinearDDE, ray: _Ray, r: float, omega: float) -> list[tuple[int, int]]:
-    """How the roots at s = j omega (factor r) move as r grows: [(direction, count)].
+def _tangent_point(dde: LinearDDE, ray: _Ray, phi: float, omega: float) -> tuple[float, float]:
+    """A tangency (phi, omega) to machine precision. There the branch lambda(phi) of
+    eigenvalues of M(phi) touches the imaginary axis, so the Newton iteration of
+    `polish_crossing` (singular Jacobian) stops about sqrt(eps) away; instead the extremum of
+    Re lambda(phi) is located, a simple zero of g(phi) = Re lambda'(phi) = Re(u^H M' v /
+    u^H v) (first-order perturbation), by the secant method. Returns the input unchanged if
+    the branch has no such extremum nearby or the axis is not reached there."""
+
+    def branch(p):
+        M, dM = _M(dde, ray, p)
+        lam, W, V = scipy.linalg.eig(M, left=True)
+        i = int(np.argmin(np.abs(lam - 1j * omega)))
+        u, v = W[:, i], V[:, i]
+        return lam[i], float((u.conj() @ dM @ v / (u.conj() @ v)).real)
+
+    h = 1e-5 * (1.0 + abs(phi))
+    a, b = phi - h, phi + h
+    ga, gb = branch(a)[1], branch(b)[1]
+    for _ in range(60):
+        if gb == ga:
+            break
+        a, b, ga = b, b - gb * (b - a) / (gb - ga), gb
+        gb = branch(b)[1]
+        if abs(b - a) <= 4e-16 * (1.0 + abs(b)):
+            break
+    lam, _ = branch(b)
+    scale = np.linalg.norm(dde.A, 2) + sum(np.linalg.norm(B, 2) for B in dde.Bs)
+    if abs(b - phi) > 1e-4 * (1.0 + abs(phi)) or abs(lam.real) > 1e-12 * (1.0 + scale):
+        return phi, omega
+    return float(b), float(abs(lam.imag))
+
+
+def _roots_near(dde: LinearDDE, taus, center: complex, radius: float):
+    """Every characteristic root in the disc |s - center| <= radius at the delays taus, or
+    None if the collocation cannot vouch for that: the disc must lie in its trusted disc
+    (`spectrum.trusted_radius`) and no root right of the disc's left edge may have been
+    cut off the list of rightmost roots."""
+    k = 2 * dde.n_states + 4
+    for _ in range(6):
+        sp = rightmost_roots(dde, k=k, taus=taus, complete_to=center.real - radius)
+        inside = abs(center) + radius <= trusted_radius(sp.nodes, max(taus)) if sp.nodes else True
+        if not inside:
+            return None
+        if len(sp.roots) < k or sp.roots[-1].real < center.real - radius:
+            return [z for z in sp.roots if abs(z - center) <= radius]
+        k *= 2
+    return None
+
+
+def _rates(dde: LinearDDE, ray: _Ray, r: float, omega: float) -> np.ndarray:
+    """The rates ds/dr of the roots at s = j omega (factor r).
 
     With U, V bases of the left and right null spaces of Delta(j omega) (a semisimple root
     of geometric multiplicity m), the m rates ds/dr are the eigenvalues of
     -(U^H d_s Delta V)^{-1} (U^H d_r Delta V), with d_s Delta = I + sum r c_k B_k e^{-s r c_k}
     and d_r Delta = sum s c_k B_k e^{-s r c_k} (first-order perturbation of the nonlinear
-    eigenvalue problem). direction = sign Re(ds/dr): +1 into the right half-plane.
+    eigenvalue problem).
     """
     s = 1j * omega
     N = dde.n_states
@@ -367,12 +429,69 @@ def _directions(dde: LinearDDE, ray: _Ray, r: float, omega: float) -> list[tuple
     Uf, sv, Vh = np.linalg.svd(D)
     m = max(1, int((sv <= 1e-8 * max(1.0, sv[0])).sum()))
     U, V = Uf[:, -m:], Vh[-m:].conj().T
-    rates = np.linalg.eigvals(-np.linalg.solve(U.conj().T @ ds @ V, U.conj().T @ dr @ V))
+    return np.linalg.eigvals(-np.linalg.solve(U.conj().T @ ds @ V, U.conj().T @ dr @ V))
+
+
+def _directions(dde: LinearDDE, ray: _Ray, r: float, omega: float) -> list[tuple[int, int]]:
+    """How the roots at s = j omega (factor r) move as r grows: [(direction, count)],
+    direction = sign Re(ds/dr) of the rates of `_rates` (+1: into the right half-plane; 0:
+    too small to tell, see `_resolved_directions`)."""
     out: dict[int, int] = {}
-    for rate in rates:
-        d = 0 if abs(rate.real) <= 1e-9 * (1 + abs(rate)) else int(np.sign(rate.real))
+    for rate in _rates(dde, ray, r, omega):
+        d = 0 if abs(rate.real) <= AMBIGUOUS_RATE * abs(rate) + 1e-14 else int(np.sign(rate.real))
         out[d] = out.get(d, 0) + 1
     return sorted(out.items(), reverse=True)
+
+
+def _resolved_directions(dde: LinearDDE, ray: _Ray, r: float, omega: float) -> list[tuple[int, int]]:
+    """`_directions`, with the roots whose first-order rate is zero or too small to trust
+    (a tangency: the root touches the axis and goes back) resolved by counting the roots
+    near j omega on each side of r: those that are right of the axis after r and not before
+    cross in (+1), the converse cross out (-1), the rest touch (0: on the axis at r only)."""
+    first = _directions(dde, ray, r, omega)
+    ambiguous = sum(count for d, count in first if d == 0)
+    if not ambiguous:
+        return first
+    net = _net_crossing(dde, ray, r, omega)
+    out = {d: count for d, count in first if d != 0}
+    if net:
+        d = 1 if net > 0 else -1
+        out[d] = out.get(d, 0) + min(abs(net), ambiguous)
+    if ambiguous - abs(net) > 0:
+        out[0] = ambiguous - abs(net)
+    return sorted(out.items(), reverse=True)
+
+
+def _net_crossing(dde: LinearDDE, ray: _Ray, r: float, omega: float) -> int:
+    """(roots right of the axis near +j omega just after r) - (just before): a verified count
+    on both sides of a crossing whose direction the root tendency leaves undecided. The
+    offset grows until every root near j omega is clearly off the axis on both sides; if
+    none does, the crossing cannot be resolved in double precision and an error is raised
+    (an undecided crossing is never turned into a verdict)."""
+    from .errors import DelaystabError
+
+    speed = float(np.max(np.abs(_rates(dde, ray, r, omega))))
+    for rel in (1e-4, 1e-3, 1e-2):
+        delta = rel * max(r, 1e-12)
+        # the roots at j omega move by about speed * delta (plus a second-order term)
+        radius = 20.0 * delta * (1.0 + speed) + 10.0 * delta ** 2
+        counts, clear = [], True
+        for side in (-1.0, 1.0):
+            rr = r + side * delta
+            if rr <= 0:
+                counts.append(0)
+                continue
+            tol = 10 * ABSCISSA_TOL * max(1.0, np.linalg.norm(dde.A, 2)
+                                          + sum(np.linalg.norm(B, 2) for B in dde.Bs))
+            near = _roots_near(dde, [rr * c for c in ray.c], 1j * omega, radius)
+            if near is None or any(abs(z.real) <= tol for z in near):
+                clear = False
+                break
+            counts.append(sum(1 for z in near if z.real > 0))
+        if clear:
+            return counts[1] - counts[0]
+    raise DelaystabError(f"the roots at j*{omega:.10g} for the delay factor {r:.10g} touch the "
+                         "imaginary axis to high order: their direction could not be resolved")
 
 
 # --------------------------------------------------------------------------- candidates
@@ -661,18 +780,22 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
             phi = phi % ray.period
         elif phi < -1e-12:
             continue
-        if any(abs(phi - p) <= 1e-9 * (1 + abs(phi)) and abs(omega - w) <= 1e-9 * (1 + w)
+        if any(abs(phi - p) <= DUPLICATE_TOL * (1 + abs(phi)) and abs(omega - w) <= DUPLICATE_TOL * (1 + w)
                for p, w, _ in found):
-            continue
-        found.append((phi, omega, res))
+            continue                           # a tangency is a double solution: Newton stops
+        found.append((phi, omega, res))        # about sqrt(eps) from it, on either side
 
     events: list[Crossing] = []
     tau_scale = float(ray.c.max())
     for phi, omega, res in found:
+        if phi / omega <= scale_max and any(d == 0 for d, _ in _directions(dde, ray, phi / omega, omega)):
+            phi, omega = _tangent_point(dde, ray, phi, omega)
         m = 0
         while True:
             r = (phi + (m * ray.period if complete else 0.0)) / omega
-            for direction, count in _directions(dde, ray, r, omega):
+            # beyond scale_max only the position matters (the end of the last interval)
+            directions = (_resolved_directions if r <= scale_max else _directions)(dde, ray, r, omega)
+            for direction, count in directions:
                 events.append(Crossing(scale=r, tau=r * tau_scale, omega=omega,
                                        direction=direction, roots=2 * count, residual=res))
             if r > scale_max or not complete:
@@ -752,10 +875,13 @@ def stability_intervals(dde: LinearDDE, scale_max: float | None = None, *, metho
     counts.append(count)
     last = next((e.scale for e in events if e.scale > scale_max), None)
     bounds.append(last if last is not None else (None if complete else scale_max))
+    # a root on the axis at r (a touch, direction 0) makes the system not asymptotically
+    # stable at that one factor: the pieces on either side are not joined there
+    touches = {e.scale for e in events if e.direction == 0 and e.scale <= scale_max}
     intervals = []
     for (lo, hi), n in zip(zip(bounds[:-1], bounds[1:]), counts):
         if n == 0:
-            if intervals and intervals[-1][1] == lo:
+            if intervals and intervals[-1][1] == lo and lo not in touches:
                 intervals[-1] = (intervals[-1][0], hi)
             else:
                 intervals.append((lo, hi))

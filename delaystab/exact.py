@@ -59,19 +59,35 @@ class ExactAnalysis:
         return self.spectrum.stable
 
     def summary(self) -> str:
-        """One sentence: the verdict at the nominal delay and the margin."""
+        """One sentence: the verdict at the nominal delay and the margin, and the delays at
+        which a root touches the imaginary axis (not asymptotically stable there)."""
+        st = self.stability
+        text = self._summary()
+        if st is not None and st.touches_tau:
+            shown = ", ".join(f"{t:.10g}" for t in st.touches_tau[:4])
+            more = ", ..." if len(st.touches_tau) > 4 else ""
+            text += (f"; not asymptotically stable at tau = {shown}{more} s: a root touches the "
+                     "imaginary axis there and returns")
+        return text
+
+    def _summary(self) -> str:
         st = self.stability
         mode = " to consensus" if self.consensus_dimension else ""
         if st is None:
             return f"no delay: {self.spectrum.verdict}"
         if st.delay_independent:
             return f"stable{mode} for every constant delay (delay-independent)"
+        def windows(intervals):
+            return ", ".join(f"({lo * st.tau_scale:.10g}, " + ("inf)" if hi is None else f"{hi * st.tau_scale:.10g})")
+                             for lo, hi in intervals)
+
         if st.stable_at_zero:
-            return f"stable{mode} for delays below {st.delay_margin:.10g} s"
+            text = f"stable{mode} for delays below {st.delay_margin:.10g} s"
+            if len(st.intervals) > 1:
+                text += f", and again for delays in {windows(st.intervals[1:])}"
+            return text
         if st.intervals:
-            parts = ", ".join(f"({lo * st.tau_scale:.10g}, " + ("inf)" if hi is None else f"{hi * st.tau_scale:.10g})")
-                              for lo, hi in st.intervals)
-            return f"unstable without delay; stable{mode} only for delays in {parts}"
+            return f"unstable without delay; stable{mode} only for delays in {windows(st.intervals)}"
         return "unstable for every delay examined"
 
     def _repr_html_(self) -> str:
@@ -105,6 +121,7 @@ class ExactAnalysis:
                 "delay_margin": j["delay_margin"],
                 "stable_intervals": j["stable_intervals"],
                 "crossings": j["crossings"],
+                "touching_delays": j["touching_delays"],
                 "crossing_frequencies": j["crossing_frequencies"],
                 "tau_max": st.scale_max * st.tau_scale,
                 "method": j["method"],

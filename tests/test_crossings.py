@@ -140,3 +140,33 @@ def test_multiplicities_are_counted():
 def test_no_delay_term_is_refused():
     with pytest.raises(ValueError):
         stability_intervals(LinearDDE.from_matrices([[-1.0]]))
+
+
+def _tangent(a, copies=1):
+    """s^2 + a s + 1 + a s e^{-s tau}: |p(j w)|^2 - |q(j w)|^2 = (w^2 - 1)^2 >= 0, so the
+    only roots on the axis are +-j, reached at tau = pi, 3 pi, ... and left again (a
+    tangency: zero first-order root tendency); stable on both sides for a > 0."""
+    A = np.kron(np.eye(copies), [[0.0, 1.0], [-1.0, -a]])
+    B = np.kron(np.eye(copies), [[0.0, 0.0], [0.0, -a]])
+    return LinearDDE.from_matrices(A, [(B, 1.0)])
+
+
+@pytest.mark.parametrize("a, copies, method", [(1.0, 1, "auto"), (1.0, 1, "sweep"),
+                                               (2.5, 1, "auto"), (1.0, 2, "sweep")])
+def test_tangency_is_a_point_outside_the_stability_set(a, copies, method):
+    st_ = stability_intervals(_tangent(a, copies), scale_max=12.0, method=method)
+    pi = np.pi
+    assert st_.delay_independent is False
+    assert st_.delay_margin == pytest.approx(pi, abs=1e-12)
+    assert [c.direction for c in st_.crossings if c.scale <= 12] == [0, 0]
+    assert st_.touches_tau == pytest.approx([pi, 3 * pi], abs=1e-12)
+    assert [c.roots for c in st_.crossings][:2] == [2 * copies] * 2
+    lo_hi = st_.intervals_tau()
+    assert lo_hi[0] == pytest.approx([0.0, pi]) and lo_hi[1] == pytest.approx([pi, 3 * pi])
+    assert st_.consistent and all(c.agrees for c in st_.checks)
+
+
+def test_tangency_verdict_says_where_the_system_is_not_stable():
+    ex = delaystab.exact(_tangent(1.0), tau_max=12.0)
+    assert "not asymptotically stable at tau = 3.141592654, 9.424777961 s" in ex.summary()
+    assert ex.to_json()["touching_delays"] == pytest.approx([np.pi, 3 * np.pi])
