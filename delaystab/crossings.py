@@ -50,6 +50,7 @@ import scipy.linalg
 from threadpoolctl import threadpool_limits
 
 from .dde import LinearDDE
+from .errors import AnalysisError
 from .spectrum import ABSCISSA_TOL, ROOT_RESIDUAL_TOL, rightmost_roots, trusted_radius
 
 #: The Kronecker-sum method is used (method "auto") when the pencil has at most this size.
@@ -468,8 +469,6 @@ def _net_crossing(dde: LinearDDE, ray: _Ray, r: float, omega: float) -> int:
     offset grows until every root near j omega is clearly off the axis on both sides; if
     none does, the crossing cannot be resolved in double precision and an error is raised
     (an undecided crossing is never turned into a verdict)."""
-    from .errors import DelaystabError
-
     speed = float(np.max(np.abs(_rates(dde, ray, r, omega))))
     for rel in (1e-4, 1e-3, 1e-2):
         delta = rel * max(r, 1e-12)
@@ -490,7 +489,7 @@ def _net_crossing(dde: LinearDDE, ray: _Ray, r: float, omega: float) -> int:
             counts.append(sum(1 for z in near if z.real > 0))
         if clear:
             return counts[1] - counts[0]
-    raise DelaystabError(f"the roots at j*{omega:.10g} for the delay factor {r:.10g} touch the "
+    raise AnalysisError(f"the roots at j*{omega:.10g} for the delay factor {r:.10g} touch the "
                          "imaginary axis to high order: their direction could not be resolved")
 
 

@@ -50,3 +50,9 @@ class SpecError(DelaystabError, ValueError):
 
 class CertificationError(DelaystabError):
     """A solver or exact verification failed in a way that prevents any answer."""
+
+
+class AnalysisError(DelaystabError):
+    """The exact analysis could not reach a verdict it can stand by (two methods disagree,
+    or a crossing's direction cannot be resolved in double precision): exit code 3, never a
+    result that its own cross-check contradicts."""

@@ -18,6 +18,7 @@ import time
 from dataclasses import dataclass, field
 
 from .crossings import DelayStability, stability_intervals
+from .errors import AnalysisError
 from .dde import LinearDDE
 from .frequency import PadeMargin, PeakGain, pade_margins, peak_gain
 from .spectrum import Spectrum, rightmost_roots
@@ -181,7 +182,7 @@ def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
         if tau_max is None:
             tau_max = max(10.0, 10.0 * c_max)
         t0 = time.perf_counter()
-        stability = stability_intervals(dde, tau_max / c_max, method=method, check=check)
+        stability = _consistent_intervals(dde, tau_max / c_max, method, check)
         seconds["crossings"] = time.perf_counter() - t0
     done("crossings")
     pade_result = ()
@@ -205,6 +206,28 @@ def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
                          spectrum=spectrum, stability=stability, pade=pade_result,
                          gains=gain_result, time_varying=any(t.delay.varying for t in dde.terms),
                          seconds=seconds)
+
+
+def _consistent_intervals(dde: LinearDDE, scale_max: float, method: str, check: bool) -> DelayStability:
+    """`stability_intervals`, never returned while its own cross-check contradicts it: on a
+    disagreement the other crossing method is tried, and if that disagrees too (or does not
+    apply) an `AnalysisError` is raised."""
+    first = stability_intervals(dde, scale_max, method=method, check=check)
+    if first.consistent:
+        return first
+    other = "sweep" if first.method == "kronecker" else "kronecker"
+    try:
+        second = stability_intervals(dde, scale_max, method=other, check=check)
+    except ValueError:                  # the Kronecker method does not apply to this system
+        second = None
+    if second is not None and second.consistent:
+        return second
+    bad = [c for c in first.checks if c.agrees is False]
+    raise AnalysisError(
+        "the crossings and the spectral abscissa disagree (" + ", ".join(
+            f"ray factor {c.scale:.6g}: {c.unstable_roots} unstable roots counted, abscissa "
+            f"{c.spectral_abscissa:.3g}" for c in bad[:3]) + f"; methods tried: {first.method}"
+        + (f", {other}" if second is not None else "") + "): no verdict")
 
 
 def abscissa_curve(dde: LinearDDE, analysis: ExactAnalysis, points: int = 81):

@@ -68,3 +68,30 @@ def test_cli_exact_text_plot_and_exit_codes(capsys, tmp_path):
     assert "need values" in capsys.readouterr().err
     assert main(["exact", str(EXAMPLES / "symbolic_ring.yaml"), "--set", "a=2,h=0.4",
                  "--gain-range", "x:y"]) == 2
+
+
+def test_tangency_file_through_the_command_line(capsys):
+    """exit 0 at tau = 1 (stable), margin pi, the touching delays in the JSON and the text."""
+    from conftest import DATA
+    assert main(["exact", str(DATA / "tangency.yaml"), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["delay_margin"] == pytest.approx(math.pi, abs=1e-12)
+    assert data["delay_independent"] is False and data["consistent"] is True
+    assert data["touching_delays"] == pytest.approx([math.pi, 3 * math.pi], abs=1e-12)
+    assert main(["exact", str(DATA / "tangency.yaml"), "--tau", str(math.pi)]) == 1
+    assert "touches the imaginary axis" in capsys.readouterr().out
+
+
+def test_a_disagreement_between_methods_is_an_error_not_a_result(monkeypatch, capsys):
+    import delaystab.crossings as crossings
+    from delaystab.errors import AnalysisError
+
+    def contradicting(dde, bounds, counts, scale_max, limit=6):
+        return [crossings.Check(scale=0.5, unstable_roots=0, spectral_abscissa=0.3, agrees=False)]
+
+    monkeypatch.setattr(crossings, "_checks", contradicting)
+    dde = delaystab.derive(EXAMPLES / "benchmarks" / "gu_p192.yaml")
+    with pytest.raises(AnalysisError, match="disagree"):
+        exact(dde)
+    assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p192.yaml")]) == 3
+    assert "disagree" in capsys.readouterr().err
