@@ -39,7 +39,17 @@ def to_fraction(v) -> Fraction:
         if not math.isfinite(v):
             raise CertificationError(f"non-finite matrix entry {v}")
         return Fraction(float(v))
-    v = sp.nsimplify(v) if not isinstance(v, sp.Basic) else v
+    if isinstance(v, str):
+        try:
+            return Fraction(v.strip())          # a decimal or p/q, exactly
+        except ValueError:
+            v = sp.sympify(v)
+    # never sp.nsimplify: it rounds (nsimplify(Rational(2000000000004, 10**13)) is 1/5)
+    v = sp.sympify(v) if not isinstance(v, sp.Basic) else v
+    if v.is_Float:
+        if not v.is_finite:
+            raise CertificationError(f"non-finite value {v}")
+        v = sp.Rational(v)                       # the Float's exact binary value
     if v.is_Rational:
         return Fraction(int(v.p), int(v.q))
     raise CertificationError(f"the matrix entry {v} is irrational: exact certificates need "
@@ -105,7 +115,8 @@ class CertSystem:
     A, Bs: exact matrices (numpy object arrays of Fractions), of the disagreement dynamics
         when ``reduction`` is ``disagreement``.
     delays: the nominal delays c_k [s] (exact, ascending, > 0), a factor r means delays r c_k.
-    time_varying: per delay, its (min, max, rate) bounds when time-varying (floats), else None.
+    time_varying: per delay, its (min, max, rate) bounds when time-varying (exact Fractions;
+        rate None when unknown), else None.
     reduction: ``none`` or ``disagreement``.
     full_states: the number of states of the original system.
     consensus_dimension: dim ker(A + sum B_k) of the original system.
@@ -209,9 +220,10 @@ def cert_system(dde) -> CertSystem:
         name = dde.name
     terms = [(B, d) for B, d in terms if not d.is_zero]
     terms.sort(key=lambda bd: float(bd[1].max))
-    delays = tuple(to_fraction(sp.nsimplify(d.max) if not isinstance(d.max, float) else d.max)
-                   for _, d in terms)
-    tv = tuple(((float(d.min), float(d.max), None if d.rate is None else float(d.rate))
+    # exact: the spec reads decimals as exact rationals, and nothing here may round them
+    delays = tuple(to_fraction(d.max) for _, d in terms)
+    tv = tuple(((to_fraction(d.min), to_fraction(d.max),
+                 None if d.rate is None else to_fraction(d.rate))
                 if d.varying else None) for _, d in terms)
     Bs = tuple(B for B, _ in terms)
     N = A.shape[0]
@@ -244,3 +256,27 @@ def cert_system(dde) -> CertSystem:
                       "disagreement", N, C.ncols(), tv,
                       {"A": A, "Bs": list(Bs), "W": fractions_from_fmpq(W)},
                       io=(E, fractions_from_fmpq(W)))
+
+
+def consensus_block(system: CertSystem):
+    """The dynamics inside the consensus subspace C = ker(A + sum B_k) of a reduced
+    (``disagreement``) system, exactly: a rational basis C and (A_C, [B_C,k]) with
+    M C = C M_C for A and every B_k (C is invariant when the system decouples), so that the
+    consensus coordinates c of x = W y + C c obey c' = A_C c + sum_k B_C,k c(t - tau_k) on
+    their own. A_C + sum B_C,k = 0: zero is a root of this block for every delay.
+    Returns (C, A_C, [B_C,k]) as numpy object arrays of Fractions."""
+    if system.reduction != "disagreement" or system.original is None:
+        raise CertificationError("internal: no consensus block without a reduction")
+    A, Bs = system.original["A"], system.original["Bs"]
+    mats = [fmpq_of(A)] + [fmpq_of(B) for B in Bs]
+    S = mats[0]
+    for M in mats[1:]:
+        S = S + M
+    C = rational_nullspace(S)
+    G = C.transpose() * C
+    blocks = [G.solve(C.transpose() * M * C) for M in mats]
+    for M, R in zip(mats, blocks):
+        if M * C != C * R:
+            raise CertificationError("internal: the consensus subspace is not invariant")
+    return (fractions_from_fmpq(C), fractions_from_fmpq(blocks[0]),
+            [fractions_from_fmpq(R) for R in blocks[1:]])
