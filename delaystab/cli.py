@@ -450,6 +450,16 @@ def _cmd_simulate(args) -> int:
     return EXIT_FAILURE if failed else EXIT_OK
 
 
+def _exact_number(text: str):
+    """A --rate value: the decimal (or p/q) exactly, as a Fraction."""
+    from fractions import Fraction
+    try:
+        value = Fraction(text.strip())
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    return value
+
+
 _METHODS = {"delay-independent": ("delay-independent", None), "jensen": ("jensen", None),
             "wirtinger": ("wirtinger", None)}
 
@@ -508,7 +518,8 @@ def _certify_text(report, args) -> str:
     consensus = sysm.reduction == "disagreement"
     lines.append(f"  {sysm.full_states} states, nominal delay {report.nominal_tau:.6g} s"
                  + (f"; consensus mode: certifying the exact disagreement dynamics "
-                    f"({sysm.n} states), i.e. convergence to consensus" if consensus else ""))
+                    f"({sysm.n} states); the consensus subspace "
+                    f"({sysm.consensus_dimension} states) is analysed on its own" if consensus else ""))
     lines.append(f"  {report.exact_text()}")
     lines += ["", f"  {'criterion':<22} {'kind':<18} {'certified h [s]':>16} {'exact [s]':>12} "
               f"{'ratio':>8} {'verified':>9} {'solves':>7} {'seconds':>8}"]
@@ -516,7 +527,7 @@ def _certify_text(report, args) -> str:
         lines.append(f"  {r['criterion']:<22} {r['kind']:<18} {r['h']:>16} {r['exact']:>12} "
                      f"{r['ratio']:>8} {r['verified']:>9} {r['solves']:>7d} {r['seconds']:>8.2f}")
         if r["from"] is not None:
-            lines.append(f"  {'':<22} {'':<18} {'from':>16} {r['from']:>12.8g}")
+            lines.append(f"  {'':<22} {'':<18} {'from':>16} {r['from']:>12}")
         if r["note"] and r["note"] != "not certified" and "search cap" not in r["note"]:
             lines.append(f"  {'':<22} {r['note']}")
     lines.append("")
@@ -527,12 +538,11 @@ def _certify_text(report, args) -> str:
     lines.append("  kinds: range [0, h] = every constant delay up to h (the delay margin certificate); "
                  "point h = that one delay (the literature's tables); all delays = delay-independent; "
                  "tau(t) in [0, h] = every time-varying delay with the rate bound shown.")
-    if report.nominal_certified:
-        lines.append(f"Verdict: the nominal delay {report.nominal_tau:.6g} s is certified "
-                     f"({report.nominal_by}).")
-    else:
-        lines.append(f"Verdict: the nominal delay {report.nominal_tau:.6g} s is NOT certified by "
-                     "any criterion run.")
+    if any(not r.applies for r in report.rows):
+        lines.append("  yes*: verified, but under an assumption the file does not make (see the "
+                     "note): not a certificate of the file's delay.")
+    lines.append("  Certified delays are printed rounded down, lower ends of [h1, h] rounded up.")
+    lines.append(f"Verdict: {report.verdict_text()}")
     if args.out:
         lines.append(f"Certificates written to {args.out} (re-check: delaystab verify {args.out}).")
     return "\n".join(lines)
@@ -737,9 +747,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--kind", choices=["point", "range", "time-varying"],
                    help="the claim searched (default: range and point, and time-varying when "
                         "the file's delay is)")
-    p.add_argument("--rate", type=float, metavar="MU",
-                   help="rate bound |tau'(t)| <= MU for time-varying claims (default: the "
-                        "file's; none given: any rate)")
+    p.add_argument("--rate", type=_exact_number, metavar="MU",
+                   help="rate bound |tau'(t)| <= MU for time-varying claims, read exactly "
+                        "(default: the file's; none given: any rate). Below the file's bound, "
+                        "or for a delay whose rate the file does not bound, the certificates "
+                        "are shown as assumptions and do not certify the file's delay")
     p.add_argument("--decay", type=float, metavar="ALPHA",
                    help="also certify a decay rate e^(-ALPHA t): the largest delay with it, "
                         "and the best rate at the nominal delay [1/s]")

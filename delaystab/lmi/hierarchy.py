@@ -19,11 +19,14 @@ import time
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
+import numpy as np
+
 from ..crossings import stability_intervals
 from ..errors import CertificationError
 from .certificate import Certificate, Piece, builder
-from .search import RTOL, Certifier, approach, check_sound, largest, rational
-from .system import CertSystem, cert_system
+from .search import (RTOL, Certifier, approach, check_sound, float_down, float_up, fmt_down,
+                     fmt_exact, fmt_up, largest, rational)
+from .system import CertSystem, cert_system, consensus_block, to_fraction
 
 #: The default hierarchy: (method, order).
 DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
@@ -64,6 +67,10 @@ class Row:
     decay: float | None = None
 
     rate: str | None = None
+    #: False for a certificate under an assumption the file does not make (a --rate below
+    #: the file's bound, or for a delay whose rate the file leaves unknown): shown, labelled,
+    #: and never a certificate of the file's delay.
+    applies: bool = True
 
     @property
     def label(self) -> str:
@@ -77,16 +84,103 @@ class Row:
             return float("inf")
         return self.certificate.tau_certified
 
-    def to_json(self) -> dict:
+    @property
+    def exact_interval(self) -> tuple[Fraction, Fraction] | None:
+        """The certified delays [s] of the largest delay, exactly (None without one)."""
         c = self.certificate
+        if c is None or self.kind == "delay-independent":
+            return None
+        tau = c.system.tau_max
+        return c.factors[0] * tau, c.factors[1] * tau
+
+    def to_json(self) -> dict:
+        """JSON floats rounded safely: the upper end (tau_certified) and the rate bound down,
+        a positive lower end up, so that no printed number claims more than is proven."""
+        c = self.certificate
+        iv = self.exact_interval
         return {"method": self.method, "order": self.order, "kind": self.kind,
-                "tau_certified": None if c is None or self.kind == "delay-independent"
-                else c.tau_certified,
-                "interval": None if c is None else ([0.0, None] if self.kind == "delay-independent"
-                                                    else list(c.interval)),
-                "rate": None if self.rate is None else float(Fraction(self.rate)),
+                "tau_certified": None if iv is None else float_down(iv[1]),
+                "interval": None if c is None else (
+                    [0.0, None] if iv is None else
+                    [0.0 if iv[0] == 0 else float_up(iv[0]), float_down(iv[1])]),
+                "rate": None if self.rate is None else float_down(Fraction(self.rate)),
+                "applies_to_file": self.applies,
                 "decay": self.decay, "verified": c is not None and c.verified,
                 "seconds": self.seconds, "solves": self.solves, "note": self.note}
+
+
+@dataclass(frozen=True, eq=False)
+class ConsensusMode:
+    """What happens inside the consensus subspace C = ker(A + sum B_k), which the reduction
+    to the disagreement leaves out: zero is a root there for every delay, so at best the
+    consensus coordinates converge to a constant (an equilibrium), never to 0.
+
+    Attributes
+    ----------
+    dimension: dim C (the multiplicity of the zero root).
+    network: a network's error DDE (the consensus mode is the common, reference-tracking
+        mode) or a raw system.
+    how: ``block`` (the system decouples: the exact spectral analysis of the consensus
+        block c' = A_C c + sum B_C,k c(t - tau_k) on its own), ``constant`` (A_C and every
+        B_C,k vanish: c is constant for every delay, time-varying ones too), ``explicit``
+        (the explicit LaSalle certificate covers the whole state), ``time-varying`` (a
+        non-trivial block with a time-varying delay: nothing proven).
+    converges: at the nominal delays, the consensus coordinates converge to a constant:
+        zero root semisimple (decided exactly: I + sum c_k B_C,k nonsingular) and every other
+        root of the block in the open left half-plane.
+    semisimple: the exact semisimplicity of the zero root at the nominal delays.
+    abscissa: the block's spectral abscissa without the zero root at the nominal delays.
+    stable_intervals: the block's exact set of convergent delays [s] along the ray.
+    """
+
+    dimension: int
+    network: bool
+    how: str
+    converges: bool
+    semisimple: bool | None = None
+    abscissa: float | None = None
+    stable_intervals: tuple = ()
+
+    def text(self) -> str:
+        """What is and is not proven inside the consensus subspace."""
+        c = self.dimension
+        mode = ("the common (consensus) mode, the reference-tracking mode," if self.network else
+                f"inside the kernel ker(A + sum B_k) (dimension {c}) the system")
+        if self.how == "time-varying":
+            return (f"{mode} is not analysed for a time-varying delay (its block depends on the "
+                    "delay): nothing is proven there")
+        if not self.converges:
+            if self.semisimple is False:
+                why = f"a zero root of multiplicity {c} that is not semisimple (the consensus coordinates drift)"
+            elif self.abscissa is not None and self.abscissa > 0:
+                why = f"a root at Re s = {self.abscissa:.8g} > 0 of the consensus block (its dynamics grow)"
+            else:
+                why = "a root of the consensus block on the imaginary axis besides zero"
+            return f"{mode} does not converge at the nominal delay: {why} (exact)"
+        what = ("the errors converge to a common offset" if self.network else
+                "every solution converges to an equilibrium, which is not asymptotic stability")
+        how = {"constant": "A and every B_k vanish on it, so its coordinates are constant",
+               "explicit": "the explicit certificate covers the whole state",
+               "block": "exact analysis of its block: the zero root semisimple, every other root "
+                        "in the open left half-plane"}[self.how]
+        out = (f"{mode} is not asymptotically stable: a zero root of multiplicity {c}; {what} "
+               f"({how})")
+        if self.how == "block" and self.stable_intervals:
+            out += "; the block converges for delays in " + _intervals_text(self.stable_intervals)
+        return out
+
+    def to_json(self) -> dict:
+        return {"dimension": self.dimension, "network": self.network, "how": self.how,
+                "converges_at_nominal": self.converges, "zero_root_semisimple": self.semisimple,
+                "spectral_abscissa_without_zero": self.abscissa,
+                "stable_intervals": [list(iv) for iv in self.stable_intervals],
+                "text": self.text()}
+
+
+def _intervals_text(intervals) -> str:
+    """Exact stability intervals [s] (of the exact analysis, not certified numbers)."""
+    return ", ".join(("[0, " if lo == 0 else f"({lo:.8g}, ") + ("inf)" if hi is None else f"{hi:.8g})")
+                     for lo, hi in intervals)
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,6 +196,30 @@ class Report:
     nominal_by: str | None
     seconds: float
     notes: tuple[str, ...] = ()
+    #: what happens inside the consensus subspace (None without a consensus mode)
+    consensus: ConsensusMode | None = None
+    #: for a consensus mode: the certificate of the disagreement at the nominal delay (the
+    #: verdict needs the consensus mode's convergence too)
+    disagreement_by: str | None = None
+
+    def verdict_text(self) -> str:
+        """The verdict on the file's nominal delay, saying what is and is not proven."""
+        tau = f"{self.nominal_tau:.6g} s"
+        cm = self.consensus
+        if cm is None:
+            if self.nominal_certified:
+                return f"the nominal delay {tau} is certified ({self.nominal_by})."
+            return f"the nominal delay {tau} is NOT certified by any criterion run."
+        if cm.how == "explicit" and self.nominal_certified:
+            return (f"the nominal delay {tau} is certified ({self.nominal_by}): every solution "
+                    f"converges to the consensus subspace; {cm.text()}.")
+        if self.disagreement_by is None:
+            return (f"the nominal delay {tau} is NOT certified: no criterion run certifies the "
+                    f"disagreement there; {cm.text()}.")
+        dis = f"the disagreement converges to 0 ({self.disagreement_by})"
+        if self.nominal_certified:
+            return f"the nominal delay {tau} is certified: {dis}; {cm.text()}."
+        return f"the nominal delay {tau} is NOT certified: {dis}, but {cm.text()}."
 
     def to_json(self) -> dict:
         ex = self.exact
@@ -110,6 +228,9 @@ class Report:
             "nominal_tau": self.nominal_tau,
             "nominal_certified": self.nominal_certified,
             "nominal_certified_by": self.nominal_by,
+            "verdict": self.verdict_text(),
+            "disagreement_certified_by": self.disagreement_by,
+            "consensus_mode": None if self.consensus is None else self.consensus.to_json(),
             "consensus": self.system.reduction == "disagreement",
             "certified_states": self.system.n,
             "exact": {"delay_margin": ex.delay_margin, "delay_independent": ex.delay_independent,
@@ -127,18 +248,30 @@ class Report:
         """The exact stability set in words."""
         ex = self.exact
         if ex.delay_independent:
-            return "stable for every constant delay (exact)"
-        if ex.stable_at_zero:
-            return f"exact delay margin {ex.delay_margin:.8g} s"
-        return "exact stability set " + ", ".join(
-            f"({lo:.8g}, {'inf' if hi is None else f'{hi:.8g}'})" for lo, hi in ex.intervals_tau())
+            out = "stable for every constant delay (exact)"
+        elif ex.stable_at_zero:
+            out = f"exact delay margin {ex.delay_margin:.8g} s"
+        else:
+            out = "exact stability set " + ", ".join(
+                f"({lo:.8g}, {'inf' if hi is None else f'{hi:.8g}'})" for lo, hi in ex.intervals_tau())
+        if self.system.reduction == "disagreement":
+            out = f"the disagreement: {out}"
+            cm = self.consensus
+            if cm is not None and cm.how == "block":
+                out += ("; inside the consensus subspace: converges (to a constant) for delays in "
+                        + _intervals_text(cm.stable_intervals) if cm.stable_intervals else
+                        "; inside the consensus subspace: converges for no delay examined")
+        return out
 
     def table(self) -> list[dict]:
         """The rows as printed: criterion, kind, certified h, exact, ratio, verified (text
         cells), solves, seconds, note, and the piecewise lower end ``from`` of an [h1, h]
         range (or None). "exact" is the exact margin, or without stability at zero delay the
         upper end of the exact stability interval around the nominal delay; "ratio" is the
-        certified h over it; ">= h" marks a search stopped by the cap tau_max."""
+        certified h over it; ">= h" marks a search stopped by the cap tau_max. Certified
+        delays are printed rounded down, the lower end ``from`` rounded up (a string);
+        "verified" is ``assumed`` for a certificate under an assumption the file does not
+        make (a --rate override)."""
         ex = self.exact
         if ex.stable_at_zero:
             exact_h = ex.delay_margin
@@ -162,7 +295,7 @@ class Report:
             elif row.kind == "delay-independent":
                 h, ratio, ver = "inf", "1" if ex.delay_independent else "-", "yes"
             else:
-                h = f"{c.tau_certified:.8g}"
+                h = fmt_down(row.exact_interval[1])           # never above what is proven
                 if "search cap" in row.note:
                     h = ">= " + h
                 ref = exact_h if ex.stable_at_zero else next(
@@ -170,7 +303,11 @@ class Report:
                      if lo <= c.tau_certified and (hi is None or c.tau_certified < hi)), None)
                 ratio = "-" if not ref else f"{c.tau_certified / ref:.5f}"
                 ver = "yes"
-            lower = c.interval[0] if c is not None and c.kind == "range" and c.factors[0] > 0 else None
+            # the lower end of [h1, h], rounded up (still inside the proven interval)
+            lower = (fmt_up(row.exact_interval[0]) if c is not None and c.kind == "range"
+                     and c.factors[0] > 0 else None)
+            if not row.applies:
+                ver = "yes*"
             out.append({"criterion": row.label, "kind": kind, "h": h, "exact": ex_text,
                         "ratio": ratio, "verified": ver, "solves": row.solves,
                         "seconds": row.seconds, "note": row.note, "from": lower, "row": row})
@@ -220,9 +357,8 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     file_tv = next((tv for tv in system.time_varying if tv is not None), None)
     if kinds is None:
         kinds = ("range", "point") + (("time-varying",) if file_tv else ())
-    if rate == "file":
-        rate = None if file_tv is None or file_tv[2] is None else file_tv[2]
-    rate = None if rate is None else str(rational(float(rate), digits=12, down=False))
+    kinds_asked = tuple(kinds)
+    rate, rate_applies, rate_note = _rate(rate, file_tv)
     default = methods is None
     methods = DEFAULT if methods is None else methods
     skipped, tight = [], []
@@ -249,7 +385,10 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             progress(new_rows[-1].label, min(1.0, len(finished) / planned))
 
     if "time-varying" in kinds:
-        add(_time_varying(system, rate, exact, cap, solver, rtol, file_tv))
+        tv_rows = _time_varying(system, rate, exact, cap, solver, rtol, file_tv)
+        if not rate_applies:
+            tv_rows = [replace(r, applies=False, note=f"{rate_note}; {r.note}") for r in tv_rows]
+        add(tv_rows)
         kinds = tuple(k for k in kinds if k != "time-varying")
     notes = []
     for method, order in methods:
@@ -270,9 +409,13 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
                 tight.append(f"{_row_label(method, order)} ({kind})")
                 continue
             row = _search(system, method, order, kind, exact, cap, solver, rtol)
+            if isinstance(row, tuple):
+                row, done["lowest"] = row
+                add([row, done["lowest"]])
+            else:
+                add([row])
             done[kind] = row
-            add([row])
-        _merge_lowest(done, system)
+        _merge_lowest(done, rows)
     if l2:
         method, order = delay_dependent[-1] if delay_dependent else ("bessel-legendre", 2)
         add([_l2_gain(system, method, order, solver)])
@@ -287,21 +430,22 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             alpha = float(rational(0.5 * _exact_rate(system, Fraction(1)), digits=3))
         if alpha:
             add([_decay_delay(system, method, order, alpha, cap, solver, rtol)])
-    nominal_by, widest = None, None
-    for row in rows:
-        c = row.certificate
-        if c is None:
-            continue
-        lo, hi = c.factors
-        if file_tv is not None and row.kind != "time-varying":
-            continue           # a time-varying delay needs a time-varying certificate
-        if row.kind == "delay-independent":
-            nominal_by, widest = f"{row.label}: every constant delay", float("inf")
-            break
-        covers = (row.kind in ("range", "time-varying") and lo <= 1 <= hi) or \
-            (row.kind == "point" and hi == 1)
-        if covers and (widest is None or float(hi - lo) > widest):
-            nominal_by, widest = f"{row.label}, {row.kind} {list(c.interval)} s", float(hi - lo)
+    consensus = _consensus_mode(source, system, file_tv, explicit, cap)
+    nominal_by = _covering(rows, file_tv, full=False)
+    full_by = _covering(rows, file_tv, full=True)
+    disagreement_by = None
+    if consensus is not None:
+        # the reduced rows prove the disagreement only; the verdict on the file needs the
+        # consensus mode too (or the explicit certificate, which covers the whole state)
+        disagreement_by = nominal_by
+        if full_by is not None:
+            nominal_by = full_by
+        elif not consensus.converges:
+            nominal_by = None
+    elif full_by is not None:
+        nominal_by = full_by
+    if rate_note and not rate_applies and "time-varying" in kinds_asked:
+        notes.append(rate_note)
     if decay_note:
         notes.append(decay_note)
     if tight:
@@ -312,7 +456,114 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         notes.append(f"{', '.join(skipped)}: not searched, since every constant delay is "
                      "already certified (delay-independent); ask for one with --method")
     return Report(system.name, system, c_max, exact, tuple(rows), nominal_by is not None,
-                  nominal_by, time.perf_counter() - t_start, tuple(notes))
+                  nominal_by, time.perf_counter() - t_start, tuple(notes), consensus,
+                  disagreement_by)
+
+
+def _covering(rows, file_tv, full: bool) -> str | None:
+    """The widest certificate covering the nominal delay (factor 1), described; ``full``:
+    among the certificates of the whole state (the explicit one), else among the others."""
+    by, widest = None, None
+    for row in rows:
+        c = row.certificate
+        if c is None or not row.applies or (row.method == "consensus-explicit") != full:
+            continue
+        if row.decay is not None or c.extra.get("l2"):
+            continue           # a decay rate or a gain at h, proven with stability at h
+        lo, hi = c.factors
+        if row.kind == "delay-independent":
+            if file_tv is not None:
+                continue       # every *constant* delay: not a time-varying one
+            return f"{row.label}: every constant delay"
+        if file_tv is not None and row.kind != "time-varying":
+            continue           # a time-varying delay needs a time-varying certificate
+        covers = (row.kind in ("range", "time-varying") and lo <= 1 <= hi) or \
+            (row.kind == "point" and lo == hi == 1)
+        if covers and (widest is None or hi - lo > widest):
+            a, b = row.exact_interval
+            ends = f"[{'0' if a == 0 else fmt_up(a)}, {fmt_down(b)}] s"
+            by, widest = f"{row.label}, {row.kind} {ends}", hi - lo
+    return by
+
+
+def _rate(rate, file_tv):
+    """The rate bound of the time-varying criteria, exact (a Fraction string or None for any
+    rate), whether their certificates apply to the file's delay, and the label when not.
+
+    ``rate``: "file" (the file's bound, exactly; unknown if it gives none), None (any rate:
+    covers every delay), or a number (an override: a float is taken at its exact binary
+    value, a str or Fraction exactly). An override applies to the file's delay only when it
+    is at or above the file's declared bound (a more conservative certificate); below it, or
+    when the file declares no rate bound (unknown, or a constant delay), it is an assumption
+    the file does not make."""
+    file_rate = None if file_tv is None else file_tv[2]
+    if rate == "file":
+        return (None if file_rate is None else str(Fraction(file_rate))), True, None
+    if rate is None:
+        return None, True, None
+    mu = to_fraction(rate)
+    if mu < 0:
+        raise CertificationError(f"a rate bound cannot be negative, got {rate}")
+    given = f"under the assumption |tau'| <= {fmt_down(mu, 12)} given by --rate"
+    if file_tv is None:
+        return str(mu), False, (f"{given}; the file's delay is constant and declares no rate "
+                                "bound: not a certificate of the file's delay")
+    if file_rate is None:
+        return str(mu), False, (f"{given}, not the file's bound (the file's rate is unknown): "
+                                "not a certificate of the file's delay")
+    if mu < file_rate:
+        return str(mu), False, (f"{given}, below the file's bound |tau'| <= "
+                                f"{fmt_exact(file_rate)}: not a certificate of the file's delay")
+    return str(mu), True, None
+
+
+def _is_network(source) -> bool:
+    from ..raw_system import RawSystem
+    spec = getattr(source, "spec", None)
+    return spec is not None and not isinstance(spec, RawSystem)
+
+
+def _consensus_mode(source, system, file_tv, explicit, cap) -> ConsensusMode | None:
+    """The consensus mode's own analysis (see `ConsensusMode`), None without one."""
+    if system.reduction != "disagreement":
+        return None
+    from ..dde import LinearDDE
+    from ..spectrum import ABSCISSA_TOL, rightmost_roots
+    from .system import fmpq_of
+    C, A_C, Bs_C = consensus_block(system)
+    dim, network = C.shape[1], _is_network(source)
+    explicit_ok = (explicit is not None and explicit.certificate is not None and file_tv is None)
+    if all(v == 0 for M in [A_C, *Bs_C] for v in M.ravel()):
+        return ConsensusMode(dim, network, "constant", True, True, None, ((0.0, None),))
+    if file_tv is not None:
+        return ConsensusMode(dim, network, "time-varying", False)
+    # zero root semisimple iff Delta'(0) = I + sum_k c_k B_C,k is nonsingular: exactly
+    D = fmpq_of(_eye(dim))
+    for c, B in zip(system.delays, Bs_C):
+        D = D + fmpq_of(B * c)
+    semisimple = D.det() != 0
+    block = LinearDDE.from_matrices(A_C.astype(float), [(B.astype(float), float(c))
+                                                        for B, c in zip(Bs_C, system.delays)])
+    spectrum = rightmost_roots(block, k=4)
+    abscissa = float(spectrum.spectral_abscissa)
+    converges = bool(semisimple and abscissa < -ABSCISSA_TOL * spectrum.scale)
+    stable = stability_intervals(block, cap, check=False)
+    intervals = tuple(stable.intervals_tau())
+    if explicit_ok:
+        if not converges:
+            raise CertificationError("internal: the explicit certificate covers a consensus "
+                                     "mode that the exact analysis of its block finds not "
+                                     "convergent")
+        return ConsensusMode(dim, network, "explicit", True, semisimple, abscissa, intervals)
+    return ConsensusMode(dim, network, "block", converges, semisimple, abscissa, intervals)
+
+
+def _eye(n):
+    out = np.zeros((n, n), dtype=object)
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = Fraction(int(i == j))
+    return out
 
 
 def _tight_already(rows, kind: str, exact) -> bool:
@@ -326,17 +577,27 @@ def _tight_already(rows, kind: str, exact) -> bool:
                for r in rows)
 
 
-def _merge_lowest(done: dict, system: CertSystem) -> None:
+LOWEST = "lowest delay with a point certificate: "
+
+
+def _merge_lowest(done: dict, rows: list) -> None:
     """A range certificate [a, b] proves every point in it, so for a system unstable without
-    delay the smallest point-certified delay is at most its lower end."""
-    rng, pt = done.get("range"), done.get("point")
+    delay the smallest point-certified delay is at most its lower end: then the note says
+    so, backed by the range certificate (its lower end printed rounded up, still inside
+    [a, b]), in place of the separate lowest-point row."""
+    rng, pt, low = done.get("range"), done.get("point"), done.get("lowest")
     if not (rng and pt and rng.certificate and pt.certificate) or rng.certificate.factors[0] == 0:
         return
-    low = float(rng.certificate.factors[0]) * float(system.tau_max)
-    prefix = "lowest delay with a point certificate: "
-    current = float(pt.note[len(prefix):-2]) if pt.note.startswith(prefix) else float("inf")
-    if low < current:
-        object.__setattr__(pt, "note", f"{prefix}{low:.8g} s (the lower end of the range certificate)")
+    a, b = rng.exact_interval
+    if low is not None and low.exact_interval[0] <= a:
+        return
+    shown = fmt_up(a)
+    if Fraction(shown) > b:
+        shown = fmt_exact(a)
+    if low is not None:
+        rows.remove(low)
+    object.__setattr__(pt, "note", f"{LOWEST}{shown} s (inside the range certificate "
+                                   f"[{shown}, {fmt_down(b)}] s)")
 
 
 def _explicit_consensus(source) -> Row | None:
@@ -386,8 +647,11 @@ def _lasalle_only(source, explicit: Row, t_start) -> Report:
                         "delays only, and the time-varying criteria need the reduction too"))
     by = None if varying else f"{explicit.label}: every constant delay"
     del LinearDDE
+    dim = source.consensus_dimension
+    consensus = (ConsensusMode(dim, _is_network(source), "time-varying", False) if varying else
+                 ConsensusMode(dim, _is_network(source), "explicit", True))
     return Report(source.name, system, float(max(num.taus)), exact, tuple(rows), by is not None,
-                  by, time.perf_counter() - t_start)
+                  by, time.perf_counter() - t_start, (), consensus)
 
 
 def _time_varying(system, rate, exact, cap, solver, rtol, file_tv) -> list[Row]:
@@ -398,7 +662,7 @@ def _time_varying(system, rate, exact, cap, solver, rtol, file_tv) -> list[Row]:
                     "time-varying criteria are implemented for one delay only")]
     if file_tv is not None and file_tv[0] > 0:
         return [Row("tv-wirtinger", None, "time-varying", None, 0.0, 0,
-                    f"the file's delay has a lower bound {file_tv[0]:g} s > 0; the time-varying "
+                    f"the file's delay has a lower bound {float(file_tv[0]):g} s > 0; the time-varying "
                     "criteria implemented cover 0 <= tau(t) <= h")]
     methods = ["tv-jensen", "tv-wirtinger"] + (["tv-wirtinger-split"] if rate is not None else [])
     rows = []
@@ -424,7 +688,7 @@ def _time_varying(system, rate, exact, cap, solver, rtol, file_tv) -> list[Row]:
                         (Piece(best.points, best.values, best.margin, best.solver),), True, solver,
                         time.perf_counter() - t0, cert.solves, extra={"rate": rate})
         note = ("rate bound |tau'| <= " if method == "tv-wirtinger-split" else "rate bound tau' <= ") + \
-            (f"{float(Fraction(rate)):g}" if rate is not None else "none (any rate)")
+            (fmt_exact(Fraction(rate)) if rate is not None else "none (any rate)")
         rows.append(Row(method, None, "time-varying", c, time.perf_counter() - t0, cert.solves,
                         note, rate=rate))
     return rows
@@ -598,20 +862,27 @@ def _search(system, method, order, kind, exact, cap, solver, rtol) -> Row:
         r = best.points[0]
         check_sound(label, float(r), float(r), sound)
         note = ""
+        lowest = None
         if lo_bound > 0:
-            # unstable without delay: the smallest delay with a point certificate too
+            # unstable without delay: the smallest delay with a point certificate too, kept
+            # as a certificate of its own (the note is backed by it, and --out writes it)
             low = approach(lambda x: cert.attempt([rational(x, down=False)]), float(r),
                            lo_bound, rtol)
-            if low is not None:
-                check_sound(label, float(low.points[0]), float(low.points[0]), sound)
-                note = (f"lowest delay with a point certificate: "
-                        f"{float(low.points[0]) * float(system.tau_max):.8g} s")
+            if low is not None and low.points[0] < r:
+                p = low.points[0]
+                check_sound(label, float(p), float(p), sound)
+                lc = Certificate(system, method, order, "point", (p, p),
+                                 (Piece(low.points, low.values, low.margin, low.solver),), True,
+                                 solver, 0.0, 0)
+                lowest = Row(method, order, kind, lc, 0.0, 0,
+                             f"{LOWEST}{fmt_exact(p * system.tau_max)} s (its own point certificate)")
         c = Certificate(system, method, order, "point", (r, r),
                         (Piece(best.points, best.values, best.margin, best.solver),), True, solver,
                         time.perf_counter() - t0, cert.solves)
         if hi_bound is None and float(r) >= top * (1 - 1e-6):
             note = (note + "; " if note else "") + "reached the search cap tau_max (the exact margin is infinite)"
-        return Row(method, order, kind, c, time.perf_counter() - t0, cert.solves, note)
+        row = Row(method, order, kind, c, time.perf_counter() - t0, cert.solves, note)
+        return row if lowest is None else (row, lowest)
     # range: pieces [r_0, r_1], [r_1, r_2], ... from the lower end of the exact interval
     cert = Certifier(system, build, 2, solver, params)
     if lo_bound == 0:
