@@ -122,7 +122,9 @@ class ConsensusMode:
         mode) or a raw system.
     how: ``block`` (the system decouples: the exact spectral analysis of the consensus
         block c' = A_C c + sum B_C,k c(t - tau_k) on its own), ``constant`` (A_C and every
-        B_C,k vanish: c is constant for every delay, time-varying ones too), ``explicit``
+        B_C,k vanish: c is constant for every delay, time-varying ones too), ``bounded`` (a
+        time-varying delay, every B_C,k diagonal and nonnegative: each c_i is a convex
+        combination of its past, bounded but its convergence not proven), ``explicit``
         (the explicit LaSalle certificate covers the whole state), ``time-varying`` (a
         non-trivial block with a time-varying delay: nothing proven).
     converges: at the nominal delays, the consensus coordinates converge to a constant:
@@ -159,6 +161,12 @@ class ConsensusMode:
             return f"{mode} does not converge at the nominal delay: {why} (exact)"
         what = ("the errors converge to a common offset" if self.network else
                 "every solution converges to an equilibrium, which is not asymptotic stability")
+        if self.how == "bounded":
+            return (f"{mode} is not asymptotically stable (a zero root of multiplicity {c}) but "
+                    "stays bounded for every time-varying delay: each consensus coordinate is "
+                    "a convex combination of its own past values (every delayed block on it is "
+                    "diagonal and nonnegative), so it never exceeds its initial bound; its "
+                    "convergence to a constant is not proven for a time-varying delay")
         how = {"constant": "A and every B_k vanish on it, so its coordinates are constant",
                "explicit": "the explicit certificate covers the whole state",
                "block": "exact analysis of its block: the zero root semisimple, every other root "
@@ -387,7 +395,9 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     if "time-varying" in kinds:
         tv_rows = _time_varying(system, rate, exact, cap, solver, rtol, file_tv)
         if not rate_applies:
-            tv_rows = [replace(r, applies=False, note=f"{rate_note}; {r.note}") for r in tv_rows]
+            tv_rows = [replace(r, applies=False, note=f"assumed by --rate, not the file's bound "
+                                                      f"(see the note): {r.note}")
+                       for r in tv_rows]
         add(tv_rows)
         kinds = tuple(k for k in kinds if k != "time-varying")
     notes = []
@@ -536,7 +546,12 @@ def _consensus_mode(source, system, file_tv, explicit, cap) -> ConsensusMode | N
     if all(v == 0 for M in [A_C, *Bs_C] for v in M.ravel()):
         return ConsensusMode(dim, network, "constant", True, True, None, ((0.0, None),))
     if file_tv is not None:
-        return ConsensusMode(dim, network, "time-varying", False)
+        # c_i' = sum_k b_ki (c_i(t - tau_k(t)) - c_i(t)) with b_ki >= 0 (every B_C,k diagonal
+        # and nonnegative; A_C = -sum B_C,k): c_i(t) is a convex combination of its past
+        # values, so |c_i| never exceeds its initial bound, for every time-varying delay
+        diagonal = all(B[i, j] == 0 if i != j else B[i, i] >= 0
+                       for B in Bs_C for i in range(dim) for j in range(dim))
+        return ConsensusMode(dim, network, "bounded" if diagonal else "time-varying", diagonal)
     # zero root semisimple iff Delta'(0) = I + sum_k c_k B_C,k is nonsingular: exactly
     D = fmpq_of(_eye(dim))
     for c, B in zip(system.delays, Bs_C):
