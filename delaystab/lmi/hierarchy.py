@@ -78,11 +78,12 @@ class Row:
 
     @property
     def tau_certified(self) -> float | None:
+        """The certified upper delay [s] as the largest float not above the exact one."""
         if self.certificate is None:
             return None
         if self.kind == "delay-independent":
             return float("inf")
-        return self.certificate.tau_certified
+        return float_down(self.exact_interval[1])
 
     @property
     def exact_interval(self) -> tuple[Fraction, Fraction] | None:
@@ -159,7 +160,8 @@ class ConsensusMode:
             else:
                 why = "a root of the consensus block on the imaginary axis besides zero"
             return f"{mode} does not converge at the nominal delay: {why} (exact)"
-        what = ("the errors converge to a common offset" if self.network else
+        what = ("the errors converge to a constant point of the consensus subspace (a common "
+                "offset of the agents, per connected component)" if self.network else
                 "every solution converges to an equilibrium, which is not asymptotic stability")
         if self.how == "bounded":
             return (f"{mode} is not asymptotically stable (a zero root of multiplicity {c}) but "
@@ -294,6 +296,8 @@ class Report:
             kind = {"range": "range [0, h]" if c is None or c.factors[0] == 0 else "range [h1, h]",
                     "point": "point h", "delay-independent": "all delays",
                     "time-varying": "tau(t) in [0, h]"}[row.kind]
+            if row.note.startswith(LOWEST) and "its own point certificate" in row.note:
+                kind = "point h (lowest)"
             if row.decay is not None:
                 kind = f"decay {row.decay:.4g}/s at h"
             if c is not None and c.extra.get("l2"):
@@ -463,8 +467,9 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
                      f"certifies within {TIGHT:g} (relative) of the exact margin; ask for it "
                      "with --method")
     if skipped:
+        what = " for the disagreement" if system.reduction == "disagreement" else ""
         notes.append(f"{', '.join(skipped)}: not searched, since every constant delay is "
-                     "already certified (delay-independent); ask for one with --method")
+                     f"already certified{what} (delay-independent); ask for one with --method")
     return Report(system.name, system, c_max, exact, tuple(rows), nominal_by is not None,
                   nominal_by, time.perf_counter() - t_start, tuple(notes), consensus,
                   disagreement_by)

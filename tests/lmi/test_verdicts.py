@@ -197,11 +197,12 @@ def test_lowest_point_certificate_is_backed():
     """A system unstable without delay: the lowest point-certified delay is either its own
     certificate (a row at exactly that point) or inside the range certificate."""
     r = certify(delaystab.derive(EXAMPLES / "benchmarks" / "gu_p193.yaml"),
-                methods=[("jensen", None)])
+                methods=[("wirtinger", None)])
     _check_rounding(r)
     notes = [row for row in r.rows if row.note.startswith("lowest delay with a point")]
     ranges = [row.exact_interval for row in r.rows
               if row.kind == "range" and row.certificate is not None]
+    assert notes and ranges
     for row in notes:
         shown = Fraction(re.search(r"certificate: ([\d.e+-/]+) s", row.note).group(1))
         own = row.exact_interval is not None and row.exact_interval[0] == row.exact_interval[1] == shown
