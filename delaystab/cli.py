@@ -527,7 +527,7 @@ def _certify_text(report, args) -> str:
         lines.append(f"  {r['criterion']:<22} {r['kind']:<18} {r['h']:>16} {r['exact']:>12} "
                      f"{r['ratio']:>8} {r['verified']:>9} {r['solves']:>7d} {r['seconds']:>8.2f}")
         if r["from"] is not None:
-            lines.append(f"  {'':<22} {'':<18} {'from':>16} {r['from']:>12}")
+            lines.append(f"  {'':<22} {'':<18} {'from':>16} {r['from_text']:>12}")
         if r["note"] and r["note"] != "not certified" and "search cap" not in r["note"]:
             lines.append(f"  {'':<22} {r['note']}")
     lines.append("")

@@ -279,7 +279,8 @@ class Report:
         range (or None). "exact" is the exact margin, or without stability at zero delay the
         upper end of the exact stability interval around the nominal delay; "ratio" is the
         certified h over it; ">= h" marks a search stopped by the cap tau_max. Certified
-        delays are printed rounded down, the lower end ``from`` rounded up (a string);
+        delays are printed rounded down, the lower end rounded up (``from_text``, 8 digits;
+        ``from`` a float >= it);
         "verified" is ``assumed`` for a certificate under an assumption the file does not
         make (a --rate override)."""
         ex = self.exact
@@ -315,14 +316,17 @@ class Report:
                      if lo <= c.tau_certified and (hi is None or c.tau_certified < hi)), None)
                 ratio = "-" if not ref else f"{c.tau_certified / ref:.5f}"
                 ver = "yes"
-            # the lower end of [h1, h], rounded up (still inside the proven interval)
+            # the lower end of [h1, h], rounded up (still inside the proven interval): the
+            # text, and a float >= it whose %.8g is that text
             lower = (fmt_up(row.exact_interval[0]) if c is not None and c.kind == "range"
                      and c.factors[0] > 0 else None)
             if not row.applies:
                 ver = "yes*"
             out.append({"criterion": row.label, "kind": kind, "h": h, "exact": ex_text,
                         "ratio": ratio, "verified": ver, "solves": row.solves,
-                        "seconds": row.seconds, "note": row.note, "from": lower, "row": row})
+                        "seconds": row.seconds, "note": row.note,
+                        "from": None if lower is None else float_up(Fraction(lower)),
+                        "from_text": lower, "row": row})
         return out
 
 

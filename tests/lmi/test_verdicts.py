@@ -176,7 +176,8 @@ def _check_rounding(report):
         assert Fraction(j["tau_certified"]) <= iv[1] and Fraction(j["interval"][1]) <= iv[1]
         assert Fraction(j["interval"][0]) >= iv[0]
         if cells["from"] is not None:
-            assert iv[0] <= Fraction(cells["from"]) <= iv[1]
+            assert iv[0] <= Fraction(cells["from_text"]) <= iv[1]
+            assert Fraction(cells["from"]) >= iv[0] and f"{cells['from']:.8g}" == cells["from_text"]
 
 
 def test_printed_delays_never_above_the_certified_fraction(capsys):
