@@ -150,8 +150,7 @@ class ConsensusMode:
         mode = ("the common (consensus) mode, the reference-tracking mode," if self.network else
                 f"inside the kernel ker(A + sum B_k) (dimension {c}) the system")
         if self.how == "time-varying":
-            return (f"{mode} is not analysed for a time-varying delay (its block depends on the "
-                    "delay): nothing is proven there")
+            return (f"{mode} is not analysed for a time-varying delay: nothing is proven there")
         if not self.converges:
             if self.semisimple is False:
                 why = f"a zero root of multiplicity {c} that is not semisimple (the consensus coordinates drift)"
@@ -267,10 +266,12 @@ class Report:
         if self.system.reduction == "disagreement":
             out = f"the disagreement: {out}"
             cm = self.consensus
-            if cm is not None and cm.how == "block":
+            if cm is not None and cm.how in ("block", "explicit"):
                 out += ("; inside the consensus subspace: converges (to a constant) for delays in "
                         + _intervals_text(cm.stable_intervals) if cm.stable_intervals else
                         "; inside the consensus subspace: converges for no delay examined")
+        if self.system.reduction == "lasalle":
+            out = f"the whole state, to the consensus subspace: {out}"
         return out
 
     def table(self) -> list[dict]:
