@@ -127,7 +127,8 @@ class ConsensusMode:
         time-varying delay, every B_C,k diagonal and nonnegative: each c_i is a convex
         combination of its past, bounded but its convergence not proven), ``explicit``
         (the explicit LaSalle certificate covers the whole state), ``time-varying`` (a
-        non-trivial block with a time-varying delay: nothing proven).
+        non-trivial block with a time-varying delay: nothing proven), ``unknown`` (a reduced
+        system given without its original matrices: nothing proven).
     converges: at the nominal delays, the consensus coordinates converge to a constant:
         zero root semisimple (decided exactly: I + sum c_k B_C,k nonsingular) and every other
         root of the block in the open left half-plane.
@@ -149,6 +150,9 @@ class ConsensusMode:
         c = self.dimension
         mode = ("the common (consensus) mode, the reference-tracking mode," if self.network else
                 f"inside the kernel ker(A + sum B_k) (dimension {c}) the system")
+        if self.how == "unknown":
+            return (f"{mode} is not known (a reduced system given without the original "
+                    "matrices): nothing is proven there")
         if self.how == "time-varying":
             return (f"{mode} is not analysed for a time-varying delay: nothing is proven there")
         if not self.converges:
@@ -550,6 +554,8 @@ def _consensus_mode(source, system, file_tv, explicit, cap) -> ConsensusMode | N
     from ..dde import LinearDDE
     from ..spectrum import ABSCISSA_TOL, rightmost_roots
     from .system import fmpq_of
+    if system.original is None:         # a reduced CertSystem given without its original
+        return ConsensusMode(system.consensus_dimension, False, "unknown", False)
     C, A_C, Bs_C = consensus_block(system)
     dim, network = C.shape[1], _is_network(source)
     explicit_ok = (explicit is not None and explicit.certificate is not None and file_tv is None)

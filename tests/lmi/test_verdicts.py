@@ -229,3 +229,29 @@ def test_kernel_systems_agree_with_exact(tmp_path, tau):
     dde = delaystab.derive(_kernel_system(tmp_path, tau))
     r = certify(dde, methods=CHEAP)
     assert r.nominal_certified == exact(dde).nominal_stable
+
+
+@pytest.mark.parametrize("a, tau", [("-1.5", "2"), ("0.8", "1"), ("0.8", "1.5"), ("2", "0.25"),
+                                    ("3", "0.5")])
+def test_rotated_kernel_systems_agree_with_exact(tmp_path, a, tau):
+    """The kernel block x' = a x - a x(t - tau) (converges iff a < 0 or a tau < 1) beside
+    y' = -y + y(t - tau)/2, in the rotated basis T = [[3, 4], [4, -3]]/5 (orthogonal,
+    T^-1 = T; not the coordinate axes)."""
+    a = Fraction(a)
+    T = [[Fraction(3, 5), Fraction(4, 5)], [Fraction(4, 5), Fraction(-3, 5)]]
+
+    def conj(d):            # T diag(d) T
+        return [[sum(T[i][k] * d[k] * T[k][j] for k in range(2)) for j in range(2)]
+                for i in range(2)]
+
+    def yaml(M):
+        return "[" + ", ".join("[" + ", ".join(str(v) for v in row) + "]" for row in M) + "]"
+    A, B = conj([a, Fraction(-1)]), conj([-a, Fraction(1, 2)])
+    text = f"system:\n  A: {yaml(A)}\n  delays:\n    - {{B: {yaml(B)}, tau: {tau}}}\n"
+    dde = delaystab.derive(_write(tmp_path, "rotated.yaml", text))
+    r = certify(dde, methods=CHEAP)
+    assert r.system.reduction == "disagreement" and r.disagreement_by is not None
+    expected = a < 0 or a * Fraction(tau) < 1
+    assert r.consensus.converges is expected
+    assert r.nominal_certified is expected
+    assert bool(exact(dde).nominal_stable) is expected
