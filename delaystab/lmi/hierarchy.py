@@ -305,7 +305,7 @@ class Report:
             if row.note.startswith(LOWEST) and "its own point certificate" in row.note:
                 kind = "point h (lowest)"
             if row.decay is not None:
-                kind = f"decay {row.decay:.4g}/s at h"
+                kind = f"decay {fmt_down(Fraction(row.decay), 4)}/s at h"   # never above
             if c is not None and c.extra.get("l2"):
                 kind = "L2 gain at h"
             if c is None:
@@ -769,7 +769,12 @@ def _l2_gain(system, method, order, solver) -> Row:
                                                         "exact_gain": exact})
     out = "disagreement" if system.reduction == "disagreement" else "state"
     return Row(method, order, "point", c, time.perf_counter() - t0, 1,
-               f"L2 gain from d to the {out} <= {gamma:.8g} (exact peak gain {exact:.8g})")
+               f"L2 gain from d to the {out} <= {fmt_up(Fraction(gamma))} (rounded up; exact "
+               f"peak gain {exact:.8g})")
+
+
+def _of(system: CertSystem) -> str:
+    return " of the disagreement" if system.reduction == "disagreement" else ""
 
 
 def _exact_rate(system: CertSystem, factor) -> float:
@@ -805,7 +810,7 @@ def _best_decay(system, method, order, solver, rtol) -> Row:
         return Row(method, order, "point", None, time.perf_counter() - t0, solves[0],
                    "no decay rate certified at the nominal delay")
     view = kept[id(best)]
-    alpha = float(view.decay[0])
+    alpha = float_down(view.decay[0])         # never above the certified rate
     if alpha > exact_rate:
         raise CertificationError(f"soundness violation: decay rate {alpha} certified above the "
                                  f"exact rate {exact_rate}; a bug in {method}")
@@ -813,7 +818,8 @@ def _best_decay(system, method, order, solver, rtol) -> Row:
                     (Piece(best.points, best.values, best.margin, best.solver),), True, solver,
                     time.perf_counter() - t0, solves[0])
     return Row(method, order, "point", c, time.perf_counter() - t0, solves[0],
-               f"best certified decay rate at the nominal delay: {alpha:.6g} 1/s "
+               f"best certified decay rate{_of(system)} at the nominal delay: "
+               f"{fmt_down(view.decay[0], 6)} 1/s "
                f"(exact {exact_rate:.6g} 1/s)", decay=alpha)
 
 
@@ -842,7 +848,7 @@ def _decay_delay(system, method, order, alpha, cap, solver, rtol) -> Row:
                                                                    best.margin, best.solver),),
                     True, solver, time.perf_counter() - t0, solves[0])
     return Row(method, order, "point", c, time.perf_counter() - t0, solves[0],
-               f"largest delay with a certified decay rate {alpha:g} 1/s (exact rate there "
+               f"largest delay with a certified decay rate{_of(system)} {fmt_exact(Fraction(alpha))} 1/s (exact rate there "
                f"{exact_rate:.6g} 1/s)", decay=alpha)
 
 
