@@ -255,3 +255,17 @@ def test_rotated_kernel_systems_agree_with_exact(tmp_path, a, tau):
     assert r.consensus.converges is expected
     assert r.nominal_certified is expected
     assert bool(exact(dde).nominal_stable) is expected
+
+
+@pytest.mark.parametrize("override, code", [("0.2", 1), ("0.2000000000004", 0), ("1/4", 0)])
+def test_cli_rate_is_read_exactly_and_compared_with_the_files(tmp_path, capsys, override, code):
+    """--rate 0.2 is below the file's 0.2000000000004 (by 4e-13): not the file's certificate;
+    the file's own value, read exactly (not as a float, which could fall below it), is."""
+    path = _write(tmp_path, "fine.yaml", SCALAR_TV.format(title="", rate=", rate: 0.2000000000004"))
+    args = ["certify", str(path), "--kind", "time-varying", "--rate", override,
+            "--method", "delay-independent", "--json"]
+    assert main(args) == code
+    data = json.loads(capsys.readouterr().out)
+    tv = [c for c in data["certificates"] if c["kind"] == "time-varying"]
+    assert tv and all(c["applies_to_file"] is (code == 0) for c in tv)
+    assert all(Fraction(c["rate"]) <= Fraction(override) for c in tv if c["rate"] is not None)
