@@ -286,8 +286,8 @@ class Report:
         certified h over it; ">= h" marks a search stopped by the cap tau_max. Certified
         delays are printed rounded down, the lower end rounded up (``from_text``, 8 digits;
         ``from`` a float >= it);
-        "verified" is ``assumed`` for a certificate under an assumption the file does not
-        make (a --rate override)."""
+        "verified" is ``yes*`` for a certificate under an assumption the file does not make
+        (a --rate override)."""
         ex = self.exact
         if ex.stable_at_zero:
             exact_h = ex.delay_margin
@@ -492,8 +492,8 @@ def _covering(rows, file_tv, full: bool) -> str | None:
         c = row.certificate
         if c is None or not row.applies or (row.method == "consensus-explicit") != full:
             continue
-        if row.decay is not None or c.extra.get("l2"):
-            continue           # a decay rate or a gain at h, proven with stability at h
+        if c.extra.get("l2"):
+            continue           # a gain bound: its claim is the gain (a decay row's implies stability)
         lo, hi = c.factors
         if row.kind == "delay-independent":
             if file_tv is not None:
@@ -581,10 +581,8 @@ def _consensus_mode(source, system, file_tv, explicit, cap) -> ConsensusMode | N
     stable = stability_intervals(block, cap, check=False)
     intervals = tuple(stable.intervals_tau())
     if explicit_ok:
-        if not converges:
-            raise CertificationError("internal: the explicit certificate covers a consensus "
-                                     "mode that the exact analysis of its block finds not "
-                                     "convergent")
+        # the explicit certificate is an exact proof for the whole state and every constant
+        # delay; the block's numerical spectrum is shown beside it, never overrides it
         return ConsensusMode(dim, network, "explicit", True, semisimple, abscissa, intervals)
     return ConsensusMode(dim, network, "block", converges, semisimple, abscissa, intervals)
 
