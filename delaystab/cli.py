@@ -516,7 +516,7 @@ def _certify_text(report, args) -> str:
     sysm = report.system
     lines = [report.name]
     consensus = sysm.reduction == "disagreement"
-    lines.append(f"  {sysm.full_states} states, nominal delay {report.nominal_tau:.6g} s"
+    lines.append(f"  {sysm.full_states} states, nominal delay {report.nominal_text} s"
                  + (f"; consensus mode: certifying the exact disagreement dynamics "
                     f"({sysm.n} states); the consensus subspace "
                     f"({sysm.consensus_dimension} states) is analysed on its own" if consensus else ""))

@@ -215,9 +215,16 @@ class Report:
     #: verdict needs the consensus mode's convergence too)
     disagreement_by: str | None = None
 
+    @property
+    def nominal_text(self) -> str:
+        """The file's nominal (largest) delay [s] as given, exactly when it is a short decimal
+        (1.0000000000004 is not printed as 1)."""
+        exact = fmt_exact(self.system.tau_max)
+        return exact if len(exact) <= 24 else f"{self.nominal_tau:.12g}"
+
     def verdict_text(self) -> str:
         """The verdict on the file's nominal delay, saying what is and is not proven."""
-        tau = f"{self.nominal_tau:.6g} s"
+        tau = f"{self.nominal_text} s"
         cm = self.consensus
         if cm is None:
             if self.nominal_certified:
@@ -846,7 +853,7 @@ def _decay_delay(system, method, order, alpha, cap, solver, rtol) -> Row:
                                                                    best.margin, best.solver),),
                     True, solver, time.perf_counter() - t0, solves[0])
     return Row(method, order, "point", c, time.perf_counter() - t0, solves[0],
-               f"largest delay with a certified decay rate{_of(system)} {fmt_exact(Fraction(alpha))} 1/s (exact rate there "
+               f"largest delay with a certified decay rate{_of(system)} {fmt_down(Fraction(alpha))} 1/s (exact rate there "
                f"{exact_rate:.6g} 1/s)", decay=alpha)
 
 
