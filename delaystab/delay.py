@@ -118,6 +118,20 @@ def format_value(v) -> str:
         while q % 5 == 0:
             q //= 5
         if q == 1:
-            return f"{float(v):.12g}"
+            return _exact_decimal(int(v.p), int(v.q))
         return f"{v.p}/{v.q}"
     return str(v)
+
+
+def _exact_decimal(p: int, q: int) -> str:
+    """p/q (q a product of 2s and 5s) as its exact decimal, never rounded (a rate bound
+    0.2000000000004 is not shown as 0.2): plain for moderate exponents, else scientific."""
+    from decimal import Decimal, localcontext
+    with localcontext() as ctx:
+        ctx.prec = max(30, len(str(abs(p))) + len(str(q)) + 2)
+        d = (Decimal(p) / Decimal(q)).normalize()
+    if d == 0:
+        return "0"
+    if -7 < d.adjusted() < 16:
+        return f"{d:f}"
+    return f"{d:e}"
