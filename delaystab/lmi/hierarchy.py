@@ -277,6 +277,8 @@ class Report:
         if self.system.reduction == "disagreement":
             out = f"the disagreement: {out}"
             cm = self.consensus
+            if cm is not None and cm.how == "constant":
+                out += "; inside the consensus subspace: constant (A and every B_k vanish there)"
             if cm is not None and cm.how in ("block", "explicit"):
                 out += ("; inside the consensus subspace: converges (to a constant) for delays in "
                         + _intervals_text(cm.stable_intervals) if cm.stable_intervals else
