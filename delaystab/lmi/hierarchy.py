@@ -157,9 +157,11 @@ class ConsensusMode:
             return (f"{mode} is not analysed for a time-varying delay: nothing is proven there")
         if not self.converges:
             if self.semisimple is False:
-                why = f"a zero root of multiplicity {c} that is not semisimple (the consensus coordinates drift)"
+                why = (f"a zero root of multiplicity {c} that is not semisimple (the consensus "
+                       "coordinates drift)")
             elif self.abscissa is not None and self.abscissa > 0:
-                why = f"a root at Re s = {self.abscissa:.8g} > 0 of the consensus block (its dynamics grow)"
+                why = (f"a root at Re s = {self.abscissa:.8g} > 0 of the consensus block (its "
+                       "dynamics grow)")
             else:
                 why = "a root of the consensus block on the imaginary axis besides zero"
             return f"{mode} does not converge at the nominal delay: {why} (exact)"
@@ -192,8 +194,8 @@ class ConsensusMode:
 
 def _intervals_text(intervals) -> str:
     """Exact stability intervals [s] (of the exact analysis, not certified numbers)."""
-    return ", ".join(("[0, " if lo == 0 else f"({lo:.8g}, ") + ("inf)" if hi is None else f"{hi:.8g})")
-                     for lo, hi in intervals)
+    return ", ".join(("[0, " if lo == 0 else f"({lo:.8g}, ")
+                     + ("inf)" if hi is None else f"{hi:.8g})") for lo, hi in intervals)
 
 
 @dataclass(frozen=True, eq=False)
@@ -855,7 +857,8 @@ def _decay_delay(system, method, order, alpha, cap, solver, rtol) -> Row:
                                                                    best.margin, best.solver),),
                     True, solver, time.perf_counter() - t0, solves[0])
     return Row(method, order, "point", c, time.perf_counter() - t0, solves[0],
-               f"largest delay with a certified decay rate{_of(system)} {fmt_down(Fraction(alpha))} 1/s (exact rate there "
+               f"largest delay with a certified decay rate{_of(system)} "
+               f"{fmt_down(Fraction(alpha))} 1/s (exact rate there "
                f"{exact_rate:.6g} 1/s)", decay=alpha)
 
 
@@ -919,7 +922,8 @@ def _search(system, method, order, kind, exact, cap, solver, rtol) -> Row:
                                  (Piece(low.points, low.values, low.margin, low.solver),), True,
                                  solver, 0.0, 0)
                 lowest = Row(method, order, kind, lc, 0.0, 0,
-                             f"{LOWEST}{fmt_exact(p * system.tau_max)} s (its own point certificate)")
+                             f"{LOWEST}{fmt_exact(p * system.tau_max)} s (its own point "
+                             "certificate)")
         c = Certificate(system, method, order, "point", (r, r),
                         (Piece(best.points, best.values, best.margin, best.solver),), True, solver,
                         time.perf_counter() - t0, cert.solves)
