@@ -167,7 +167,7 @@ class ConsensusMode:
             return f"{mode} does not converge at the nominal delay: {why} (exact)"
         what = ("the errors converge to a constant point of the consensus subspace (a common "
                 "offset of the agents, per connected component)" if self.network else
-                "every solution converges to an equilibrium, which is not asymptotic stability")
+                "every solution converges to an equilibrium in the kernel, not to 0")
         if self.how == "bounded":
             return (f"{mode} is not asymptotically stable (a zero root of multiplicity {c}) but "
                     "stays bounded for every time-varying delay: each consensus coordinate is "

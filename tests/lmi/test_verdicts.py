@@ -65,7 +65,7 @@ def test_convergent_kernel_is_an_equilibrium_not_asymptotic_stability(tmp_path):
     r = certify(delaystab.derive(path), methods=CHEAP)
     assert r.nominal_certified and r.consensus.converges and r.consensus.semisimple
     text = r.verdict_text()
-    assert "equilibrium" in text and "not asymptotic stability" in text
+    assert "converges to an equilibrium" in text and "not asymptotically stable" in text
     assert r.consensus.stable_intervals[0][0] == 0
     assert r.consensus.stable_intervals[0][1] == pytest.approx(1.0, rel=1e-6)
     assert exact(delaystab.derive(path)).nominal_stable
