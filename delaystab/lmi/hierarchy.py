@@ -67,6 +67,9 @@ class Row:
     decay: float | None = None
 
     rate: str | None = None
+    #: the exact stability window [s] of the largest delay (lo, hi; hi None when unbounded)
+    #: that the search ran in (None for claims not about one window: all delays, ...)
+    window: tuple | None = None
     #: False for a certificate under an assumption the file does not make (a --rate below
     #: the file's bound, or for a delay whose rate the file leaves unknown): shown, labelled,
     #: and never a certificate of the file's delay.
@@ -106,6 +109,7 @@ class Row:
                     [0.0 if iv[0] == 0 else float_up(iv[0]), float_down(iv[1])]),
                 "rate": None if self.rate is None else float_down(Fraction(self.rate)),
                 "applies_to_file": self.applies,
+                "window": None if self.window is None else list(self.window),
                 "decay": self.decay, "verified": c is not None and c.verified,
                 "seconds": self.seconds, "solves": self.solves, "note": self.note}
 
@@ -224,8 +228,26 @@ class Report:
         exact = fmt_exact(self.system.tau_max)
         return exact if len(exact) <= 24 else f"{self.nominal_tau:.12g}"
 
+    @property
+    def nominal_window(self) -> tuple | None:
+        """The exact stability window [s] holding the nominal delay (None if unstable there)."""
+        home = _home(self.exact)
+        if home is None or not (home[0] <= 1 and (home[1] is None or 1 < home[1])):
+            return None
+        c = float(self.system.tau_max)
+        return home[0] * c, None if home[1] is None else home[1] * c
+
     def verdict_text(self) -> str:
-        """The verdict on the file's nominal delay, saying what is and is not proven."""
+        """The verdict on the file's nominal delay, saying what is and is not proven, and the
+        exact stability window it lies in when that window does not start at 0."""
+        text = self._verdict_text()
+        w = self.nominal_window
+        if w is not None and w[0] > 0:
+            text += (f" The nominal delay lies in the exact stability window ({w[0]:.8g}, "
+                     + ("inf)" if w[1] is None else f"{w[1]:.8g})") + " s.")
+        return text
+
+    def _verdict_text(self) -> str:
         tau = f"{self.nominal_text} s"
         cm = self.consensus
         if cm is None:
@@ -300,17 +322,21 @@ class Report:
         "verified" is ``yes*`` for a certificate under an assumption the file does not make
         (a --rate override)."""
         ex = self.exact
-        if ex.stable_at_zero:
-            exact_h = ex.delay_margin
-            ex_text = "inf" if exact_h is None else f"{exact_h:.8g}"
-        else:
-            home = next((hi for lo, hi in ex.intervals_tau()
-                         if lo <= self.nominal_tau and (hi is None or self.nominal_tau < hi)), None)
-            ex_text = "-" if home is None else f"{home:.8g}"
+        home = _home(ex)
+        tau_scale = float(self.system.tau_max)
+        exact_h = None if home is None or home[1] is None else home[1] * tau_scale
+        ex_text = "-" if home is None else ("inf" if exact_h is None else f"{exact_h:.8g}")
         out = []
         for row in self.rows:
+            # "exact" and "ratio" against the exact window the row's search ran in
+            row_h, row_text = exact_h, ex_text
+            if row.window is not None:
+                row_h = row.window[1]
+                row_text = "inf" if row_h is None else f"{row_h:.8g}"
             c = row.certificate
-            kind = {"range": "range [0, h]" if c is None or c.factors[0] == 0 else "range [h1, h]",
+            away = (row.window[0] > 0) if row.window is not None else (
+                c is not None and c.factors[0] > 0)
+            kind = {"range": "range [h1, h]" if away else "range [0, h]",
                     "point": "point h", "delay-independent": "all delays",
                     "time-varying": "tau(t) in [0, h]"}[row.kind]
             if row.note.startswith(LOWEST) and "its own point certificate" in row.note:
@@ -327,10 +353,7 @@ class Report:
                 h = fmt_down(row.exact_interval[1])           # never above what is proven
                 if "search cap" in row.note:
                     h = ">= " + h
-                ref = exact_h if ex.stable_at_zero else next(
-                    (hi for lo, hi in ex.intervals_tau()
-                     if lo <= c.tau_certified and (hi is None or c.tau_certified < hi)), None)
-                ratio = "-" if not ref else f"{c.tau_certified / ref:.5f}"
+                ratio = "-" if not row_h else f"{row.tau_certified / row_h:.5f}"
                 ver = "yes"
             # the lower end of [h1, h], rounded up (still inside the proven interval): the
             # text, and a float >= it whose %.8g is that text
@@ -338,7 +361,7 @@ class Report:
                      and c.factors[0] > 0 else None)
             if not row.applies:
                 ver = "yes*"
-            out.append({"criterion": row.label, "kind": kind, "h": h, "exact": ex_text,
+            out.append({"criterion": row.label, "kind": kind, "h": h, "exact": row_text,
                         "ratio": ratio, "verified": ver, "solves": row.solves,
                         "seconds": row.seconds, "note": row.note,
                         "from": None if lower is None else float_up(Fraction(lower)),
@@ -438,7 +461,7 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             continue
         done = {}
         for kind in kinds:
-            if default and _tight_already(rows, kind, exact):
+            if default and _tight_already(rows, kind, exact, c_max):
                 finished.append(1)
                 tight.append(f"{_row_label(method, order)} ({kind})")
                 continue
@@ -450,6 +473,16 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
                 add([row])
             done[kind] = row
         _merge_lowest(done, rows)
+    if default and file_tv is None and kinds and _covering(rows, file_tv, full=False) is None:
+        escalated = _escalate(system, exact, cap, solver, rtol, kinds)
+        for row in escalated:
+            add([row])
+        if escalated:
+            notes.append("the nominal delay lies in a stability window the default orders do "
+                         "not certify: Bessel-Legendre orders raised to "
+                         f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while n (N + 1) <= "
+                         f"{ESCALATION_SIZE} for n states)")
+    add(_other_windows(system, rows, exact, cap, solver, rtol, kinds))
     if l2:
         method, order = delay_dependent[-1] if delay_dependent else ("bessel-legendre", 2)
         add([_l2_gain(system, method, order, solver)])
@@ -493,6 +526,51 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     return Report(system.name, system, c_max, exact, tuple(rows), nominal_by is not None,
                   nominal_by, time.perf_counter() - t_start, tuple(notes), consensus,
                   disagreement_by)
+
+
+#: Bessel-Legendre orders tried, in turn, when the default table leaves a nominal delay
+#: that the exact analysis calls stable uncertified (windows far from 0 need high orders),
+#: while n (N + 1) <= ESCALATION_SIZE.
+ESCALATION, ESCALATION_SIZE = (4, 6, 8), 40
+
+
+def _escalate(system, exact, cap, solver, rtol, kinds) -> list[Row]:
+    """Rows of higher Bessel-Legendre orders for the nominal delay's window, up to the first
+    that certifies the nominal delay (a range covering it, else a point there)."""
+    home = _home(exact)
+    if home is None or not (home[0] <= 1 and (home[1] is None or 1 < home[1])):
+        return []                  # the nominal delay is not stable: nothing to certify
+    out = []
+    for order in ESCALATION:
+        if system.n * (order + 1) > ESCALATION_SIZE:
+            break
+        for kind in ("range", "point"):
+            if kind not in kinds:
+                continue
+            row = _search(system, "bessel-legendre", order, kind, exact, cap, solver, rtol)
+            row = row[0] if isinstance(row, tuple) else row
+            out.append(row)
+            if _covering([row], None, full=False) is not None:
+                return out
+    return out
+
+
+def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
+    """A range certificate inside each exact stability window other than the nominal
+    delay's (at most `MAX_OTHER_WINDOWS`, nearest first), by the strongest delay-dependent
+    criterion the table ran: the stability set is a union of windows, and each is certified
+    on its own."""
+    home = _home(exact)
+    windows = [w for w in _sound_intervals(exact) if w != home]
+    ran = [(r.method, r.order) for r in rows if r.window is not None and r.kind in ("range", "point")
+           and r.decay is None and r.method in ("jensen", "wirtinger", "bessel-legendre")]
+    if not windows or not ran or "range" not in kinds and "point" not in kinds:
+        return []
+    method, order = max(ran, key=lambda mo: (mo[0] == "bessel-legendre", mo[0] == "wirtinger",
+                                             mo[1] or 0))
+    windows.sort(key=lambda w: abs(w[0] - home[0]))
+    return [_search(system, method, order, "range", exact, cap, solver, rtol, window=w)
+            for w in windows[:MAX_OTHER_WINDOWS]]
 
 
 def _covering(rows, file_tv, full: bool) -> str | None:
@@ -606,14 +684,17 @@ def _eye(n):
     return out
 
 
-def _tight_already(rows, kind: str, exact) -> bool:
-    """Whether a row of this kind already certifies within TIGHT of the exact margin, so
+def _tight_already(rows, kind: str, exact, tau_scale: float) -> bool:
+    """Whether a row of this kind already certifies within TIGHT of the upper end of the
+    nominal delay's exact stability window (the margin when that window starts at 0), so
     that a higher order cannot improve on it by more than the search's tolerance."""
-    margin = exact.delay_margin
-    if margin is None or not exact.stable_at_zero:
+    home = _home(exact)
+    if home is None or home[1] is None:
         return False
+    lo, hi = home[0] * tau_scale, home[1] * tau_scale
     return any(r.kind == kind and r.certificate is not None and r.decay is None
-               and r.tau_certified is not None and r.tau_certified >= (1 - TIGHT) * margin
+               and r.window is not None and r.window[0] == lo
+               and r.tau_certified is not None and r.tau_certified >= (1 - TIGHT) * hi
                for r in rows)
 
 
@@ -881,19 +962,48 @@ def _delay_independent(system, solver) -> Row:
                cert.solves, "" if c else "not certified")
 
 
-def _search(system, method, order, kind, exact, cap, solver, rtol) -> Row:
+def _home(exact):
+    """The exact stability window of ray factors holding the nominal delay (factor 1), else
+    the first one; None when the system is stable for no delay examined."""
+    sound = _sound_intervals(exact)
+    home = next(((lo, hi) for lo, hi in sound if lo <= 1 and (hi is None or 1 < hi)), None)
+    return home if home is not None else (sound[0] if sound else None)
+
+
+#: At most this many stability windows besides the nominal delay's get a row of their own.
+MAX_OTHER_WINDOWS = 3
+
+
+def _seed(attempt_at, lo: float, top: float):
+    """A certified factor inside the window (lo, top): the nominal delay first when it is
+    inside, then points spread over the window (a window away from 0 has no certified end
+    to start a search from). Returns (factor, attempt) or None."""
+    fractions = (0.5, 0.75, 0.25, 0.9, 0.1, 0.6, 0.4)
+    tries = ([1.0] if lo < 1.0 < top else []) + [lo + f * (top - lo) for f in fractions]
+    for r in tries:
+        a = attempt_at(r)
+        if a.verified:
+            return r, a
+    return None
+
+
+def _search(system, method, order, kind, exact, cap, solver, rtol, window=None) -> Row:
+    """The best certificate of one criterion and kind inside one exact stability window of
+    ray factors (default: the nominal delay's, `_home`)."""
     t0 = time.perf_counter()
     params = {} if order is None else {"order": order}
     build = builder(method)
     sound = _sound_intervals(exact)
-    # the exact interval of factors around the nominal delay (factor 1), or starting at 0
-    home = next(((lo, hi) for lo, hi in sound if lo <= 1 and (hi is None or 1 < hi)), None)
-    if home is None:
-        home = sound[0] if sound else None
+    home = window if window is not None else _home(exact)
     if home is None:
         return Row(method, order, kind, None, time.perf_counter() - t0, 0,
                    "unstable for every delay examined: nothing to certify")
     lo_bound, hi_bound = home
+    c_max = float(system.tau_max)
+    shown = (lo_bound * c_max, None if hi_bound is None else hi_bound * c_max)
+
+    def row(*args, **kw):
+        return Row(method, order, kind, *args, window=shown, **kw)
     top = cap if hi_bound is None else hi_bound
     label = f"{method}{'' if order is None else f' N={order}'}"
     if kind == "point":
@@ -901,11 +1011,17 @@ def _search(system, method, order, kind, exact, cap, solver, rtol) -> Row:
 
         def at(r):
             return cert.attempt([rational(r)])
-        best = largest(at, top * (1 - 1e-9) if hi_bound is not None else top, rtol=rtol,
-                       open_top=hi_bound is not None)
+        top_r = top * (1 - 1e-9) if hi_bound is not None else top
+        if lo_bound == 0:
+            best = largest(at, top_r, rtol=rtol, open_top=hi_bound is not None)
+        else:
+            # a window away from 0: search upwards from a certified point inside it (the
+            # search from the top down would leave the window)
+            seed = _seed(at, lo_bound, top)
+            best = None if seed is None else largest(at, top_r, lo=seed[0], rtol=rtol,
+                                                     open_top=hi_bound is not None)
         if best is None:
-            return Row(method, order, kind, None, time.perf_counter() - t0, cert.solves,
-                       "not certified")
+            return row(None, time.perf_counter() - t0, cert.solves, "not certified")
         r = best.points[0]
         check_sound(label, float(r), float(r), sound)
         note = ""
@@ -921,30 +1037,29 @@ def _search(system, method, order, kind, exact, cap, solver, rtol) -> Row:
                 lc = Certificate(system, method, order, "point", (p, p),
                                  (Piece(low.points, low.values, low.margin, low.solver),), True,
                                  solver, 0.0, 0)
-                lowest = Row(method, order, kind, lc, 0.0, 0,
-                             f"{LOWEST}{fmt_exact(p * system.tau_max)} s (its own point "
-                             "certificate)")
+                lowest = row(lc, 0.0, 0, f"{LOWEST}{fmt_exact(p * system.tau_max)} s (its "
+                                         "own point certificate)")
         c = Certificate(system, method, order, "point", (r, r),
                         (Piece(best.points, best.values, best.margin, best.solver),), True, solver,
                         time.perf_counter() - t0, cert.solves)
         if hi_bound is None and float(r) >= top * (1 - 1e-6):
             note = (note + "; " if note else "") + "reached the search cap tau_max (the exact margin is infinite)"
-        row = Row(method, order, kind, c, time.perf_counter() - t0, cert.solves, note)
-        return row if lowest is None else (row, lowest)
+        found = row(c, time.perf_counter() - t0, cert.solves, note)
+        return found if lowest is None else (found, lowest)
     # range: pieces [r_0, r_1], [r_1, r_2], ... from the lower end of the exact interval
     cert = Certifier(system, build, 2, solver, params)
     if lo_bound == 0:
         start = Fraction(0)
     else:
-        # unstable without delay: start at a point certificate inside the interval
+        # a window away from 0: start at a point certificate inside it (the nominal delay
+        # first), and extend the range both ways from there
         point = Certifier(system, build, 1, solver, params)
-        mid = rational(0.5 * (lo_bound + (top if hi_bound is not None else min(top, 2 * lo_bound + 1))))
-        a = point.attempt([mid])
+        upper = top if hi_bound is not None else min(top, 2 * lo_bound + 1)
+        seed = _seed(lambda r: point.attempt([rational(r)]), lo_bound, upper)
         cert.solves += point.solves
-        if not a.verified:
-            return Row(method, order, kind, None, time.perf_counter() - t0, cert.solves,
-                       "not certified")
-        start = mid
+        if seed is None:
+            return row(None, time.perf_counter() - t0, cert.solves, "not certified")
+        start = rational(seed[0])
     pieces: list[Piece] = []
     lo_r = start
     for _ in range(MAX_PIECES):
@@ -952,8 +1067,11 @@ def _search(system, method, order, kind, exact, cap, solver, rtol) -> Row:
 
         def at(r, base=base):
             return cert.attempt([base, rational(r)])
+        # from a base > 0 the search runs over (base, top]: its lower end is the base itself
+        # (the piece [base, base] is the point already proven), never below it
         best = largest(at, top * (1 - 1e-9) if hi_bound is not None else top,
-                       lo=None, rtol=rtol, open_top=hi_bound is not None and base == 0)
+                       lo=float(base) if base > 0 else None, rtol=rtol,
+                       open_top=hi_bound is not None and base == 0)
         if best is None or best.points[-1] <= base:
             break
         pieces.append(Piece(best.points, best.values, best.margin, best.solver))
@@ -981,12 +1099,11 @@ def _search(system, method, order, kind, exact, cap, solver, rtol) -> Row:
                 break
         pieces = low_pieces + pieces
     if not pieces:
-        return Row(method, order, kind, None, time.perf_counter() - t0, cert.solves,
-                   "not certified")
+        return row(None, time.perf_counter() - t0, cert.solves, "not certified")
     factors = (pieces[0].points[0], pieces[-1].points[-1])
     check_sound(label, float(factors[0]), float(factors[1]), sound)
     c = Certificate(system, method, order, "range", factors, tuple(pieces), True, solver,
                     time.perf_counter() - t0, cert.solves)
     note = ("reached the search cap tau_max (the exact margin is infinite)"
             if hi_bound is None and float(factors[1]) >= top * (1 - 1e-6) else "")
-    return Row(method, order, kind, c, time.perf_counter() - t0, cert.solves, note)
+    return row(c, time.perf_counter() - t0, cert.solves, note)
