@@ -11,8 +11,9 @@ One program, two readings:
   inequalities are homogeneous, so this normalisation loses nothing, and t < 0 is exactly
   strict feasibility; t is a scale-free margin (no large bound that would turn an
   ill-conditioned but feasible problem into a false negative);
-- `evaluate_blocks` builds the same blocks in ball arithmetic at given factors from given
-  decision matrices, for the solver-free proof (`delaystab.lmi.verify`).
+- `evaluate_blocks` (in the trusted kernel, `delaystab.kernel.program`) builds the same
+  blocks in ball arithmetic at given factors from given decision matrices, for the
+  solver-free proof.
 
 Block roles say where a block is required: ``delay`` blocks at every factor the claim
 covers (for a range [r1, r2] of a criterion convex in r, at both ends), ``upper`` blocks at
@@ -22,54 +23,16 @@ blocks once.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import cvxpy as cp
 import numpy as np
 
-from .ops import BallOps, FloatOps, ball
+from ..kernel.program import Block, Program, Term, Var, evaluate_blocks, role_points
+from .ops import BallOps, FloatOps
 
-
-@dataclass(frozen=True)
-class Var:
-    """A decision matrix: ``size`` x ``size``, symmetric or full."""
-
-    name: str
-    size: int
-    symmetric: bool = True
-
-
-@dataclass(frozen=True)
-class Term:
-    """r^power * L^T X R (plus its transpose when ``sym``), or r^power * C for a constant
-    term (``var`` None, the matrix in ``left``)."""
-
-    power: int
-    left: object
-    var: str | None = None
-    right: object = None
-    sym: bool = False
-
-
-@dataclass(frozen=True)
-class Block:
-    """An inequality sum(terms) < 0 (``sense`` "neg") or > 0 ("pos")."""
-
-    name: str
-    size: int
-    terms: tuple
-    sense: str
-    role: str = "delay"
-
-
-@dataclass(frozen=True)
-class Program:
-    """A criterion's inequalities for one system, built in one backend."""
-
-    criterion: str
-    variables: tuple[Var, ...]
-    blocks: tuple[Block, ...]
-    parameters: dict = field(default_factory=dict)
+__all__ = ["Block", "Program", "Term", "Var", "evaluate_blocks", "compile_problem", "build",
+           "CompiledProblem", "GAIN_STRICTNESS"]
 
 
 def _expr(term: Term, X: dict, coeff):
@@ -124,8 +87,7 @@ def compile_problem(program: Program, npoints: int, objective: str = "margin") -
         return 0.5 * (total + total.T)          # exactly symmetric for cvxpy's PSD cone
 
     for block in program.blocks:
-        points = {"delay": range(npoints), "upper": [npoints - 1], "static": [npoints - 1]}[block.role]
-        for i in points:
+        for i in role_points(block.role, npoints):
             M = block_expr(block, factors[i])
             I = np.eye(block.size)
             if objective == "gain":
@@ -143,38 +105,6 @@ def compile_problem(program: Program, npoints: int, objective: str = "margin") -
         constraints.append(traces == 1)
         problem = cp.Problem(cp.Minimize(t), constraints)
     return CompiledProblem(problem, X, t, factors)
-
-
-def evaluate_blocks(program: Program, values: dict, points, ops: BallOps | None = None):
-    """The blocks of ``program`` (built with `BallOps`) at the factors ``points`` (exact
-    rationals or arb balls) from decision matrices ``values`` (float arrays, taken exactly;
-    symmetric variables are symmetrised exactly). Returns [(name, sense, arb_mat)]."""
-    ops = ops or BallOps()
-    X = {}
-    for v in program.variables:
-        M = ops.mat(np.asarray(values[v.name], dtype=float))
-        if v.symmetric:
-            M = (M + M.transpose()) * ball(0.5)
-        X[v.name] = M
-    out = []
-    npts = len(points)
-    for block in program.blocks:
-        idx = {"delay": range(npts), "upper": [npts - 1], "static": [npts - 1]}[block.role]
-        for i in idx:
-            r = ball(points[i])
-            coeff = {0: None, 1: r, 2: r * r, -1: (1 / r) if points[i] != 0 else ball(0)}
-            total = ops.zeros(block.size, block.size)
-            for term in block.terms:
-                c = coeff[term.power]
-                if term.var is None:
-                    M = term.left
-                else:
-                    M = ops.T(term.left) * X[term.var] * term.right
-                    if term.sym:
-                        M = M + M.transpose()
-                total = total + (c * M if c is not None else M)
-            out.append((f"{block.name}@{i}", block.sense, total))
-    return out
 
 
 def build(criterion_builder, system, **params) -> tuple[Program, Program]:

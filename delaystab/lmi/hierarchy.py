@@ -342,6 +342,7 @@ def _merge_lowest(done: dict, system: CertSystem) -> None:
 def _explicit_consensus(source) -> Row | None:
     """The explicit LaSalle certificate of a cross-coupled network with a consensus mode
     (`delaystab.lmi.consensus`), or None when it does not apply."""
+    from ..kernel.model import model_of
     from . import consensus
     spec = getattr(source, "spec", None)
     if getattr(spec, "scheme", None) != "cross-coupled" or not source.consensus_dimension:
@@ -355,7 +356,7 @@ def _explicit_consensus(source) -> Row | None:
                    "; ".join(w for w, ok in checks if not ok))
     delays = [to_fraction_delay(t.delay) for t in source.terms]
     full = CertSystem(source.name, A, tuple(Bs), tuple(delays), "lasalle", A.shape[0],
-                      source.consensus_dimension)
+                      source.consensus_dimension, model=model_of(source))
     cert = Certificate(full, "consensus-explicit", None, "delay-independent",
                        (Fraction(0), Fraction(1)), (), True, "none (explicit)",
                        time.perf_counter() - t0, 0,

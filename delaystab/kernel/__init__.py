@@ -1,0 +1,17 @@
+"""The trusted kernel: checks a certificate and derives the theorem it proves.
+
+It depends on nothing of the solving side (no cvxpy, no solver, no search): only the
+certificate format (`check`), the exact model and its hash (`model`), exact rationals and
+python-flint balls (`system`, `ops`), and the definitions of the criteria's inequalities
+(`program`, `bessel_legendre`, `time_varying`, `delay_independent`, `consensus`), which
+`delaystab certify` builds its SDPs from too. See docs/certificate-format.md.
+
+>>> from delaystab.kernel import check           # doctest: +SKIP
+>>> check(json.load(open("cert.json"))).theorem["statement"]
+"""
+
+from .check import FORMAT, Result, certificates, check, read, theorem
+from .model import FormatError, Model, first_difference, model_of
+
+__all__ = ["FORMAT", "FormatError", "Model", "Result", "certificates", "check",
+           "first_difference", "model_of", "read", "theorem"]

@@ -1,0 +1,353 @@
+"""Checking a certificate and deriving the theorem it proves (docs/certificate-format.md).
+
+`derive` reads a certificate (format ``delaystab-certificate/2``) strictly, every field
+known and typed, and states the theorem the certificate claims from the exact model and
+what is proven, never from stored text. `check` derives it and proves it: every piece's
+matrix inequalities in ball arithmetic, the coverage of the claimed set by the pieces, the
+exact reduction, the L2 gain bound, the explicit consensus certificate. A stored
+``theorem`` must equal the derived one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from fractions import Fraction
+
+import numpy as np
+
+from . import bessel_legendre, consensus, delay_independent, time_varying
+from .model import FormatError, Model, fields, matrix, rational
+from .ops import BallOps, ball
+from .program import check_blocks, evaluate_blocks
+from .system import CertSystem, consensus_basis, full, reduce
+
+FORMAT = "delaystab-certificate/2"
+BUNDLE_FORMATS = ("delaystab-certificates/1", "delaystab-certificates/2")
+BL = ("jensen", "wirtinger", "bessel-legendre")
+TV = {"tv-jensen": ("jensen", "none"), "tv-wirtinger": ("wirtinger", "whole"),
+      "tv-wirtinger-split": ("wirtinger", "split")}
+#: kind -> the criteria that prove it
+KINDS = {"point": BL, "range": BL, "time-varying": tuple(TV),
+         "delay-independent": ("delay-independent", "consensus-explicit")}
+MAX_ORDER = 10
+REQUIRED = {"format", "model", "criterion", "kind", "pieces"}
+OPTIONAL = {"factors", "reduction", "decay", "l2", "explicit", "theorem", "provenance"}
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A certificate read strictly: what it claims, before any proof."""
+
+    model: Model
+    method: str
+    order: int | None
+    rate: Fraction | None
+    kind: str
+    factors: tuple | None
+    W: np.ndarray | None
+    alpha: Fraction | None
+    gamma: Fraction | None
+    Q: tuple | None
+    pieces: tuple
+
+
+@dataclass(frozen=True)
+class Result:
+    """What `check` found: the derived theorem, whether it is proven, every check."""
+
+    proven: bool
+    theorem: dict
+    checks: tuple
+
+    @property
+    def verified(self) -> bool:
+        return self.proven
+
+    @property
+    def claim(self) -> str:
+        return self.theorem["statement"]
+
+    def to_json(self) -> dict:
+        return {"proven": self.proven, "theorem": self.theorem,
+                "checks": [{"what": w, "ok": ok} for w, ok in self.checks]}
+
+
+def _positive(q: Fraction, where: str, zero: bool = False) -> Fraction:
+    if q < 0 or (q == 0 and not zero):
+        raise FormatError(f"{where}: must be {'>= 0' if zero else '> 0'}, got {q}")
+    return q
+
+
+def _criterion(c, kind):
+    fields(c, {"method", "order", "rate"}, set(), "criterion")
+    method, order, rate = c["method"], c["order"], c["rate"]
+    if kind not in KINDS:
+        raise FormatError(f"unknown kind {kind!r} (known: {', '.join(KINDS)})")
+    if method not in KINDS[kind]:
+        raise FormatError(f"the criterion {method!r} does not prove a {kind!r} claim "
+                          f"(criteria for it: {', '.join(KINDS[kind])})")
+    if method == "bessel-legendre":
+        if type(order) is not int or not 0 <= order <= MAX_ORDER:
+            raise FormatError(f"criterion.order: an integer in [0, {MAX_ORDER}] for bessel-legendre")
+    elif order is not None:
+        raise FormatError(f"criterion.order: must be null for {method}")
+    if method in TV:
+        rate = None if rate is None else _positive(rational(rate, "criterion.rate"), "criterion.rate", True)
+        if method == "tv-wirtinger-split" and rate is None:
+            raise FormatError("criterion.rate: tv-wirtinger-split needs a rate bound")
+    elif rate is not None:
+        raise FormatError(f"criterion.rate: must be null for {method}")
+    return method, order, rate
+
+
+def _block(data, key, names, where=None):
+    if key not in data:
+        return None
+    fields(data[key], set(names), set(), where or key)
+    return data[key]
+
+
+def _pieces(pieces):
+    if not isinstance(pieces, list):
+        raise FormatError("pieces: expected a list")
+    out = []
+    for k, p in enumerate(pieces):
+        fields(p, {"points", "matrices"}, {"margin", "solver"}, f"pieces[{k}]")
+        if not isinstance(p["points"], list) or not isinstance(p["matrices"], dict):
+            raise FormatError(f"pieces[{k}]: points must be a list, matrices an object")
+        points = tuple(_positive(rational(v, f"pieces[{k}].points"), f"pieces[{k}].points", True)
+                       for v in p["points"])
+        mats = {}
+        for name, rows in p["matrices"].items():
+            try:
+                M = np.array(rows, dtype=float)
+            except (TypeError, ValueError):
+                raise FormatError(f"pieces[{k}].matrices.{name}: expected a matrix of numbers") from None
+            if M.ndim != 2 or not np.isfinite(M).all():
+                raise FormatError(f"pieces[{k}].matrices.{name}: expected a finite matrix")
+            mats[name] = M
+        out.append((points, mats))
+    return tuple(out)
+
+
+def read(data) -> Claim:
+    """The claim of a certificate (JSON data), read strictly; `FormatError` otherwise."""
+    fields(data, REQUIRED, OPTIONAL, "certificate")
+    if data["format"] != FORMAT:
+        raise FormatError(f"unknown certificate format {data['format']!r} (this is {FORMAT})")
+    kind = data["kind"]
+    method, order, rate = _criterion(data["criterion"], kind)
+    model = Model.from_json(data["model"])
+    n, K = model.n, len(model.delays)
+    factors = None
+    if kind != "delay-independent":
+        f = data.get("factors")
+        if not isinstance(f, list) or len(f) != 2:
+            raise FormatError("factors: expected [low, high] for a delay-dependent claim")
+        factors = tuple(_positive(rational(v, "factors"), "factors", True) for v in f)
+        if factors[1] <= 0 or factors[0] > factors[1] or (kind == "point") != (factors[0] == factors[1]):
+            raise FormatError("factors: expected 0 <= low <= high, high > 0, low = high exactly "
+                              "for a point")
+        if kind == "time-varying" and factors[0] != 0:
+            raise FormatError("factors: a time-varying claim covers 0 <= tau(t) <= h: low must be 0")
+    elif "factors" in data:
+        raise FormatError("factors: not part of a delay-independent claim")
+    if kind == "time-varying" and K != 1:
+        raise FormatError("a time-varying claim is for one delay")
+    red = _block(data, "reduction", ["W"])
+    W = None if red is None else matrix(red["W"], "reduction.W")
+    if W is not None and (W.shape[0] != n or method == "consensus-explicit"):
+        raise FormatError("reduction.W: must have one row per state (and no explicit certificate)")
+    dec, l2 = _block(data, "decay", ["alpha"]), _block(data, "l2", ["gamma"])
+    alpha = None if dec is None else _positive(rational(dec["alpha"], "decay.alpha"), "decay.alpha")
+    gamma = None if l2 is None else _positive(rational(l2["gamma"], "l2.gamma"), "l2.gamma")
+    if (alpha is not None or gamma is not None) and (kind != "point" or method not in BL):
+        raise FormatError("decay and l2: only for a point claim of jensen, wirtinger or bessel-legendre")
+    if alpha is not None and gamma is not None:
+        raise FormatError("decay and l2: one certificate states one of them")
+    ex = _block(data, "explicit", ["Q"])
+    if (ex is not None) != (method == "consensus-explicit"):
+        raise FormatError("explicit: present exactly for the criterion consensus-explicit")
+    Q = None
+    if ex is not None:
+        if not isinstance(ex["Q"], list) or len(ex["Q"]) != K:
+            raise FormatError("explicit.Q: one matrix per delay")
+        Q = tuple(matrix(q, f"explicit.Q[{k}]", (n, n)) for k, q in enumerate(ex["Q"]))
+    return Claim(model, method, order, rate, kind, factors, W, alpha, gamma, Q,
+                 _pieces(data["pieces"]))
+
+
+def _num(q: Fraction) -> str:
+    """An exact rational in words: a decimal when it has a short one, else p/q (~ float)."""
+    d = q.denominator
+    twos = fives = 0
+    while d % 2 == 0:
+        d, twos = d // 2, twos + 1
+    while d % 5 == 0:
+        d, fives = d // 5, fives + 1
+    places = max(twos, fives)
+    if d == 1 and places <= 20:
+        s = f"{abs(q.numerator) * 10 ** places // q.denominator:0{places + 1}d}"
+        text = s if not places else (s[:-places] + "." + s[-places:]).rstrip("0").rstrip(".")
+        return ("-" if q < 0 else "") + text
+    return f"{q} (~{float(q):.10g})"
+
+
+def theorem(c: Claim) -> dict:
+    """The theorem the claim states, in words and as data."""
+    m = c.model
+    taus = [t for t, _, _ in m.delays]
+    K = len(taus)
+    dim = (m.n - c.W.shape[1]) if c.W is not None else None
+    if c.method == "consensus-explicit":
+        dim = consensus_basis(m.A, [B for _, B, _ in m.delays]).ncols()
+    consensus_ = dim is not None
+    out = {"kind": c.kind, "criterion": {"method": c.method, "order": c.order,
+                                         "rate": None if c.rate is None else str(c.rate)},
+           "model": {"states": m.n, "delays": [str(t) for t in taus], "sha256": m.sha256()},
+           "subject": "consensus" if consensus_ else "stability", "consensus_dimension": dim,
+           "factors": None if c.factors is None else [str(f) for f in c.factors],
+           "largest_delay": None if c.factors is None else [str(f * taus[-1]) for f in c.factors],
+           "decay": None if c.alpha is None else str(c.alpha),
+           "l2_gain": None if c.gamma is None else str(c.gamma)}
+    out["statement"] = _statement(c, taus, dim)
+    return out
+
+
+def _when(c: Claim, taus) -> str:
+    K, lo, hi = len(taus), *(c.factors or (None, None))
+    ray = "c = (" + ", ".join(_num(t) for t in taus) + ") s"
+    if c.kind == "delay-independent":
+        return ("for every constant delay tau >= 0" if K == 1 else
+                f"for every set of constant delays tau_1, ..., tau_{K} >= 0, each independently")
+    if c.kind == "time-varying":
+        rate = ("with no bound on tau'(t)" if c.rate is None else
+                f"|tau'(t)| <= {_num(c.rate)}" if c.method == "tv-wirtinger-split" else
+                f"tau'(t) <= {_num(c.rate)}")
+        return (f"for every time-varying delay tau(t) with 0 <= tau(t) <= {_num(hi * taus[0])} s "
+                f"and {rate}")
+    if c.kind == "point":
+        return (f"for the constant delay tau = {_num(hi * taus[0])} s" if K == 1 else
+                f"for the constant delays tau_k = r c_k with r = {_num(hi)}, {ray} "
+                f"(largest delay {_num(hi * taus[-1])} s)")
+    return (f"for every constant delay tau in [{_num(lo * taus[0])}, {_num(hi * taus[0])}] s" if K == 1
+            else f"for every r in [{_num(lo)}, {_num(hi)}], with the constant delays tau_k = r c_k "
+                 f"scaled together, {ray} (largest delay in [{_num(lo * taus[-1])}, "
+                 f"{_num(hi * taus[-1])}] s)")
+
+
+def _statement(c: Claim, taus, dim) -> str:
+    m = c.model
+    head = (f"For x' = A x + sum_k B_k x(t - tau_k) of the model sha256:{m.sha256()[:16]} "
+            f"({m.n} states, {len(taus)} delay{'s' if len(taus) > 1 else ''}), {_when(c, taus)}: ")
+    cons = (f"every solution converges to the consensus subspace ker(A + sum_k B_k) (dimension "
+            f"{dim}), i.e. the disagreement tends to 0 (not stability: the consensus value "
+            "need not settle)") if dim is not None else None
+    if c.method == "consensus-explicit":
+        return head + cons + (" (non-strict functional V = |x|^2 + sum_k int x^T Q_k x and the "
+                              "Krasovskii-LaSalle invariance principle)")
+    if c.alpha is not None:
+        what = "the distance of every solution to the consensus subspace" if cons else "every solution"
+        return head + (f"{what} decays at least like e^(-{_num(c.alpha)} t)"
+                       + (f" ({cons})" if cons else ""))
+    if c.gamma is not None:
+        z = ("z the orthogonal projection of x onto the complement of the consensus subspace"
+             if cons else "z = x")
+        return head + ((cons + ", and") if cons else "the system is asymptotically stable, and") + (
+            f" from zero initial history the forced system x' = A x + sum_k B_k x(t - tau_k) + d(t) "
+            f"has ||z||_2 <= {_num(c.gamma)} ||d||_2, {z}")
+    return head + (cons or "the system is asymptotically stable (every solution tends to 0)")
+
+
+def _program(c: Claim, system: CertSystem):
+    if c.method == "delay-independent":
+        return delay_independent.program(system, _ops())
+    if c.method in TV:
+        inequality, augmentation = TV[c.method]
+        return time_varying.program(system, _ops(), inequality, augmentation, c.rate)
+    order = {"jensen": 0, "wirtinger": 1}.get(c.method, c.order)
+    return bessel_legendre.program(system, _ops(), order, c.gamma is not None)
+
+
+def _ops():
+    return BallOps()
+
+
+def _coverage(c: Claim) -> tuple[str, bool]:
+    pts = [p for p, _ in c.pieces]
+    if not pts:
+        return "at least one proven piece", False
+    if c.kind == "range":
+        ok = all(len(p) == 2 and p[0] < p[1] for p in pts) and pts[0][0] == c.factors[0] \
+            and pts[-1][1] == c.factors[1] and all(a[1] == b[0] for a, b in zip(pts, pts[1:]))
+        return "the pieces [r_i, r_i+1] chain from the low to the high end of the claim", ok
+    if c.kind == "delay-independent":
+        return "one piece, at the factor 1", pts == [(Fraction(1),)]
+    return "one piece, at the claimed factor", pts == [(c.factors[1],)]
+
+
+def _prove_piece(c: Claim, system: CertSystem, k: int, points, mats) -> list:
+    if c.alpha is not None:
+        system = replace(system, decay=(c.alpha, points[-1]))   # the point it is proven at
+    program = _program(c, system)
+    shapes = {v.name: (v.size, v.size) for v in program.variables}
+    if {k_: M.shape for k_, M in mats.items()} != shapes:
+        return [(f"piece {k}: the decision matrices are those of the criterion {shapes}", False)]
+    where = f"piece {k} at factors [{', '.join(str(p) for p in points)}]"
+    checks = [(f"{where}: {name}", ok)
+              for name, ok in check_blocks(evaluate_blocks(program, mats, list(points)))]
+    if c.gamma is not None:
+        g = ball(float(mats["g"][0, 0]))
+        checks.append((f"{where}: g <= gamma^2 (the certified squared gain)",
+                       bool(g <= ball(c.gamma) * ball(c.gamma))))
+    return checks
+
+
+def check(data) -> Result:
+    """Derive the theorem a certificate states and prove it (`FormatError` when the data is
+    not a well-formed certificate)."""
+    c = read(data)
+    thm = theorem(c)
+    if "theorem" in data and data["theorem"] != thm:
+        stored = data["theorem"]
+        bad = next((k for k in thm if not isinstance(stored, dict) or stored.get(k) != thm[k]),
+                   "theorem")
+        return Result(False, thm, ((f"the stored theorem equals the derived one (differs in {bad!r})",
+                                    False),))
+    model = c.model
+    Bs = [B for _, B, _ in model.delays]
+    if c.method == "consensus-explicit":
+        checks = [("no decision-matrix pieces beside the explicit certificate", not c.pieces)]
+        checks += consensus.check(model.A, Bs, list(c.Q))
+        return Result(all(ok for _, ok in checks), thm, tuple(checks))
+    if c.W is None:
+        system = full(model)
+    else:
+        try:
+            system = reduce(model, c.W)
+        except ValueError as err:
+            return Result(False, thm, ((f"the exact reduction: {err}", False),))
+    checks = [("the exact reduction: W of full column rank, orthogonal to ker(A + sum B_k), "
+               "W and ker(A + sum B_k) invariant under A and every B_k", True)] if c.W is not None else []
+    cover = _coverage(c)
+    checks.append(cover)
+    if cover[1]:
+        for k, (points, mats) in enumerate(c.pieces):
+            try:
+                checks += _prove_piece(c, system, k, points, mats)
+            except (ArithmeticError, ValueError) as err:
+                checks.append((f"piece {k}: the criterion could not be evaluated ({err})", False))
+    return Result(all(ok for _, ok in checks), thm, tuple(checks))
+
+
+def certificates(loaded) -> list:
+    """The certificates of a loaded JSON file: one certificate, a list, or a bundle
+    {"format": "delaystab-certificates/1", "name": ..., "certificates": [...]}."""
+    if isinstance(loaded, list):
+        return loaded
+    if isinstance(loaded, dict) and loaded.get("format") in BUNDLE_FORMATS:
+        fields(loaded, {"format", "certificates"}, {"name"}, "bundle")
+        if not isinstance(loaded["certificates"], list):
+            raise FormatError("bundle.certificates: expected a list")
+        return loaded["certificates"]
+    return [loaded]

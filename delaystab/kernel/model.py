@@ -1,0 +1,184 @@
+"""The model a certificate is about: the exact system x' = A x + sum_k B_k x(t - tau_k), its
+canonical form and SHA-256, and the conversion of a derived system to it.
+
+Canonical form (docs/certificate-format.md): the JSON text, with keys sorted, separators
+"," and ":", ASCII only, of
+
+    {"A": [[q, ...], ...], "delays": [{"B": [[q, ...], ...], "tau": q, "varying": V}, ...]}
+
+every q an exact rational in lowest terms as Python's ``str(Fraction)`` writes it ("-3/10",
+"2", "0"), the delays in increasing tau, V null for a constant delay and
+{"max": q, "min": q, "rate": q or null} for a time-varying one (rate null: unknown). The
+model hash is the SHA-256 of that text's UTF-8 bytes, in hex.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+_RATIONAL = re.compile(r"-?[0-9]{1,300}(/[0-9]{1,300}|\.[0-9]{1,300})?")
+
+
+class FormatError(ValueError):
+    """The data is not a well-formed certificate (one line, no traceback, exit code 2)."""
+
+
+def rational(text, where: str) -> Fraction:
+    """An exact rational from its string ("-3/10", "0.25", "2"); anything else is refused."""
+    if not isinstance(text, str) or not _RATIONAL.fullmatch(text):
+        raise FormatError(f"{where}: expected an exact rational as a string, got {text!r}")
+    value = Fraction(text)
+    return value
+
+
+def matrix(rows, where: str, shape=None) -> np.ndarray:
+    """A matrix of exact rationals from nested lists of strings."""
+    if not isinstance(rows, list) or not all(isinstance(r, list) for r in rows):
+        raise FormatError(f"{where}: expected a matrix (a list of rows)")
+    width = len(rows[0]) if rows else 0
+    if any(len(r) != width for r in rows) or (shape is not None and (len(rows), width) != shape):
+        raise FormatError(f"{where}: expected a {shape[0] if shape else '?'} x "
+                          f"{shape[1] if shape else '?'} matrix")
+    out = np.empty((len(rows), width), dtype=object)
+    for i, row in enumerate(rows):
+        for j, v in enumerate(row):
+            out[i, j] = rational(v, f"{where}[{i}][{j}]")
+    return out
+
+
+def to_fraction(v) -> Fraction:
+    """An exact rational from a sympy Rational, int, Fraction or float (its binary value)."""
+    if isinstance(v, Fraction):
+        return v
+    if isinstance(v, (int, np.integer)):
+        return Fraction(int(v))
+    if isinstance(v, (float, np.floating)):
+        if not math.isfinite(v):
+            raise ValueError(f"non-finite matrix entry {v}")
+        return Fraction(float(v))
+    if getattr(v, "is_Rational", False):                   # sympy, without importing it
+        return Fraction(int(v.p), int(v.q))
+    raise ValueError(f"the matrix entry {v} is irrational: exact certificates need rational "
+                     "data (give the weights as decimals or fractions)")
+
+
+def fractions_of(M) -> np.ndarray:
+    """A matrix (sympy, numpy or nested lists) as a numpy object array of Fractions."""
+    if hasattr(M, "tolist"):
+        M = M.tolist()
+    arr = np.array([[to_fraction(v) for v in row] for row in M], dtype=object)
+    return arr.reshape(len(M), -1) if len(M) else np.zeros((0, 0), dtype=object)
+
+
+def _rows(M) -> list:
+    return [[str(v) for v in row] for row in M]
+
+
+@dataclass(frozen=True, eq=False)
+class Model:
+    """The exact original system: A, and per delay (tau, B, varying), tau ascending;
+    varying is None or (min, max, rate or None), exact."""
+
+    A: np.ndarray
+    delays: tuple
+
+    @property
+    def n(self) -> int:
+        return self.A.shape[0]
+
+    def canonical(self) -> dict:
+        def varying(v):
+            return None if v is None else {"min": str(v[0]), "max": str(v[1]),
+                                           "rate": None if v[2] is None else str(v[2])}
+        return {"A": _rows(self.A), "delays": [{"tau": str(t), "B": _rows(B), "varying": varying(v)}
+                                               for t, B, v in self.delays]}
+
+    def sha256(self) -> str:
+        text = json.dumps(self.canonical(), sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+    def to_json(self) -> dict:
+        return {"states": self.n, **self.canonical(), "sha256": self.sha256()}
+
+    @classmethod
+    def from_json(cls, data) -> "Model":
+        fields(data, {"states", "A", "delays", "sha256"}, set(), "model")
+        n = data["states"]
+        if not isinstance(n, int) or n < 1:
+            raise FormatError("model.states: expected a positive integer")
+        A = matrix(data["A"], "model.A", (n, n))
+        if not isinstance(data["delays"], list) or not data["delays"]:
+            raise FormatError("model.delays: expected a non-empty list")
+        delays = []
+        for k, d in enumerate(data["delays"]):
+            where = f"model.delays[{k}]"
+            fields(d, {"tau", "B", "varying"}, set(), where)
+            v = d["varying"]
+            if v is not None:
+                fields(v, {"min", "max", "rate"}, set(), where + ".varying")
+                v = (rational(v["min"], where), rational(v["max"], where),
+                     None if v["rate"] is None else rational(v["rate"], where))
+            delays.append((rational(d["tau"], where + ".tau"), matrix(d["B"], where + ".B", (n, n)), v))
+        taus = [t for t, _, _ in delays]
+        if taus[0] <= 0 or any(a >= b for a, b in zip(taus, taus[1:])):
+            raise FormatError("model.delays: the delays must be positive and strictly increasing")
+        model = cls(A, tuple(delays))
+        if not isinstance(data["sha256"], str) or data["sha256"] != model.sha256():
+            raise FormatError("model.sha256 is not the SHA-256 of the model's canonical form")
+        return model
+
+
+def fields(data, required: set, optional: set, where: str) -> None:
+    """Refuse a JSON object with a missing or an unknown key."""
+    if not isinstance(data, dict):
+        raise FormatError(f"{where}: expected a JSON object")
+    missing = sorted(required - set(data))
+    unknown = sorted(set(data) - required - optional)
+    if missing:
+        raise FormatError(f"{where}: missing field {missing[0]!r}")
+    if unknown:
+        raise FormatError(f"{where}: unknown field {unknown[0]!r}")
+
+
+def model_of(dde) -> Model:
+    """The exact model of an `ErrorDDE` or a `LinearDDE` (what `certify` certifies):
+    delay-free terms dropped from the list (the derivation has already summed them into A),
+    delays ascending, time-varying bounds exact."""
+    terms = [(fractions_of(t.B), t.delay) for t in dde.terms if not t.delay.is_zero]
+    delays = []
+    for B, d in terms:
+        v = None
+        if d.varying:
+            v = (to_fraction(d.min), to_fraction(d.max), None if d.rate is None else to_fraction(d.rate))
+        delays.append((to_fraction(d.max), B, v))
+    delays.sort(key=lambda t: t[0])
+    return Model(fractions_of(dde.A), tuple(delays))
+
+
+def first_difference(a: Model, b: Model) -> str | None:
+    """Where two models first differ, in words (None when they are the same)."""
+    ca, cb = a.canonical(), b.canonical()
+    if len(ca["A"]) != len(cb["A"]):
+        return f"{len(ca['A'])} states against {len(cb['A'])}"
+    if len(ca["delays"]) != len(cb["delays"]):
+        return f"{len(ca['delays'])} delays against {len(cb['delays'])}"
+    pairs = [("A", ca["A"], cb["A"])]
+    for k, (da, db) in enumerate(zip(ca["delays"], cb["delays"])):
+        if da["tau"] != db["tau"]:
+            return f"delay {k + 1}: tau = {da['tau']} against {db['tau']}"
+        if da["varying"] != db["varying"]:
+            return f"delay {k + 1}: time-varying bounds {da['varying']} against {db['varying']}"
+        pairs.append((f"B_{k + 1}", da["B"], db["B"]))
+    for name, Ma, Mb in pairs:
+        for i, (ra, rb) in enumerate(zip(Ma, Mb)):
+            for j, (x, y) in enumerate(zip(ra, rb)):
+                if x != y:
+                    return f"{name}[{i + 1},{j + 1}] = {x} against {y}"
+    return None

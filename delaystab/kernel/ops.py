@@ -1,0 +1,91 @@
+"""The ball backend of the criteria: python-flint's arb matrices, every result enclosing the
+exact one. A criterion is written against this small interface (mat, zeros, eye, blocks,
+mul, T, scale, add, scale_exp, selector); `delaystab.lmi.ops.FloatOps` is the float backend
+the SDP solver sees, so the matrices solved for and the matrices proven come from the same
+formula."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+from flint import arb, arb_mat, ctx, fmpq
+
+#: Working precision of the ball arithmetic [bits].
+PRECISION = 256
+
+
+def ball(v) -> arb:
+    """An arb enclosing an exact Fraction/int/float (floats and dyadics exactly)."""
+    if isinstance(v, arb):
+        return v
+    f = Fraction(v)
+    return arb(fmpq(f.numerator, f.denominator))
+
+
+class BallOps:
+    """python-flint arb_mat at `PRECISION` bits: every result encloses the exact one."""
+
+    name = "ball"
+
+    def __init__(self):
+        ctx.prec = PRECISION
+
+    def mat(self, M) -> arb_mat:
+        M = np.asarray(M, dtype=object)
+        r, c = M.shape
+        out = arb_mat(r, c)
+        for i in range(r):
+            for j in range(c):
+                v = M[i, j]
+                if v != 0:
+                    out[i, j] = ball(v)
+        return out
+
+    def zeros(self, r: int, c: int) -> arb_mat:
+        return arb_mat(r, c)
+
+    def eye(self, n: int) -> arb_mat:
+        out = arb_mat(n, n)
+        for i in range(n):
+            out[i, i] = 1
+        return out
+
+    def blocks(self, rows) -> arb_mat:
+        heights = [r[0].nrows() for r in rows]
+        widths = [b.ncols() for b in rows[0]]
+        out = arb_mat(sum(heights), sum(widths))
+        r0 = 0
+        for row, h in zip(rows, heights):
+            c0 = 0
+            for b, w in zip(row, widths):
+                for i in range(h):
+                    for j in range(w):
+                        v = b[i, j]
+                        if v != 0:
+                            out[r0 + i, c0 + j] = v
+                c0 += w
+            r0 += h
+        return out
+
+    def mul(self, a, b):
+        return a * b
+
+    def T(self, a):
+        return a.transpose()
+
+    def scale(self, c, a):
+        return ball(c) * a
+
+    def add(self, a, b):
+        return a + b
+
+    def scale_exp(self, x, a):
+        """e^x a, e^x enclosed rigorously."""
+        return ball(x).exp() * a
+
+    def selector(self, i: int, m: int, n: int) -> arb_mat:
+        E = arb_mat(n, m * n)
+        for k in range(n):
+            E[k, i * n + k] = 1
+        return E

@@ -1,0 +1,137 @@
+"""The common form of every Lyapunov–Krasovskii criterion, and its proof in balls.
+
+A `Program` is a list of matrix inequalities affine in the decision matrices and polynomial
+in the delay factor r (each term carries a power of r: -1, 0, 1 or 2), with constant
+matrices built by a criterion from the system through an arithmetic backend (`ops`). The
+solving side (`delaystab.lmi.criterion.compile_problem`) turns the float program into a
+cvxpy problem; here the ball program is evaluated at given factors from given decision
+matrices and every block is proven definite.
+
+Block roles say where a block is required: ``delay`` blocks at every factor the claim
+covers (for a range [r1, r2] of a criterion convex in r, at both ends), ``upper`` blocks at
+the largest factor only (they get weaker as r decreases, e.g. P + S/r > 0), ``static``
+blocks once.
+
+Definiteness: M > 0 iff M_11 > 0 and M_22 - M_12^T M_11^{-1} M_12 > 0, recursively down to
+1 x 1 blocks whose balls must lie strictly above 0; an undecided ball counts as a failure.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from flint import arb_mat
+
+from .ops import BallOps, ball
+
+
+@dataclass(frozen=True)
+class Var:
+    """A decision matrix: ``size`` x ``size``, symmetric or full."""
+
+    name: str
+    size: int
+    symmetric: bool = True
+
+
+@dataclass(frozen=True)
+class Term:
+    """r^power * L^T X R (plus its transpose when ``sym``), or r^power * C for a constant
+    term (``var`` None, the matrix in ``left``)."""
+
+    power: int
+    left: object
+    var: str | None = None
+    right: object = None
+    sym: bool = False
+
+
+@dataclass(frozen=True)
+class Block:
+    """An inequality sum(terms) < 0 (``sense`` "neg") or > 0 ("pos")."""
+
+    name: str
+    size: int
+    terms: tuple
+    sense: str
+    role: str = "delay"
+
+
+@dataclass(frozen=True)
+class Program:
+    """A criterion's inequalities for one system, built in one backend."""
+
+    criterion: str
+    variables: tuple[Var, ...]
+    blocks: tuple[Block, ...]
+    parameters: dict = field(default_factory=dict)
+
+
+def role_points(role: str, npoints: int):
+    """The indices of the factors a block of this role is required at."""
+    return {"delay": range(npoints), "upper": [npoints - 1], "static": [npoints - 1]}[role]
+
+
+def evaluate_blocks(program: Program, values: dict, points, ops: BallOps | None = None):
+    """The blocks of ``program`` (built with `BallOps`) at the factors ``points`` (exact
+    rationals) from decision matrices ``values`` (float arrays, taken exactly; symmetric
+    variables are symmetrised exactly). Returns [(name, sense, arb_mat)]."""
+    ops = ops or BallOps()
+    X = {}
+    for v in program.variables:
+        M = ops.mat(np.asarray(values[v.name], dtype=float))
+        if v.symmetric:
+            M = (M + M.transpose()) * ball(0.5)
+        X[v.name] = M
+    out = []
+    for block in program.blocks:
+        for i in role_points(block.role, len(points)):
+            r = ball(points[i])
+            coeff = {0: None, 1: r, 2: r * r, -1: (1 / r) if points[i] != 0 else ball(0)}
+            total = ops.zeros(block.size, block.size)
+            for term in block.terms:
+                c = coeff[term.power]
+                if term.var is None:
+                    M = term.left
+                else:
+                    M = ops.T(term.left) * X[term.var] * term.right
+                    if term.sym:
+                        M = M + M.transpose()
+                total = total + (c * M if c is not None else M)
+            out.append((f"{block.name}@{i}", block.sense, total))
+    return out
+
+
+def _sub(M: arb_mat, rows, cols) -> arb_mat:
+    out = arb_mat(len(rows), len(cols))
+    for a, i in enumerate(rows):
+        for b, j in enumerate(cols):
+            out[a, b] = M[i, j]
+    return out
+
+
+def positive_definite(M: arb_mat) -> bool:
+    """True only if every symmetric matrix in the (symmetric) ball matrix M is positive
+    definite (so in particular the exact one it encloses)."""
+    n = M.nrows()
+    if n == 0:
+        return True
+    if n == 1:
+        return bool(M[0, 0] > 0)
+    k = n // 2
+    top, bottom = list(range(k)), list(range(k, n))
+    M11, M12, M22 = _sub(M, top, top), _sub(M, top, bottom), _sub(M, bottom, bottom)
+    if not positive_definite(M11):
+        return False
+    try:
+        X = M11.solve(M12)
+    except (ZeroDivisionError, ValueError):
+        return False
+    S = M22 - M12.transpose() * X
+    return positive_definite((S + S.transpose()) * 0.5)   # the exact complement is symmetric
+
+
+def check_blocks(blocks) -> list[tuple[str, bool]]:
+    """[(name, proven)] for blocks [(name, sense, M)]: sense "neg" means M < 0."""
+    return [(name, positive_definite(-M if sense == "neg" else M)) for name, sense, M in blocks]
