@@ -539,27 +539,65 @@ def _certify_text(report, args) -> str:
 
 
 def _cmd_verify(args) -> int:
+    """Exit 0: every certificate proven (and about MODEL when given); 1: one is not; 2: the
+    certificate file (or MODEL) is unreadable. The verdict printed is the theorem the trusted
+    kernel derives, never a stored text."""
     from .errors import SpecError
-    from .lmi import verify
+    from .kernel import FormatError, certificates, check, first_difference
 
     try:
-        results = verify(args.file)
+        with open(args.file, encoding="utf-8") as f:
+            certs = certificates(json.load(f))
+        results = [check(c) for c in certs]
     except FileNotFoundError:
         raise SpecError("no such file", file=args.file) from None
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
         raise SpecError(f"not a JSON certificate file ({err})", file=args.file) from None
-    except (KeyError, TypeError, ValueError) as err:
-        raise SpecError(f"malformed certificate: {err}", file=args.file) from None
+    except (FormatError, RecursionError) as err:
+        raise SpecError(f"not a valid certificate: {err}", file=args.file) from None
+    bound = [None] * len(results)
+    if args.model:
+        model = _verify_model(args)
+        bound = [first_difference(r.model, model) for r in results]
+    ok = bool(results) and all(r.proven for r in results) and not any(bound)
     if args.json:
-        print(json.dumps([r.to_json() for r in results], indent=1))
-    else:
-        for r in results:
-            mark = "VERIFIED" if r.verified else "NOT VERIFIED"
-            print(f"[{mark}] {r.claim}")
-            for what, ok in r.checks:
-                if not ok or args.verbose:
-                    print(f"    {'ok ' if ok else 'FAILED'} {what}")
-    return EXIT_OK if results and all(r.verified for r in results) else EXIT_NEGATIVE
+        print(json.dumps({"proven": ok, "model": args.model, "certificates": [
+            dict(r.to_json(), model_mismatch=d) for r, d in zip(results, bound)]}, indent=1))
+        return EXIT_OK if ok else EXIT_NEGATIVE
+    if not results:
+        print("[NOT PROVEN] the file holds no certificate")
+    for r, diff in zip(results, bound):
+        print(f"[{'PROVEN' if r.proven and not diff else 'NOT PROVEN'}] {r.theorem['statement']}")
+        m = r.theorem["model"]
+        print(f"    model: {m['states']} states, delays ({', '.join(m['delays'])}) s, "
+              f"sha256 {m['sha256']}")
+        if args.model:
+            print(f"    the system of {args.model} exactly" if not diff else
+                  f"    NOT the system of {args.model}: in the certificate {diff} as in the file")
+        else:
+            print("    (no MODEL given: not checked against a file; "
+                  "delaystab verify CERT MODEL binds it)")
+        for what, passed in r.checks:
+            if not passed or args.verbose:
+                print(f"    {'ok ' if passed else 'FAILED'} {what}")
+    return EXIT_OK if ok else EXIT_NEGATIVE
+
+
+def _verify_model(args):
+    """The exact model of a network or raw file, as certify converts it."""
+    from .kernel import model_of
+    from .spec import load
+    from .symbolic.error_dde import derive
+
+    spec = load(args.model)
+    dde = derive(spec, _values(args.set))
+    missing = getattr(dde, "free_parameters", None)
+    if missing:
+        raise SpecError("parameters " + ", ".join(missing) + " need values (--set)", file=args.model)
+    try:
+        return model_of(dde)
+    except ValueError as err:
+        raise SpecError(str(err), file=args.model) from None
 
 
 def _cmd_validate(args) -> int:
@@ -757,13 +795,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser(
         parents=[common], name="verify", help="re-check certificates without any solver",
-        description="Rebuild every matrix inequality of the certificates in a JSON file from "
-                    "their decision matrices and the exact system, and prove each definite in "
-                    "ball arithmetic. Exit code 0 when every certificate is verified, 1 when "
-                    "one is not.",
-        epilog="example:\n  delaystab verify cert.json --verbose",
+        description="Derive the theorem each certificate states from its exact model and what "
+                    "it proves (the trusted kernel, delaystab.kernel), rebuild every matrix "
+                    "inequality from the decision matrices and prove each definite in ball "
+                    "arithmetic; with MODEL, require the certificate's model to be exactly that "
+                    "file's system. Exit code 0 when every certificate is proven, 1 when one is "
+                    "not, 2 when the file is unreadable.",
+        epilog="example:\n  delaystab verify cert.json examples/benchmarks/gu_p192.yaml --verbose",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("file", help="a certificate file written by delaystab certify --out")
+    p.add_argument("model", nargs="?", help="the network or raw-system file the certificates "
+                   "must be about (re-derived exactly and compared)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a parameter value for MODEL")
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=_cmd_verify)
 

@@ -58,6 +58,7 @@ class Result:
     proven: bool
     theorem: dict
     checks: tuple
+    model: Model | None = None
 
     @property
     def verified(self) -> bool:
@@ -81,7 +82,7 @@ def _positive(q: Fraction, where: str, zero: bool = False) -> Fraction:
 def _criterion(c, kind):
     fields(c, {"method", "order", "rate"}, set(), "criterion")
     method, order, rate = c["method"], c["order"], c["rate"]
-    if kind not in KINDS:
+    if not isinstance(kind, str) or kind not in KINDS:
         raise FormatError(f"unknown kind {kind!r} (known: {', '.join(KINDS)})")
     if method not in KINDS[kind]:
         raise FormatError(f"the criterion {method!r} does not prove a {kind!r} claim "
@@ -132,9 +133,11 @@ def _pieces(pieces):
 
 def read(data) -> Claim:
     """The claim of a certificate (JSON data), read strictly; `FormatError` otherwise."""
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise FormatError(f"unknown certificate format "
+                          f"{data.get('format') if isinstance(data, dict) else data!r} "
+                          f"(this checker reads {FORMAT})")
     fields(data, REQUIRED, OPTIONAL, "certificate")
-    if data["format"] != FORMAT:
-        raise FormatError(f"unknown certificate format {data['format']!r} (this is {FORMAT})")
     kind = data["kind"]
     method, order, rate = _criterion(data["criterion"], kind)
     model = Model.from_json(data["model"])
@@ -306,27 +309,30 @@ def _prove_piece(c: Claim, system: CertSystem, k: int, points, mats) -> list:
 def check(data) -> Result:
     """Derive the theorem a certificate states and prove it (`FormatError` when the data is
     not a well-formed certificate)."""
-    c = read(data)
+    try:
+        c = read(data)
+    except (TypeError, KeyError, AttributeError, IndexError, OverflowError) as err:
+        raise FormatError(f"malformed certificate ({type(err).__name__}: {err})") from None
     thm = theorem(c)
     if "theorem" in data and data["theorem"] != thm:
         stored = data["theorem"]
         bad = next((k for k in thm if not isinstance(stored, dict) or stored.get(k) != thm[k]),
                    "theorem")
         return Result(False, thm, ((f"the stored theorem equals the derived one (differs in {bad!r})",
-                                    False),))
+                                    False),), c.model)
     model = c.model
     Bs = [B for _, B, _ in model.delays]
     if c.method == "consensus-explicit":
         checks = [("no decision-matrix pieces beside the explicit certificate", not c.pieces)]
         checks += consensus.check(model.A, Bs, list(c.Q))
-        return Result(all(ok for _, ok in checks), thm, tuple(checks))
+        return Result(all(ok for _, ok in checks), thm, tuple(checks), c.model)
     if c.W is None:
         system = full(model)
     else:
         try:
             system = reduce(model, c.W)
         except ValueError as err:
-            return Result(False, thm, ((f"the exact reduction: {err}", False),))
+            return Result(False, thm, ((f"the exact reduction: {err}", False),), c.model)
     checks = [("the exact reduction: W of full column rank, orthogonal to ker(A + sum B_k), "
                "W and ker(A + sum B_k) invariant under A and every B_k", True)] if c.W is not None else []
     cover = _coverage(c)
@@ -337,7 +343,7 @@ def check(data) -> Result:
                 checks += _prove_piece(c, system, k, points, mats)
             except (ArithmeticError, ValueError) as err:
                 checks.append((f"piece {k}: the criterion could not be evaluated ({err})", False))
-    return Result(all(ok for _, ok in checks), thm, tuple(checks))
+    return Result(all(ok for _, ok in checks), thm, tuple(checks), c.model)
 
 
 def certificates(loaded) -> list:

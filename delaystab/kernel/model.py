@@ -163,22 +163,23 @@ def model_of(dde) -> Model:
 
 
 def first_difference(a: Model, b: Model) -> str | None:
-    """Where two models first differ, in words (None when they are the same)."""
+    """Where two models first differ, in words, a's value first (None when they are the
+    same)."""
     ca, cb = a.canonical(), b.canonical()
     if len(ca["A"]) != len(cb["A"]):
-        return f"{len(ca['A'])} states against {len(cb['A'])}"
+        return f"{len(ca['A'])} states, not {len(cb['A'])}"
     if len(ca["delays"]) != len(cb["delays"]):
-        return f"{len(ca['delays'])} delays against {len(cb['delays'])}"
+        return f"{len(ca['delays'])} delays, not {len(cb['delays'])}"
     pairs = [("A", ca["A"], cb["A"])]
     for k, (da, db) in enumerate(zip(ca["delays"], cb["delays"])):
         if da["tau"] != db["tau"]:
-            return f"delay {k + 1}: tau = {da['tau']} against {db['tau']}"
+            return f"delay {k + 1}: tau = {da['tau']}, not {db['tau']}"
         if da["varying"] != db["varying"]:
-            return f"delay {k + 1}: time-varying bounds {da['varying']} against {db['varying']}"
+            return f"delay {k + 1}: time-varying bounds {da['varying']}, not {db['varying']}"
         pairs.append((f"B_{k + 1}", da["B"], db["B"]))
     for name, Ma, Mb in pairs:
         for i, (ra, rb) in enumerate(zip(Ma, Mb)):
             for j, (x, y) in enumerate(zip(ra, rb)):
                 if x != y:
-                    return f"{name}[{i + 1},{j + 1}] = {x} against {y}"
+                    return f"{name}[{i + 1},{j + 1}] (1-based) is {x}, not {y}"
     return None

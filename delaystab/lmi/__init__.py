@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ..errors import CertificationError
 from .certificate import Certificate, Verification
 from .certificate import verify as _verify_data
 from .hierarchy import Report, Row
@@ -30,15 +31,20 @@ def certify(source, **options) -> Report:
 
 
 def verify(certificate) -> list[Verification]:
-    """Re-check certificates: a path to a JSON file (one certificate or a bundle), JSON data
-    or a `Certificate`. Returns one `Verification` per certificate."""
+    """Re-check certificates with the trusted kernel (`delaystab.kernel.check`): a path to a
+    JSON file (one certificate, a list or a bundle), JSON data or a `Certificate`. Returns
+    one `Verification` (the kernel's `Result`) per certificate."""
+    from ..kernel import FormatError, certificates
     if isinstance(certificate, Certificate):
         data = [certificate.to_json()]
     elif isinstance(certificate, (str, Path)):
         loaded = json.loads(Path(certificate).read_text(encoding="utf-8"))
-        data = loaded.get("certificates", [loaded]) if isinstance(loaded, dict) else loaded
+        data = certificates(loaded)
     elif isinstance(certificate, dict):
-        data = certificate.get("certificates", [certificate])
+        try:
+            data = certificates(certificate)
+        except FormatError as err:
+            raise CertificationError(str(err)) from None
     else:
         data = list(certificate)
     return [_verify_data(d) for d in data]

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+from decimal import ROUND_UP, Decimal
 from fractions import Fraction
 
 import numpy as np
@@ -136,7 +137,7 @@ class Certificate:
         if s.decay is not None:
             out["decay"] = {"alpha": str(s.decay[0])}
         if self.extra.get("l2"):
-            out["l2"] = {"gamma": str(Fraction(self.extra["gamma"]))}
+            out["l2"] = {"gamma": str(_round_up(self.extra["gamma"]))}
         if self.method == "consensus-explicit":
             out["explicit"] = self.extra["explicit"]
         out["pieces"] = [p.to_json() for p in self.pieces]
@@ -153,6 +154,13 @@ class Certificate:
     def save(self, path) -> None:
         with open(path, "w", encoding="utf-8") as f:
             json.dump(self.to_json(), f, indent=1)
+
+
+def _round_up(x: float, digits: int = 10) -> Fraction:
+    """x rounded up to ``digits`` significant decimals, exactly (a larger gain bound is
+    still proven)."""
+    d = Decimal(repr(float(x)))
+    return Fraction(d.quantize(Decimal(1).scaleb(d.adjusted() - digits + 1), rounding=ROUND_UP))
 
 
 def verify(data: dict) -> Result:

@@ -1,0 +1,72 @@
+"""Real certificates of every kind, produced once per session (small systems, cheap criteria)."""
+
+import json
+
+import delaystab
+from delaystab.lmi.hierarchy import certify
+
+RING = """
+name: self-delayed triangle
+dof: 1
+agents: [A, B, C]
+coupling:
+  scheme: self-delayed
+  edges:
+    - {between: [A, B], weight: 1.0}
+    - {between: [B, C], weight: 1.0}
+    - {between: [C, A], weight: 1.0}
+delay: {tau: 0.2}
+"""
+
+STAR = """
+name: cross-coupled star
+dof: 1
+agents: [hub, a, b]
+coupling:
+  scheme: cross-coupled
+  edges:
+    - {between: [hub, a], weight: 1.5}
+    - {between: [hub, b], weight: 1.0}
+delay: {tau: 0.5}
+"""
+
+
+def _rows(report):
+    return [r for r in report.rows if r.certificate is not None]
+
+
+def _one(report, test):
+    return next(json.loads(json.dumps(r.certificate.to_json())) for r in _rows(report) if test(r))
+
+
+def make(examples):
+    """{label: certificate JSON} for every kind, and the scalar test systems."""
+    out = {}
+    p192 = delaystab.derive(examples / "benchmarks" / "gu_p192.yaml")
+    r = certify(p192, methods=[("jensen", None)], kinds=("range", "point"))
+    out["range"] = _one(r, lambda r: r.kind == "range")
+    out["point"] = _one(r, lambda r: r.kind == "point")
+    r = certify(delaystab.derive(examples / "benchmarks" / "gu_p193.yaml"),
+                methods=[("wirtinger", None)], kinds=("range",))
+    out["interval"] = _one(r, lambda r: r.kind == "range")
+    scalar = delaystab.LinearDDE.from_matrices([[0.0]], [([[-1.0]], 1.0)])
+    r = certify(scalar, methods=[("jensen", None)], kinds=("time-varying",), rate=0.25)
+    out["tv-one-sided"] = _one(r, lambda r: r.method == "tv-wirtinger")
+    out["tv-two-sided"] = _one(r, lambda r: r.method == "tv-wirtinger-split")
+    r = certify(scalar, methods=[("jensen", None)], kinds=("time-varying",), rate=None)
+    out["tv-any-rate"] = _one(r, lambda r: r.method == "tv-jensen")
+    two = delaystab.LinearDDE.from_matrices([[-1.0]], [([[-0.5]], 0.5), ([[-0.25]], 1.0)])
+    r = certify(two, methods=[("jensen", None)], kinds=("point",), tau_max=4.0)
+    out["several"] = _one(r, lambda r: r.kind == "point" and r.decay is None)
+    di = delaystab.LinearDDE.from_matrices([[-2.0]], [([[1.0]], 1.0)])
+    r = certify(di, methods=[("delay-independent", None)], kinds=("point",))
+    out["delay-independent"] = _one(r, lambda r: r.kind == "delay-independent")
+    r = certify(scalar, methods=[("jensen", None)], kinds=(), decay=0.25, l2=True)
+    out["decay"] = _one(r, lambda r: r.decay is not None)
+    out["l2"] = _one(r, lambda r: r.certificate.extra.get("l2"))
+    r = certify(delaystab.derive(delaystab.loads(RING)), methods=[("jensen", None)],
+                kinds=("point",), tau_max=2.0)
+    out["consensus"] = _one(r, lambda r: r.kind == "point")
+    r = certify(delaystab.derive(delaystab.loads(STAR)), methods=[("jensen", None)], kinds=("point",))
+    out["explicit"] = _one(r, lambda r: r.method == "consensus-explicit")
+    return out
