@@ -585,7 +585,7 @@ def _cmd_verify(args) -> int:
 
 def _verify_model(args):
     """The exact model of a network or raw file, as certify converts it."""
-    from .kernel import model_of
+    from .exact_model import model_of
     from .spec import load
     from .symbolic.error_dde import derive
 

@@ -10,8 +10,8 @@ python-flint balls (`system`, `ops`), and the definitions of the criteria's ineq
 >>> check(json.load(open("cert.json"))).theorem["statement"]
 """
 
-from .check import FORMAT, Result, certificates, check, read, theorem
-from .model import FormatError, Model, first_difference, model_of
+from .checker import FORMAT, Result, certificates, check, read, theorem
+from .model import FormatError, Model, first_difference
 
 __all__ = ["FORMAT", "FormatError", "Model", "Result", "certificates", "check",
-           "first_difference", "model_of", "read", "theorem"]
+           "first_difference", "read", "theorem"]

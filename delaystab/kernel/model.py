@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import re
 from dataclasses import dataclass
 from fractions import Fraction
@@ -51,30 +50,6 @@ def matrix(rows, where: str, shape=None) -> np.ndarray:
         for j, v in enumerate(row):
             out[i, j] = rational(v, f"{where}[{i}][{j}]")
     return out
-
-
-def to_fraction(v) -> Fraction:
-    """An exact rational from a sympy Rational, int, Fraction or float (its binary value)."""
-    if isinstance(v, Fraction):
-        return v
-    if isinstance(v, (int, np.integer)):
-        return Fraction(int(v))
-    if isinstance(v, (float, np.floating)):
-        if not math.isfinite(v):
-            raise ValueError(f"non-finite matrix entry {v}")
-        return Fraction(float(v))
-    if getattr(v, "is_Rational", False):                   # sympy, without importing it
-        return Fraction(int(v.p), int(v.q))
-    raise ValueError(f"the matrix entry {v} is irrational: exact certificates need rational "
-                     "data (give the weights as decimals or fractions)")
-
-
-def fractions_of(M) -> np.ndarray:
-    """A matrix (sympy, numpy or nested lists) as a numpy object array of Fractions."""
-    if hasattr(M, "tolist"):
-        M = M.tolist()
-    arr = np.array([[to_fraction(v) for v in row] for row in M], dtype=object)
-    return arr.reshape(len(M), -1) if len(M) else np.zeros((0, 0), dtype=object)
 
 
 def _rows(M) -> list:
@@ -145,21 +120,6 @@ def fields(data, required: set, optional: set, where: str) -> None:
         raise FormatError(f"{where}: missing field {missing[0]!r}")
     if unknown:
         raise FormatError(f"{where}: unknown field {unknown[0]!r}")
-
-
-def model_of(dde) -> Model:
-    """The exact model of an `ErrorDDE` or a `LinearDDE` (what `certify` certifies):
-    delay-free terms dropped from the list (the derivation has already summed them into A),
-    delays ascending, time-varying bounds exact."""
-    terms = [(fractions_of(t.B), t.delay) for t in dde.terms if not t.delay.is_zero]
-    delays = []
-    for B, d in terms:
-        v = None
-        if d.varying:
-            v = (to_fraction(d.min), to_fraction(d.max), None if d.rate is None else to_fraction(d.rate))
-        delays.append((to_fraction(d.max), B, v))
-    delays.sort(key=lambda t: t[0])
-    return Model(fractions_of(dde.A), tuple(delays))
 
 
 def first_difference(a: Model, b: Model) -> str | None:

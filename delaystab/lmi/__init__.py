@@ -31,7 +31,7 @@ def certify(source, **options) -> Report:
 
 
 def verify(certificate) -> list[Verification]:
-    """Re-check certificates with the trusted kernel (`delaystab.kernel.check`): a path to a
+    """Re-check certificates with the trusted kernel (`delaystab.kernel.checker`): a path to a
     JSON file (one certificate, a list or a bundle), JSON data or a `Certificate`. Returns
     one `Verification` (the kernel's `Result`) per certificate."""
     from ..kernel import FormatError, certificates

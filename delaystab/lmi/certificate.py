@@ -5,7 +5,7 @@ original model and its SHA-256, the criterion, the claimed set of delay factors,
 reduction basis W when the system has a consensus mode, and one *piece* per solve: the
 factors the inequalities were imposed at and the decision matrices (floats, which are exact
 binary rationals). The theorem it states is derived by the trusted kernel
-(`delaystab.kernel.check`) from that data, stored beside it, and re-derived and proven by
+(`delaystab.kernel.checker`) from that data, stored beside it, and re-derived and proven by
 ``delaystab verify cert.json [MODEL]`` without any solver.
 """
 
@@ -23,7 +23,7 @@ from ..errors import CertificationError
 from ..kernel import FORMAT, Model, Result
 from ..kernel import check as _check
 from ..kernel import theorem as _theorem
-from ..kernel.check import read as _read
+from ..kernel.checker import read as _read
 from . import bessel_legendre, delay_independent, time_varying
 from .system import CertSystem
 

@@ -342,7 +342,7 @@ def _merge_lowest(done: dict, system: CertSystem) -> None:
 def _explicit_consensus(source) -> Row | None:
     """The explicit LaSalle certificate of a cross-coupled network with a consensus mode
     (`delaystab.lmi.consensus`), or None when it does not apply."""
-    from ..kernel.model import model_of
+    from ..exact_model import model_of
     from . import consensus
     spec = getattr(source, "spec", None)
     if getattr(spec, "scheme", None) != "cross-coupled" or not source.consensus_dimension:

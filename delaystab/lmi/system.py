@@ -19,8 +19,8 @@ here in exact rational arithmetic (python-flint), and the invariance is checked 
 from __future__ import annotations
 
 from ..errors import CertificationError
-from ..kernel.model import fractions_of, model_of
-from ..kernel.model import to_fraction as _to_fraction
+from ..exact_model import fractions_of, model_of
+from ..exact_model import to_fraction as _to_fraction
 from ..kernel.system import (CertSystem, consensus_basis, fmpq_of, fractions_from_fmpq, full,
                              in_span, rational_nullspace, reduce)
 
@@ -29,7 +29,7 @@ __all__ = ["CertSystem", "cert_system", "fmpq_of", "fractions_from_fmpq", "fract
 
 
 def to_fraction(v):
-    """An exact rational (`delaystab.kernel.model.to_fraction`), a `CertificationError` for
+    """An exact rational (`delaystab.exact_model.to_fraction`), a `CertificationError` for
     irrational or non-finite values."""
     try:
         return _to_fraction(v)
@@ -40,7 +40,7 @@ def to_fraction(v):
 def cert_system(dde) -> CertSystem:
     """The `CertSystem` of an `ErrorDDE` (exact) or a `LinearDDE` (its floats, exactly),
     reduced to the disagreement dynamics when there is a consensus mode. The exact model is
-    `delaystab.kernel.model.model_of` (what a certificate stores and `verify MODEL`
+    `delaystab.exact_model.model_of` (what a certificate stores and `verify MODEL`
     re-derives); the reduction is `delaystab.kernel.system.reduce` (what the kernel checks).
 
     Raises `CertificationError` when there is a consensus mode but the system does not

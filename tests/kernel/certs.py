@@ -53,6 +53,8 @@ def make(examples):
     r = certify(scalar, methods=[("jensen", None)], kinds=("time-varying",), rate=0.25)
     out["tv-one-sided"] = _one(r, lambda r: r.method == "tv-wirtinger")
     out["tv-two-sided"] = _one(r, lambda r: r.method == "tv-wirtinger-split")
+    r = certify(scalar, methods=[("bessel-legendre", 2)], kinds=("point",))
+    out["scalar-point"] = _one(r, lambda r: r.kind == "point")
     r = certify(scalar, methods=[("jensen", None)], kinds=("time-varying",), rate=None)
     out["tv-any-rate"] = _one(r, lambda r: r.method == "tv-jensen")
     two = delaystab.LinearDDE.from_matrices([[-1.0]], [([[-0.5]], 0.5), ([[-0.25]], 1.0)])

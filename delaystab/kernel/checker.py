@@ -331,7 +331,7 @@ def check(data) -> Result:
     else:
         try:
             system = reduce(model, c.W)
-        except ValueError as err:
+        except (ValueError, ArithmeticError) as err:
             return Result(False, thm, ((f"the exact reduction: {err}", False),), c.model)
     checks = [("the exact reduction: W of full column rank, orthogonal to ker(A + sum B_k), "
                "W and ker(A + sum B_k) invariant under A and every B_k", True)] if c.W is not None else []

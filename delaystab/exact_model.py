@@ -1,0 +1,53 @@
+"""The exact model of a derived system: what `delaystab certify` certifies, what a
+certificate stores (`delaystab.kernel.model.Model`) and what ``delaystab verify CERT MODEL``
+re-derives from a network or raw-system file to compare. Matrices are read exactly: the
+derivation's rationals (decimals as typed) as they are, a float as its binary value.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from .kernel.model import Model
+
+
+def to_fraction(v) -> Fraction:
+    """An exact rational from a sympy Rational, int, Fraction or float (its binary value)."""
+    if isinstance(v, Fraction):
+        return v
+    if isinstance(v, (int, np.integer)):
+        return Fraction(int(v))
+    if isinstance(v, (float, np.floating)):
+        if not math.isfinite(v):
+            raise ValueError(f"non-finite matrix entry {v}")
+        return Fraction(float(v))
+    if getattr(v, "is_Rational", False):                   # sympy, without importing it
+        return Fraction(int(v.p), int(v.q))
+    raise ValueError(f"the matrix entry {v} is irrational: exact certificates need rational "
+                     "data (give the weights as decimals or fractions)")
+
+
+def fractions_of(M) -> np.ndarray:
+    """A matrix (sympy, numpy or nested lists) as a numpy object array of Fractions."""
+    if hasattr(M, "tolist"):
+        M = M.tolist()
+    arr = np.array([[to_fraction(v) for v in row] for row in M], dtype=object)
+    return arr.reshape(len(M), -1) if len(M) else np.zeros((0, 0), dtype=object)
+
+
+def model_of(dde) -> Model:
+    """The exact model of an `ErrorDDE` or a `LinearDDE` (what `certify` certifies):
+    delay-free terms dropped from the list (the derivation has already summed them into A),
+    delays ascending, time-varying bounds exact."""
+    terms = [(fractions_of(t.B), t.delay) for t in dde.terms if not t.delay.is_zero]
+    delays = []
+    for B, d in terms:
+        v = None
+        if d.varying:
+            v = (to_fraction(d.min), to_fraction(d.max), None if d.rate is None else to_fraction(d.rate))
+        delays.append((to_fraction(d.max), B, v))
+    delays.sort(key=lambda t: t[0])
+    return Model(fractions_of(dde.A), tuple(delays))
