@@ -554,7 +554,7 @@ def _cmd_verify(args) -> int:
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
         raise SpecError(f"not a JSON certificate file ({err})", file=args.file) from None
     except (FormatError, RecursionError) as err:
-        raise SpecError(f"not a valid certificate: {err}", file=args.file) from None
+        raise SpecError(f"malformed certificate: {err}", file=args.file) from None
     bound = [None] * len(results)
     if args.model:
         model = _verify_model(args)
@@ -565,9 +565,9 @@ def _cmd_verify(args) -> int:
             dict(r.to_json(), model_mismatch=d) for r, d in zip(results, bound)]}, indent=1))
         return EXIT_OK if ok else EXIT_NEGATIVE
     if not results:
-        print("[NOT PROVEN] the file holds no certificate")
+        print("[NOT VERIFIED] the file holds no certificate: nothing is proven")
     for r, diff in zip(results, bound):
-        print(f"[{'PROVEN' if r.proven and not diff else 'NOT PROVEN'}] {r.theorem['statement']}")
+        print(f"[{'VERIFIED' if r.proven and not diff else 'NOT VERIFIED'}] {r.theorem['statement']}")
         m = r.theorem["model"]
         print(f"    model: {m['states']} states, delays ({', '.join(m['delays'])}) s, "
               f"sha256 {m['sha256']}")

@@ -168,14 +168,16 @@ def read(data) -> Claim:
         raise FormatError("decay and l2: only for a point claim of jensen, wirtinger or bessel-legendre")
     if alpha is not None and gamma is not None:
         raise FormatError("decay and l2: one certificate states one of them")
-    ex = _block(data, "explicit", ["Q"])
+    ex = _block(data, "explicit", ["delays"])
     if (ex is not None) != (method == "consensus-explicit"):
         raise FormatError("explicit: present exactly for the criterion consensus-explicit")
     Q = None
     if ex is not None:
-        if not isinstance(ex["Q"], list) or len(ex["Q"]) != K:
-            raise FormatError("explicit.Q: one matrix per delay")
-        Q = tuple(matrix(q, f"explicit.Q[{k}]", (n, n)) for k, q in enumerate(ex["Q"]))
+        if not isinstance(ex["delays"], list) or len(ex["delays"]) != K:
+            raise FormatError("explicit.delays: one {\"Q\": matrix} per delay of the model")
+        for k, q in enumerate(ex["delays"]):
+            fields(q, {"Q"}, set(), f"explicit.delays[{k}]")
+        Q = tuple(matrix(q["Q"], f"explicit.delays[{k}].Q", (n, n)) for k, q in enumerate(ex["delays"]))
     return Claim(model, method, order, rate, kind, factors, W, alpha, gamma, Q,
                  _pieces(data["pieces"]))
 

@@ -40,4 +40,4 @@ def explicit_matrices(spec, dde):
 def to_json(A, Bs, Ds, delays) -> dict:
     """The certificate's ``explicit`` block: the matrices Q_k = D_k (A and the B_k are the
     certificate's model)."""
-    return {"Q": [[[str(v) for v in row] for row in D] for D in Ds]}
+    return {"delays": [{"Q": [[str(v) for v in row] for row in D]} for D in Ds]}

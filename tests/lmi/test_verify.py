@@ -5,12 +5,16 @@ import pytest
 from flint import arb_mat
 
 import delaystab
+from delaystab.cli import main
 from delaystab.errors import CertificationError
+from delaystab.kernel import check
 from delaystab.lmi import verify
 from delaystab.lmi.hierarchy import certify
 from delaystab.lmi.verify import positive_definite
 
 from conftest import EXAMPLES
+
+P192 = EXAMPLES / "benchmarks" / "gu_p192.yaml"
 
 
 def test_positive_definite_in_balls():
@@ -22,32 +26,39 @@ def test_positive_definite_in_balls():
 
 @pytest.fixture(scope="module")
 def certificate():
-    r = certify(delaystab.derive(EXAMPLES / "benchmarks" / "gu_p192.yaml"),
-                methods=[("bessel-legendre", 2)], kinds=("range",))
+    r = certify(delaystab.derive(P192), methods=[("wirtinger", None)], kinds=("range",))
     return r.rows[0].certificate.to_json()
+
+
+def _unhashed(data):
+    out = copy.deepcopy(data)
+    out.pop("theorem")
+    return out
 
 
 def test_round_trip(certificate, tmp_path):
     path = tmp_path / "cert.json"
     path.write_text(json.dumps(certificate))
     (v,) = verify(path)
-    assert v.verified and "for every constant value of the delay in [0, 6.1689" in v.claim
+    assert v.verified and "for every constant delay tau in [0, 6.059" in v.claim
+    assert v.theorem == certificate["theorem"] and certificate["format"] == "delaystab-certificate/2"
 
 
 def test_tampering_is_caught(certificate):
-    bad = copy.deepcopy(certificate)
+    bad = _unhashed(certificate)
     bad["pieces"][0]["matrices"]["R1"][0][0] *= 0.5
     assert not verify(bad)[0].verified
-    bigger = copy.deepcopy(certificate)
+    bigger = _unhashed(certificate)
     bigger["factors"][1] = "6.2"
     assert not verify(bigger)[0].verified
-    other = copy.deepcopy(certificate)
-    other["system"]["A"][0][0] = "-1"
-    assert not verify(other)[0].verified
-    beyond = copy.deepcopy(certificate)
-    beyond["pieces"][0]["points"][1] = "6.2"
+    beyond = _unhashed(certificate)
+    beyond["pieces"][-1]["points"][1] = "6.2"
     beyond["factors"][1] = "6.2"
     assert not verify(beyond)[0].verified
+    with pytest.raises(CertificationError, match="SHA-256"):
+        other = copy.deepcopy(certificate)
+        other["model"]["A"][0][0] = "-1"
+        verify(other)
 
 
 def test_not_a_certificate():
@@ -57,10 +68,49 @@ def test_not_a_certificate():
 
 def test_consensus_certificate_rechecks_the_reduction():
     r = certify(delaystab.derive(EXAMPLES / "paper_three_arms.yaml"),
-                methods=[("wirtinger", None)], kinds=("point",), tau_max=2.0)
-    data = next(row for row in r.rows if row.method == "wirtinger").certificate.to_json()
+                methods=[("jensen", None)], kinds=("point",), tau_max=2.0)
+    data = next(row for row in r.rows if row.method == "jensen").certificate.to_json()
     v = verify(data)[0]
     assert v.verified and any("reduction" in what and ok for what, ok in v.checks)
-    bad = copy.deepcopy(data)
-    bad["original"]["W"][0][0] = "5"
+    assert "converges to the consensus subspace" in v.claim
+    bad = _unhashed(data)
+    bad["reduction"]["W"][0][0] = "5"
     assert not verify(bad)[0].verified
+
+
+def test_verify_binds_the_certificate_to_its_model(certificate, tmp_path, capsys):
+    path = tmp_path / "cert.json"
+    path.write_text(json.dumps({"format": "delaystab-certificates/1", "name": "x",
+                                "certificates": [certificate]}))
+    assert main(["verify", str(path), str(P192)]) == 0
+    out = capsys.readouterr().out
+    assert "[VERIFIED] For x' = A x" in out and "exactly" in out and certificate["model"]["sha256"] in out
+    assert main(["verify", str(path), str(EXAMPLES / "benchmarks" / "gu_p193.yaml")]) == 1
+    out = capsys.readouterr().out
+    assert "[NOT VERIFIED]" in out and "NOT the system of" in out and "A[" in out
+    assert main(["verify", str(path)]) == 0
+    assert "no MODEL given" in capsys.readouterr().out
+    assert main(["verify", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["proven"] and data["certificates"][0]["theorem"] == certificate["theorem"]
+
+
+def test_verify_exit_codes(certificate, tmp_path, capsys):
+    path = tmp_path / "cert.json"
+    bad = copy.deepcopy(certificate)
+    bad["kind"] = "delay-independent"
+    path.write_text(json.dumps(bad))
+    assert main(["verify", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    path.write_text(json.dumps(dict(certificate, claim="every delay in [0, 100] s")))
+    assert main(["verify", str(path)]) == 2
+    assert "unknown field 'claim'" in capsys.readouterr().err
+    path.write_text(json.dumps(dict(_unhashed(certificate), pieces=[])))
+    assert main(["verify", str(path)]) == 1
+    path.write_text(json.dumps({"format": "delaystab-certificates/1", "certificates": []}))
+    assert main(["verify", str(path)]) == 1
+
+
+def test_the_kernel_derives_what_certify_states(certificate):
+    assert check(certificate).theorem["statement"] == certificate["theorem"]["statement"]
