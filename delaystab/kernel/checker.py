@@ -1,11 +1,11 @@
 """Checking a certificate and deriving the theorem it proves (docs/certificate-format.md).
 
-`derive` reads a certificate (format ``delaystab-certificate/2``) strictly, every field
-known and typed, and states the theorem the certificate claims from the exact model and
-what is proven, never from stored text. `check` derives it and proves it: every piece's
-matrix inequalities in ball arithmetic, the coverage of the claimed set by the pieces, the
-exact reduction, the L2 gain bound, the explicit consensus certificate. A stored
-``theorem`` must equal the derived one.
+`read` reads a certificate (format ``delaystab-certificate/2``) strictly, every field known
+and typed; `theorem` states what it claims from the exact model and the proven data, never
+from stored text; `check` does both and proves it: every piece's matrix inequalities in
+ball arithmetic, the coverage of the claimed set by the pieces, the exact reduction, the L2
+gain bound, the explicit consensus certificate. A stored ``theorem`` must equal the
+derived one.
 """
 
 from __future__ import annotations

@@ -103,14 +103,6 @@ class CertSystem:
         return self.A.shape[0]
 
     @property
-    def A_float(self) -> np.ndarray:
-        return self.A.astype(float)
-
-    @property
-    def Bs_float(self) -> tuple[np.ndarray, ...]:
-        return tuple(B.astype(float) for B in self.Bs)
-
-    @property
     def tau_max(self) -> Fraction:
         return max(self.delays)
 
@@ -125,34 +117,11 @@ class CertSystem:
             Bs = [ops.scale_exp(alpha * r * c, B) for c, B in zip(self.delays, Bs)]
         return A, Bs
 
-    def to_json(self) -> dict:
-        """The data a verifier needs, exactly (rationals as strings)."""
-        def mat(M):
-            return [[str(v) for v in row] for row in M]
-        out = {"name": self.name, "states": self.n, "A": mat(self.A),
-               "delays": [{"tau": str(c), "B": mat(B)} for c, B in zip(self.delays, self.Bs)],
-               "reduction": self.reduction, "full_states": self.full_states,
-               "consensus_dimension": self.consensus_dimension}
-        if self.decay is not None:
-            out["decay"] = {"alpha": str(self.decay[0]), "factor": str(self.decay[1])}
-        if self.io is not None:
-            out["io"] = {"E": mat(self.io[0]), "C": mat(self.io[1])}
-        return out
 
-    @classmethod
-    def from_json(cls, data: dict) -> "CertSystem":
-        def mat(rows):
-            return np.array([[Fraction(v) for v in row] for row in rows], dtype=object).reshape(
-                len(rows), -1)
-        return cls(name=data.get("name", ""), A=mat(data["A"]),
-                   Bs=tuple(mat(d["B"]) for d in data["delays"]),
-                   delays=tuple(Fraction(d["tau"]) for d in data["delays"]),
-                   reduction=data.get("reduction", "none"),
-                   full_states=int(data.get("full_states", len(data["A"]))),
-                   consensus_dimension=int(data.get("consensus_dimension", 0)),
-                   decay=None if "decay" not in data else (Fraction(data["decay"]["alpha"]),
-                                                           Fraction(data["decay"]["factor"])),
-                   io=None if "io" not in data else (mat(data["io"]["E"]), mat(data["io"]["C"])))
+def _floats(model) -> tuple:
+    """The time-varying bounds as floats (for the solving side's reports)."""
+    return tuple(None if v is None else tuple(None if x is None else float(x) for x in v)
+                 for _, _, v in model.delays)
 
 
 def consensus_basis(A, Bs) -> fmpq_mat:
@@ -163,7 +132,7 @@ def consensus_basis(A, Bs) -> fmpq_mat:
     return rational_nullspace(S)
 
 
-def reduce(model, W: np.ndarray, name: str = "") -> CertSystem:
+def reduce(model, W: np.ndarray, name: str = "", cls=CertSystem) -> CertSystem:
     """The disagreement dynamics of ``model`` in the basis W (exact Fractions, n x m), after
     proving exactly: W has full column rank m = n - dim C, C^T W = 0 (so W spans the
     orthogonal complement of C), and W and C are invariant under A and every B_k. Raises
@@ -188,20 +157,16 @@ def reduce(model, W: np.ndarray, name: str = "") -> CertSystem:
             raise ValueError(f"{'A' if k == 0 else f'B_{k}'} does not leave W and the consensus "
                              "subspace invariant: the disagreement is not an autonomous DDE")
         reduced.append(fractions_from_fmpq(R))
-    tv = tuple(None if v is None else tuple(None if x is None else float(x) for x in v)
-               for _, _, v in model.delays)
-    return CertSystem(name, reduced[0], tuple(reduced[1:]), tuple(t for t, _, _ in model.delays),
-                      "disagreement", n, C.ncols(), tv,
+    return cls(name, reduced[0], tuple(reduced[1:]), tuple(t for t, _, _ in model.delays),
+                      "disagreement", n, C.ncols(), _floats(model),
                       {"A": model.A, "Bs": mats[1:], "W": W},
                       io=(fractions_from_fmpq(G.solve(Wq.transpose())), W), model=model)
 
 
-def full(model, name: str = "") -> CertSystem:
+def full(model, name: str = "", cls=CertSystem) -> CertSystem:
     """The model itself as a certified system (no reduction; E = C = I for L2 gains)."""
     n = model.n
     eye = np.array([[Fraction(int(i == j)) for j in range(n)] for i in range(n)], dtype=object)
-    tv = tuple(None if v is None else tuple(None if x is None else float(x) for x in v)
-               for _, _, v in model.delays)
-    return CertSystem(name, model.A, tuple(B for _, B, _ in model.delays),
-                      tuple(t for t, _, _ in model.delays), "none", n, 0, tv, io=(eye, eye),
+    return cls(name, model.A, tuple(B for _, B, _ in model.delays),
+                      tuple(t for t, _, _ in model.delays), "none", n, 0, _floats(model), io=(eye, eye),
                       model=model)

@@ -18,14 +18,63 @@ here in exact rational arithmetic (python-flint), and the invariance is checked 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
 from ..errors import CertificationError
 from ..exact_model import fractions_of, model_of
 from ..exact_model import to_fraction as _to_fraction
-from ..kernel.system import (CertSystem, consensus_basis, fmpq_of, fractions_from_fmpq, full,
-                             in_span, rational_nullspace, reduce)
+from ..kernel import system as _kernel
+from ..kernel.system import (consensus_basis, fmpq_of, fractions_from_fmpq, full, in_span,
+                             rational_nullspace, reduce)
 
 __all__ = ["CertSystem", "cert_system", "fmpq_of", "fractions_from_fmpq", "fractions_of",
            "rational_nullspace", "to_fraction"]
+
+
+@dataclass(frozen=True, eq=False)
+class CertSystem(_kernel.CertSystem):
+    """The kernel's certified system (`delaystab.kernel.system.CertSystem`) with the solver's
+    floats and a JSON form of its own (not the certificate's; see `delaystab.kernel`)."""
+
+    @property
+    def A_float(self) -> np.ndarray:
+        return self.A.astype(float)
+
+    @property
+    def Bs_float(self) -> tuple[np.ndarray, ...]:
+        return tuple(B.astype(float) for B in self.Bs)
+
+    def to_json(self) -> dict:
+        """The data a verifier needs, exactly (rationals as strings)."""
+        def mat(M):
+            return [[str(v) for v in row] for row in M]
+        out = {"name": self.name, "states": self.n, "A": mat(self.A),
+               "delays": [{"tau": str(c), "B": mat(B)} for c, B in zip(self.delays, self.Bs)],
+               "reduction": self.reduction, "full_states": self.full_states,
+               "consensus_dimension": self.consensus_dimension}
+        if self.decay is not None:
+            out["decay"] = {"alpha": str(self.decay[0]), "factor": str(self.decay[1])}
+        if self.io is not None:
+            out["io"] = {"E": mat(self.io[0]), "C": mat(self.io[1])}
+        return out
+
+    @classmethod
+    def from_json(cls, data: dict) -> "CertSystem":
+        def mat(rows):
+            return np.array([[Fraction(v) for v in row] for row in rows], dtype=object).reshape(
+                len(rows), -1)
+        return cls(name=data.get("name", ""), A=mat(data["A"]),
+                   Bs=tuple(mat(d["B"]) for d in data["delays"]),
+                   delays=tuple(Fraction(d["tau"]) for d in data["delays"]),
+                   reduction=data.get("reduction", "none"),
+                   full_states=int(data.get("full_states", len(data["A"]))),
+                   consensus_dimension=int(data.get("consensus_dimension", 0)),
+                   decay=None if "decay" not in data else (Fraction(data["decay"]["alpha"]),
+                                                           Fraction(data["decay"]["factor"])),
+                   io=None if "io" not in data else (mat(data["io"]["E"]), mat(data["io"]["C"])))
 
 
 def to_fraction(v):
@@ -56,7 +105,7 @@ def cert_system(dde) -> CertSystem:
     Bs = [B for _, B, _ in model.delays]
     C = consensus_basis(model.A, Bs)
     if C.ncols() == 0:
-        return full(model, dde.name)
+        return full(model, dde.name, CertSystem)
     if C.ncols() == model.n:
         raise CertificationError("A + sum B_k = 0: the consensus subspace is the whole state "
                                  "space, so there is no disagreement to certify")
@@ -68,6 +117,6 @@ def cert_system(dde) -> CertSystem:
             "its disagreement dynamics are not an autonomous DDE, so no reduced certificate "
             "is possible here")
     try:
-        return reduce(model, fractions_from_fmpq(W), dde.name)
+        return reduce(model, fractions_from_fmpq(W), dde.name, CertSystem)
     except ValueError as err:
         raise CertificationError(f"internal: the exact reduction failed ({err})") from None

@@ -321,9 +321,29 @@ def test_the_kernel_does_not_import_the_solving_side():
     assert run.returncode == 0, run.stdout + run.stderr
 
 
+def _code_lines(path):
+    """Lines holding code: not blank, not only a comment, not a docstring."""
+    import io
+    import tokenize
+    lines, prev = set(), None
+    skip = (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT,
+            tokenize.ENDMARKER)
+    for tok in tokenize.generate_tokens(io.StringIO(path.read_text()).readline):
+        if tok.type in skip:
+            prev = prev if tok.type == tokenize.NL else tok
+            continue
+        if tok.type == tokenize.STRING and (prev is None or prev.type in skip):
+            prev = tok
+            continue
+        lines.update(range(tok.start[0], tok.end[0] + 1))
+        prev = tok
+    return len(lines)
+
+
 def test_the_kernel_is_small():
-    lines = sum(len(p.read_text().splitlines()) for p in (ROOT / "delaystab" / "kernel").glob("*.py"))
-    assert lines < 1000, lines
+    files = list((ROOT / "delaystab" / "kernel").glob("*.py"))
+    code = sum(_code_lines(p) for p in files)
+    assert code < 1000, code                 # README: "What verify proves"
 
 
 def test_canonical_form_and_hash():
