@@ -86,7 +86,7 @@ class Model:
     def from_json(cls, data) -> "Model":
         fields(data, {"states", "A", "delays", "sha256"}, set(), "model")
         n = data["states"]
-        if not isinstance(n, int) or n < 1:
+        if type(n) is not int or n < 1:
             raise FormatError("model.states: expected a positive integer")
         A = matrix(data["A"], "model.A", (n, n))
         if not isinstance(data["delays"], list) or not data["delays"]:

@@ -2,9 +2,12 @@
 
 - `system`: the exact rational system (and its exact reduction to the disagreement);
 - `ops`, `criterion`: the shared program form, in floats for cvxpy and in balls for proofs;
-- the criteria: `delay_independent`, `jensen`, `wirtinger`, `bessel_legendre`;
+- the criteria: `delay_independent`, `jensen`, `wirtinger`, `bessel_legendre`,
+  `time_varying` (their definitions live in the trusted kernel, `delaystab.kernel`, which
+  checks certificates without any of this package);
 - `search`: solving and proving at chosen delays, the largest certified delay;
-- `verify`: ball-arithmetic definiteness proofs; `certificate`: the JSON certificate;
+- `verify`: the kernel's ball-arithmetic definiteness proofs; `certificate`: the JSON
+  certificate (docs/certificate-format.md);
 - `hierarchy`: ``delaystab certify``'s table.
 """
 
