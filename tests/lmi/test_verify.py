@@ -66,7 +66,7 @@ def test_not_a_certificate():
         verify({"format": "something else"})
 
 
-def test_consensus_certificate_rechecks_the_reduction():
+def test_consensus_certificate_rechecks_the_reduction(tmp_path, capsys):
     r = certify(delaystab.derive(EXAMPLES / "paper_three_arms.yaml"),
                 methods=[("jensen", None)], kinds=("point",), tau_max=2.0)
     data = next(row for row in r.rows if row.method == "jensen").certificate.to_json()
@@ -76,6 +76,11 @@ def test_consensus_certificate_rechecks_the_reduction():
     bad = _unhashed(data)
     bad["reduction"]["W"][0][0] = "5"
     assert not verify(bad)[0].verified
+    path = tmp_path / "c.json"
+    path.write_text(json.dumps(data))            # the model is the original, unreduced system
+    assert main(["verify", str(path), str(EXAMPLES / "paper_three_arms.yaml")]) == 0
+    assert main(["verify", str(path), str(EXAMPLES / "self_delayed_ring.yaml")]) == 1
+    assert "NOT the system of" in capsys.readouterr().out
 
 
 def test_verify_binds_the_certificate_to_its_model(certificate, tmp_path, capsys):
