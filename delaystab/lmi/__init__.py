@@ -2,9 +2,12 @@
 
 - `system`: the exact rational system (and its exact reduction to the disagreement);
 - `ops`, `criterion`: the shared program form, in floats for cvxpy and in balls for proofs;
-- the criteria: `delay_independent`, `jensen`, `wirtinger`, `bessel_legendre`;
+- the criteria: `delay_independent`, `jensen`, `wirtinger`, `bessel_legendre`,
+  `time_varying` (their definitions live in the trusted kernel, `delaystab.kernel`, which
+  checks certificates without any of this package);
 - `search`: solving and proving at chosen delays, the largest certified delay;
-- `verify`: ball-arithmetic definiteness proofs; `certificate`: the JSON certificate;
+- `verify`: the kernel's ball-arithmetic definiteness proofs; `certificate`: the JSON
+  certificate (docs/certificate-format.md);
 - `hierarchy`: ``delaystab certify``'s table.
 """
 
@@ -13,6 +16,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ..errors import CertificationError
 from .certificate import Certificate, Verification
 from .certificate import verify as _verify_data
 from .hierarchy import Report, Row
@@ -30,15 +34,20 @@ def certify(source, **options) -> Report:
 
 
 def verify(certificate) -> list[Verification]:
-    """Re-check certificates: a path to a JSON file (one certificate or a bundle), JSON data
-    or a `Certificate`. Returns one `Verification` per certificate."""
+    """Re-check certificates with the trusted kernel (`delaystab.kernel.checker`): a path to a
+    JSON file (one certificate, a list or a bundle), JSON data or a `Certificate`. Returns
+    one `Verification` (the kernel's `Result`) per certificate."""
+    from ..kernel import FormatError, certificates
     if isinstance(certificate, Certificate):
         data = [certificate.to_json()]
     elif isinstance(certificate, (str, Path)):
         loaded = json.loads(Path(certificate).read_text(encoding="utf-8"))
-        data = loaded.get("certificates", [loaded]) if isinstance(loaded, dict) else loaded
+        data = certificates(loaded)
     elif isinstance(certificate, dict):
-        data = certificate.get("certificates", [certificate])
+        try:
+            data = certificates(certificate)
+        except FormatError as err:
+            raise CertificationError(str(err)) from None
     else:
         data = list(certificate)
     return [_verify_data(d) for d in data]
