@@ -116,7 +116,7 @@ def _roots_text(sp) -> list[str]:
 
 
 def _cmd_exact(args) -> int:
-    from .exact import exact
+    from .exact_analysis import exact
     from .errors import SpecError
 
     spec, symbolic, dde = _load_numeric(args)
@@ -161,7 +161,7 @@ def _plot_exact(args, spec, symbolic, dde, result):
     from .spectrum import spectral_abscissa
     from .symbolic.error_dde import derive
 
-    from .exact import abscissa_curve
+    from .exact_analysis import abscissa_curve
     curve = abscissa_curve(dde, result)
     gain_curve = None
     if args.gain_range:

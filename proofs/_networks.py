@@ -1,4 +1,5 @@
-"""Random network files for the proofs' randomised checks (support module, not a proof).
+"""Network files for the proofs (support module, not a proof): random ones for the randomised
+checks, and the seed's example in code (an installed package has no ``examples/``).
 
 Networks are built as YAML text and read by `delaystab.spec.loads`, so they pass the same
 validation as a user's file. Weights are exact: scalars, positive diagonals or integer SPD
@@ -78,3 +79,29 @@ def describe(net) -> str:
     """'the network R1-R2, R2-R3 (n = 2, pinned: R1)' for messages."""
     pins = f", pinned: {', '.join(a for a, _ in net.pinning)}" if net.pinning else ""
     return f"the network {', '.join(e.label for e in net.edges)} (n = {net.dof}{pins})"
+
+
+def seed_example() -> dict:
+    """The data of examples/paper_three_arms.yaml (the seed's section 6 and Table 1) without
+    its ``disturbances`` (the proofs run it without the measurement error), as plain Python
+    for ``yaml.safe_dump``: three 3-DOF planar arms (masses [kg], lengths [m]), Lambda_ij = 2 I
+    on the complete graph, tau = 0.4 s. tests/test_packaging.py checks it against the file."""
+    return {
+        "name": "Three cooperative 3-DOF arms (seed, section 6)",
+        "dof": 3,
+        "agents": ["R1", "R2", "R3"],
+        "coupling": {"scheme": "cross-coupled",
+                     "edges": [{"between": ["R1", "R2"], "weight": 2.0},
+                               {"between": ["R2", "R3"], "weight": 2.0},
+                               {"between": ["R1", "R3"], "weight": 2.0}]},
+        "delay": {"tau": 0.4},
+        "robot": {"model": "planar-rods", "gravity": 9.81,
+                  "links": [{"mass": 8.0, "length": 0.4}, {"mass": 6.0, "length": 0.3},
+                            {"mass": 0.5, "length": 0.3}]},
+        "controller": {"lambda": 5.0, "K": 20.0, "boundary_layer": 0.05, "law": "corrected"},
+        "reference": {"q_d": ["0.5*sin(t)", "0.4*sin(t)", "0.3*sin(t)"]},
+        "initial": {"offset": {"R1": [0.1, 0.1, 0.1], "R2": [-0.1, -0.1, -0.1],
+                               "R3": [0.05, 0.05, 0.05]},
+                    "velocity": "zero", "history": "constant"},
+        "simulation": {"t_end": 10.0, "dt": 0.001},
+    }

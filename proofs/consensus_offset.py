@@ -56,7 +56,6 @@ STATEMENT = ("Cross-coupled, no pinning: A + B = -L is singular for every delay;
 SEED_EQUATIONS = ("26", "27", "28", "30", "31")
 
 T = sp.Symbol("t", real=True)
-EXAMPLE = __import__("pathlib").Path(__file__).resolve().parent.parent / "examples" / "paper_three_arms.yaml"
 
 #: The seed's setting: three 3-DOF arms, Lambda_ij = 2 I on the complete graph, tau = 0.4,
 #: and the initial offsets of examples/paper_three_arms.yaml.
@@ -156,9 +155,7 @@ def _full_loop(history: str, conserved, offset, t_end: float = 15.0, t1: float =
     from delaystab.sim import simulate
     from delaystab.spec import loads
 
-    with open(EXAMPLE, encoding="utf-8") as f:
-        data = yaml.safe_load(f)
-    data.pop("disturbances", None)
+    data = _networks.seed_example()                    # examples/paper_three_arms.yaml
     data["reference"] = {"q_d": ["0.3", "0.2", "0.1"]}
     data["initial"]["history"] = history
     data["simulation"] = {"t_end": t_end, "dt": 0.001}

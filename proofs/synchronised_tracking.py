@@ -47,9 +47,6 @@ STATEMENT = ("Synchronised mode (regular graph, scalar weights, degree D): Q/Q_d
 SEED_EQUATIONS = ("29", "30", "31")
 
 
-EXAMPLE = __import__("pathlib").Path(__file__).resolve().parent.parent / "examples" / "paper_three_arms.yaml"
-
-
 def transfer(s, D, tau, k=0):
     """Q/Q_d of the synchronised mode (k: pinning gain on every agent)."""
     return (s + k) / (s + k + D * (1 - sp.exp(-s * tau)))
@@ -95,9 +92,7 @@ def _full_loop(t_end: float = 30.0):
     from delaystab.sim import simulate
     from delaystab.spec import loads
 
-    with open(EXAMPLE, encoding="utf-8") as f:
-        data = yaml.safe_load(f)
-    data.pop("disturbances", None)
+    data = _networks.seed_example()                    # examples/paper_three_arms.yaml
     data["simulation"] = {"t_end": t_end, "dt": 0.001}
     run = simulate(loads(yaml.safe_dump(data), file="seed-no-error.yaml"))
     t, z = run.t, run.zeta[0]

@@ -5,7 +5,7 @@ import pytest
 
 import delaystab
 from delaystab.cli import main
-from delaystab.exact import exact
+from delaystab.exact_analysis import exact
 
 from conftest import EXAMPLES
 

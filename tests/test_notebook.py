@@ -4,7 +4,7 @@ the certify report and a certificate."""
 from html.parser import HTMLParser
 
 from delaystab import derive
-from delaystab.exact import exact
+from delaystab.exact_analysis import exact
 from delaystab.lmi import certify
 
 from conftest import EXAMPLES

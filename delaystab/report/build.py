@@ -136,7 +136,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     progress: called with (stage name, fraction done) as the stages run.
     """
     from .. import spec as specs
-    from ..exact import abscissa_curve, exact
+    from ..exact_analysis import abscissa_curve, exact
     from ..lmi import certify
     from ..symbolic.error_dde import derive
     from .figures import network_graph, png_data_uri, stability_figure
@@ -330,7 +330,7 @@ def render(data: ReportData) -> str:
     """The report as one self-contained HTML page."""
     import jinja2
     env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(Path(__file__).parent / "templates")),
+        loader=jinja2.PackageLoader("delaystab.report", "templates"),   # inside the package
         autoescape=jinja2.select_autoescape(["html", "j2"]), trim_blocks=True, lstrip_blocks=True)
     env.filters["num"] = lambda v, d=8: "-" if v is None else ("inf" if v == float("inf") else f"{v:.{d}g}")
     template = env.get_template("report.html.j2")
