@@ -7,43 +7,146 @@ symbolic) -> `ErrorDDE.numeric` (a `LinearDDE`) -> analyses.
 >>> dde = delaystab.derive("examples/paper_three_arms.yaml")
 >>> dde.numeric().consensus_dimension
 3
+
+Every name below is imported on first use (PEP 562), so ``import delaystab`` and the command
+line's start-up do not pay for sympy, cvxpy, numba, python-control or matplotlib until a
+command needs them. No submodule has the name of a public function (the exact analysis lives
+in `delaystab.exact_analysis`), so importing a submodule never replaces one.
 """
+
+from __future__ import annotations
+
+import importlib
+
+from .errors import CertificationError, DelaystabError, SpecError
 
 __version__ = "0.1.0"
 
-from .dde import DelayTerm, ForcingTerm, LinearDDE
-from .delay import Delay
-from .errors import CertificationError, DelaystabError, SpecError
-from .network import Edge, Network
-from .raw_system import RawSystem
-from .spec import load, loads, with_values
-from .symbolic.error_dde import ErrorDDE, derive
+#: public name -> the submodule that defines it (imported on first access)
+_LAZY = {
+    "DelayTerm": "dde", "ForcingTerm": "dde", "LinearDDE": "dde",
+    "Delay": "delay",
+    "Edge": "network", "Network": "network",
+    "RawSystem": "raw_system",
+    "load": "spec", "loads": "spec", "with_values": "spec",
+    "ErrorDDE": "symbolic.error_dde", "derive": "symbolic.error_dde",
+}
 
 
-def exact(dde, **options):
-    """The exact stability analysis: `delaystab.exact.exact`."""
-    from .exact import exact as run
-    return run(dde, **options)
+def __getattr__(name):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'delaystab' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
 
 
-def certify(source, **options):
-    """Lyapunov–Krasovskii certificates beside the exact margin: `delaystab.lmi.certify`
-    (imported on first use, since it loads cvxpy)."""
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
+
+def exact(dde, *, tau=None, roots=10, tau_max=None, pade=False, gains=False, method="auto",
+          check=True, progress=None):
+    """The exact stability analysis of a linear DDE: what ``delaystab exact`` prints.
+
+    Returns an `ExactAnalysis` (`delaystab.exact_analysis.exact`): the rightmost roots at the
+    nominal delay, every imaginary-axis crossing up to ``tau_max``, the stability intervals
+    and the delay margin [s] (along the ray of the delays, scaled together), cross-checked
+    against the spectral abscissa.
+
+    Parameters
+    ----------
+    dde: a `LinearDDE` (an `ErrorDDE` is converted with ``numeric()``).
+    tau: compute the roots with the largest delay equal to ``tau`` [s] (the others scaled
+        along the ray); default None, the system's delays.
+    roots: how many rightmost roots (default 10).
+    tau_max: examine the largest delay on [0, tau_max] [s] (default None: the larger of 10 s
+        and ten times the nominal largest delay).
+    pade: also compute Padé orders 1..8 predictions of the margin (default False).
+    gains: also compute the exact peak (L2) gains (default False).
+    method: crossing method, ``"auto"`` (default) | ``"sweep"`` | ``"kronecker"``.
+    check: cross-check the intervals against the spectral abscissa (default True).
+    progress: called with (stage, fraction done) as the stages end (default None).
+    """
+    from .exact_analysis import exact as run
+    return run(dde, tau=tau, roots=roots, tau_max=tau_max, pade=pade, gains=gains,
+               method=method, check=check, progress=progress)
+
+
+def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rtol=1e-6,
+            decay=None, rate="file", l2=False, progress=None):
+    """Lyapunov–Krasovskii certificates of the delay margin beside the exact margin: what
+    ``delaystab certify`` prints (cvxpy is imported on first use).
+
+    Returns a `delaystab.lmi.Report` (rows of certified delays [s], each with its
+    `Certificate` proven in ball arithmetic, and the verdict at the nominal delay); see
+    `delaystab.lmi.hierarchy.certify`.
+
+    Parameters
+    ----------
+    source: an `ErrorDDE`, a `LinearDDE` or the path of a network file.
+    methods: [(method, order)], e.g. ``[("bessel-legendre", 3)]`` (default None: the
+        hierarchy delay-independent, Jensen, Wirtinger, Bessel–Legendre orders 2 and 3).
+    kinds: the claims searched: ``"range"``, ``"point"``, ``"time-varying"`` (default None:
+        range and point, and time-varying too when the file's delay is time-varying).
+    solver: ``"auto"`` (default: Clarabel, SCS for large programs), ``"clarabel"`` or ``"scs"``.
+    tau_max: the largest delay [s] searched when the exact margin is infinite (default None:
+        the larger of 10 s and ten times the nominal delay).
+    rtol: relative tolerance of the searches for the largest certified delay (default 1e-6).
+    decay: a decay rate alpha [1/s] to certify as well (default None: added automatically,
+        at half the exact rate, only when the system is stable for every delay).
+    rate: the bound mu on the delay's rate |tau'(t)| for time-varying claims: a number, None
+        (unknown rate) or ``"file"`` (default: the file's, unknown if it gives none).
+    l2: also certify a bound on the L2 gain from d(t) to the state at the nominal delay
+        (default False).
+    progress: called with (the row just finished, fraction done) (default None).
+    """
     from .lmi import certify as run
-    return run(source, **options)
+    return run(source, methods=methods, kinds=kinds, solver=solver, tau_max=tau_max,
+               rtol=rtol, decay=decay, rate=rate, l2=l2, progress=progress)
 
 
 def verify(certificate):
-    """Re-check a certificate (a path, JSON data or a `Certificate`) without any solver."""
+    """Re-check certificates without any solver (ball arithmetic only): what ``delaystab
+    verify`` does.
+
+    ``certificate`` is the path of a JSON file (one certificate or a bundle written by
+    ``certify --out``), JSON data, or a `Certificate`. Returns a list of
+    `delaystab.lmi.Verification`, one per certificate (``.verified`` and the checks made).
+    """
     from .lmi import verify as run
     return run(certificate)
 
 
-def simulate(source, **options):
-    """Simulate a network file in the time domain: `delaystab.sim.simulate` (imported on
-    first use, since it loads numba)."""
+def simulate(source, *, tau=None, sweep=None, seeds=None, linear=False, t_end=None, dt=None,
+             record_dt=None, values=None, progress=None):
+    """Simulate a network file, a `Network` or a `RawSystem` in time: what ``delaystab
+    simulate`` runs (numba is imported, and the kernels compiled or loaded from the cache, on
+    first use).
+
+    Returns a `delaystab.sim.SimulationResult`: ``t`` [s] (T,), ``q`` [rad], ``dq`` [rad/s],
+    ``u`` [N m], ``s`` of shape (scenarios, T, p, n), ``q_d`` (T, n); see
+    `delaystab.sim.simulate`.
+
+    Parameters
+    ----------
+    source: a path, a `Network` or a `RawSystem`.
+    tau: one constant delay [s] for every edge, replacing the file's delays (default None).
+    sweep: delays [s], one scenario each, run as one batch (default None).
+    seeds: noise seeds, one scenario each: Monte-Carlo runs of measurement noise (default
+        None).
+    linear: integrate the linear error DDE instead of the arms (default False).
+    t_end, dt, record_dt: override the file's ``simulation`` values [s] (default None: the
+        file's).
+    values: values of the file's parameters, e.g. ``{"a": 2}`` like ``--set`` (default None).
+    progress: called with the fraction done (default None).
+
+    Raises `SpecError` for bad input.
+    """
     from .sim import simulate as run
-    return run(source, **options)
+    return run(source, tau=tau, sweep=sweep, seeds=seeds, linear=linear, t_end=t_end, dt=dt,
+               record_dt=record_dt, values=values, progress=progress)
 
 
 __all__ = [

@@ -15,7 +15,6 @@ import numpy as np
 
 from . import __version__
 from .errors import DelaystabError, SpecError
-from .expression import parse_assignment
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_INPUT, EXIT_FAILURE = 0, 1, 2, 3
 
@@ -28,6 +27,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _values(assignments: list[str]) -> dict:
+    from .expression import parse_assignment      # sympy: imported by the commands, not --help
+
     values = {}
     for item in assignments or []:
         for part in item.split(","):
@@ -137,10 +138,9 @@ def _cmd_exact(args) -> int:
             raise SpecError(f"the file has no parameter {name!r} (its parameters: "
                             f"{', '.join(symbolic.parameters) or 'none'}; or give LO:HI to scale "
                             "all coupling weights)", key="--gain-range")
-    pade = args.pade if args.pade is not None else dde.n_states <= 30
     bar = _progress(args, "exact")
     try:
-        result = exact(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max, pade=pade,
+        result = exact(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max, pade=args.pade,
                        gains=args.gains, method=args.method, check=not args.no_check,
                        progress=bar)
     finally:
@@ -690,9 +690,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "against a factor on all coupling weights (no NAME)")
     p.add_argument("--method", choices=["auto", "sweep", "kronecker"], default="auto",
                    help="how to find the crossings (default auto)")
-    p.add_argument("--pade", dest="pade", action="store_true", default=None,
-                   help="compare with Padé approximations (default for <= 30 states)")
-    p.add_argument("--no-pade", dest="pade", action="store_false")
+    p.add_argument("--pade", dest="pade", action="store_true", default=False,
+                   help="compare with Padé approximations of order 1-8 (default off, as in "
+                        "the library)")
+    p.add_argument("--no-pade", dest="pade", action="store_false", help=argparse.SUPPRESS)
     p.add_argument("--gains", action="store_true", help="exact peak (L2) gains")
     p.add_argument("--no-check", action="store_true", help="skip the cross-check")
     p.add_argument("--json", action="store_true", help="print one JSON object")

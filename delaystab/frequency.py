@@ -8,7 +8,8 @@ so zeta = Delta^{-1} F(s) q_d with F(s) = sum_m F_m e^{-s s_m}, and the position
 q = zeta + (1 (x) I_n) q_d follow the reference through Delta^{-1} F + 1 (x) I_n.
 
 Responses are handed out as `control.FrequencyResponseData` so that python-control's
-``bode_plot``, norms and tools apply directly.
+``bode_plot``, norms and tools apply directly. python-control is imported where it is used
+(it takes about a second to import), not when this module is.
 """
 
 from __future__ import annotations
@@ -17,7 +18,6 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
-import control
 import numpy as np
 from scipy.optimize import minimize_scalar
 
@@ -72,6 +72,8 @@ def frequency_response(dde: LinearDDE, omega=None, *, input: str = "d",
                        output: str = "state") -> control.FrequencyResponseData:
     """`response` as a python-control ``FrequencyResponseData`` (omega in rad/s; default a
     logarithmic grid around the system's frequencies)."""
+    import control
+
     if omega is None:
         omega = default_frequencies(dde)
     omega = np.asarray(omega, dtype=float)
@@ -174,6 +176,8 @@ def pade_system(dde: LinearDDE, order: int, factor: float = 1.0) -> np.ndarray:
 @lru_cache(maxsize=None)
 def _unit_pade(order: int):
     """A state-space realisation (a, b, c, d) of the Padé approximant of e^{-s}."""
+    import control
+
     ss = control.ss(control.tf(*control.pade(1.0, order)))
     a, b, c, d = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (ss.A, ss.B, ss.C, ss.D))
     return a, b, c, float(d[0, 0])

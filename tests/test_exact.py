@@ -56,10 +56,12 @@ def test_cli_exact_every_example(path, capsys, tmp_path):
 def test_cli_exact_text_plot_and_exit_codes(capsys, tmp_path):
     chart = tmp_path / "chart.png"
     assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p193.yaml"), "--plot", str(chart),
-                 "--gain-range", "0.5:1.5:5"]) == 0
+                 "--gain-range", "0.5:1.5:5", "--pade"]) == 0
     out = capsys.readouterr().out
     assert "stable only for delays in (0.1001682685, 1.717858178)" in out
     assert "Padé" in out and chart.stat().st_size > 10000
+    assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p193.yaml")]) == 0   # as the library:
+    assert "Padé" not in capsys.readouterr().out                                # no Padé unless asked
     assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p192.yaml"), "--tau", "7"]) == 1
     capsys.readouterr()
     assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p192.yaml"), "--tau", "-1"]) == 2

@@ -3,22 +3,25 @@
 `overview` is what ``delaystab simulate --plot`` draws: per joint, the robots' positions
 against q_d, their velocities and their torques. `seed_joint` and `seed_torques` draw the
 seed's Figs. 1-3 and 4 (section 6) from a run with and one without the measurement error.
-Functions return a `matplotlib.figure.Figure`; the caller saves it.
+Functions return a `matplotlib.figure.Figure`; the caller saves it. matplotlib is imported
+by the first figure (headless Agg backend), not with this module.
 """
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .result import SimulationResult  # noqa: E402
+from .result import SimulationResult
 
 COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown",
            "tab:pink", "tab:olive", "tab:cyan", "tab:gray")
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
 
 
 def _colour(k):
@@ -32,6 +35,7 @@ def overview(result: SimulationResult, scenario: int = 0):
         return sweep(result)
     n = result.dof
     robots = result.kind == "closed-loop"
+    plt = _pyplot()
     fig, axes = plt.subplots(n, 3, figsize=(13, 2.6 * n + 0.8), sharex=True, squeeze=False)
     t = result.t
     for k in range(n):
@@ -63,6 +67,7 @@ def overview(result: SimulationResult, scenario: int = 0):
 
 def sweep(result: SimulationResult):
     """The disagreement max_i |q_i - mean q| against time, one curve per delay."""
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     dis = result.disagreement()
     cmap = plt.get_cmap("viridis")
@@ -84,6 +89,7 @@ def seed_joint(with_error: SimulationResult, without_error: SimulationResult, jo
                error_label: str = "R+MErrors", clean_label: str = "R-MErrors"):
     """Seed Figs. 1-3 for joint ``joint`` (0-based): (a) positions of all robots against
     q_d, (b) velocities; solid with the measurement error, dashed without."""
+    plt = _pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.6))
     t = with_error.t
     a.plot(t, with_error.q_d[:, joint], color="black", lw=2.0, label="q_d")
@@ -114,6 +120,7 @@ def seed_torques(with_error: SimulationResult, without_error: SimulationResult,
     affected robot in black; (b) an enlarged window of joint ``joint``'s torques, dotted with
     the error and continuous without."""
     n = with_error.dof
+    plt = _pyplot()
     fig = plt.figure(figsize=(13, 2.3 * n + 1.0))
     grid = fig.add_gridspec(n, 2, width_ratios=(1.6, 1.0))
     t = with_error.t
