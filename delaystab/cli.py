@@ -146,7 +146,9 @@ def _cmd_exact(args) -> int:
     finally:
         _closing(bar)
     if args.plot:
-        _plot_exact(args, spec, symbolic, dde, result)
+        from threadpoolctl import threadpool_limits
+        with threadpool_limits(limits=1, user_api="blas"):     # as the analysis itself
+            _plot_exact(args, spec, symbolic, dde, result)
     if args.json:
         _print_json(result.to_json())
     else:

@@ -17,6 +17,8 @@ import math
 import time
 from dataclasses import dataclass, field
 
+from threadpoolctl import threadpool_limits
+
 from .crossings import DelayStability, stability_intervals
 from .dde import LinearDDE
 from .frequency import PadeMargin, PeakGain, pade_margins, peak_gain
@@ -143,7 +145,15 @@ def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
     method: crossing method, ``auto`` | ``sweep`` | ``kronecker``.
     check: cross-check the intervals against the spectral abscissa.
     progress: called with (stage, fraction done) as the stages end.
+
+    Runs with one BLAS thread throughout (the roots, crossings, Padé and gains; see
+    `spectrum.rightmost_roots` for the measurement behind it).
     """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress)
+
+
+def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress) -> ExactAnalysis:
     if hasattr(dde, "numeric") and not isinstance(dde, LinearDDE):
         dde = dde.numeric()
     stages = ["roots", "crossings"] + (["pade"] if pade else []) + (["gains"] if gains else [])

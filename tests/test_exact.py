@@ -70,3 +70,19 @@ def test_cli_exact_text_plot_and_exit_codes(capsys, tmp_path):
     assert "need values" in capsys.readouterr().err
     assert main(["exact", str(EXAMPLES / "symbolic_ring.yaml"), "--set", "a=2,h=0.4",
                  "--gain-range", "x:y"]) == 2
+
+
+def test_exact_runs_with_one_blas_thread():
+    """The README's promise: every stage of the analysis (roots, crossings, Padé, gains) runs
+    with one BLAS thread, whatever the machine's default."""
+    from threadpoolctl import threadpool_info
+
+    seen = []
+
+    def progress(stage, fraction):
+        seen.append((stage, [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]))
+
+    exact(delaystab.derive(EXAMPLES / "benchmarks" / "gu_p193.yaml"), pade=True, gains=True,
+          progress=progress)
+    assert [s for s, _ in seen] == ["roots", "crossings", "pade", "gains"]
+    assert all(counts and set(counts) == {1} for _, counts in seen), seen
