@@ -15,7 +15,6 @@ import numpy as np
 
 from . import __version__
 from .errors import DelaystabError, SpecError
-from .expression import parse_assignment
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_INPUT, EXIT_FAILURE = 0, 1, 2, 3
 
@@ -28,6 +27,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _values(assignments: list[str]) -> dict:
+    from .expression import parse_assignment      # sympy: imported by the commands, not --help
+
     values = {}
     for item in assignments or []:
         for part in item.split(","):
@@ -116,7 +117,7 @@ def _roots_text(sp) -> list[str]:
 
 
 def _cmd_exact(args) -> int:
-    from .exact import exact
+    from .exact_analysis import exact
     from .errors import SpecError
 
     spec, symbolic, dde = _load_numeric(args)
@@ -137,16 +138,17 @@ def _cmd_exact(args) -> int:
             raise SpecError(f"the file has no parameter {name!r} (its parameters: "
                             f"{', '.join(symbolic.parameters) or 'none'}; or give LO:HI to scale "
                             "all coupling weights)", key="--gain-range")
-    pade = args.pade if args.pade is not None else dde.n_states <= 30
     bar = _progress(args, "exact")
     try:
-        result = exact(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max, pade=pade,
+        result = exact(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max, pade=args.pade,
                        gains=args.gains, method=args.method, check=not args.no_check,
                        progress=bar)
     finally:
         _closing(bar)
     if args.plot:
-        _plot_exact(args, spec, symbolic, dde, result)
+        from threadpoolctl import threadpool_limits
+        with threadpool_limits(limits=1, user_api="blas"):     # as the analysis itself
+            _plot_exact(args, spec, symbolic, dde, result)
     if args.json:
         _print_json(result.to_json())
     else:
@@ -161,7 +163,7 @@ def _plot_exact(args, spec, symbolic, dde, result):
     from .spectrum import spectral_abscissa
     from .symbolic.error_dde import derive
 
-    from .exact import abscissa_curve
+    from .exact_analysis import abscissa_curve
     curve = abscissa_curve(dde, result)
     gain_curve = None
     if args.gain_range:
@@ -738,9 +740,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "against a factor on all coupling weights (no NAME)")
     p.add_argument("--method", choices=["auto", "sweep", "kronecker"], default="auto",
                    help="how to find the crossings (default auto)")
-    p.add_argument("--pade", dest="pade", action="store_true", default=None,
-                   help="compare with Padé approximations (default for <= 30 states)")
-    p.add_argument("--no-pade", dest="pade", action="store_false")
+    p.add_argument("--pade", dest="pade", action="store_true", default=False,
+                   help="compare with Padé approximations of order 1-8 (default off, as in "
+                        "the library)")
+    p.add_argument("--no-pade", dest="pade", action="store_false", help=argparse.SUPPRESS)
     p.add_argument("--gains", action="store_true", help="exact peak (L2) gains")
     p.add_argument("--no-check", action="store_true", help="skip the cross-check")
     p.add_argument("--json", action="store_true", help="print one JSON object")

@@ -5,7 +5,7 @@ import pytest
 
 import delaystab
 from delaystab.cli import main
-from delaystab.exact import exact
+from delaystab.exact_analysis import exact
 
 from conftest import EXAMPLES
 
@@ -56,10 +56,12 @@ def test_cli_exact_every_example(path, capsys, tmp_path):
 def test_cli_exact_text_plot_and_exit_codes(capsys, tmp_path):
     chart = tmp_path / "chart.png"
     assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p193.yaml"), "--plot", str(chart),
-                 "--gain-range", "0.5:1.5:5"]) == 0
+                 "--gain-range", "0.5:1.5:5", "--pade"]) == 0
     out = capsys.readouterr().out
     assert "stable only for delays in (0.1001682685, 1.717858178)" in out
     assert "Padé" in out and chart.stat().st_size > 10000
+    assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p193.yaml")]) == 0   # as the library:
+    assert "Padé" not in capsys.readouterr().out                                # no Padé unless asked
     assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p192.yaml"), "--tau", "7"]) == 1
     capsys.readouterr()
     assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p192.yaml"), "--tau", "-1"]) == 2
@@ -95,3 +97,19 @@ def test_a_disagreement_between_methods_is_an_error_not_a_result(monkeypatch, ca
         exact(dde)
     assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p192.yaml")]) == 3
     assert "disagree" in capsys.readouterr().err
+
+
+def test_exact_runs_with_one_blas_thread():
+    """The README's promise: every stage of the analysis (roots, crossings, Padé, gains) runs
+    with one BLAS thread, whatever the machine's default."""
+    from threadpoolctl import threadpool_info
+
+    seen = []
+
+    def progress(stage, fraction):
+        seen.append((stage, [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]))
+
+    exact(delaystab.derive(EXAMPLES / "benchmarks" / "gu_p193.yaml"), pade=True, gains=True,
+          progress=progress)
+    assert [s for s, _ in seen] == ["roots", "crossings", "pade", "gains"]
+    assert all(counts and set(counts) == {1} for _, counts in seen), seen
