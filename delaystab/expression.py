@@ -12,6 +12,7 @@ exact and the numeric matrices are the correctly rounded floats of what the user
 from __future__ import annotations
 
 import ast
+import difflib
 import math
 import re
 
@@ -58,7 +59,7 @@ def number(x: float | int) -> sp.Rational:
     return sp.Rational(repr(x))
 
 
-def parse(value, *, allow_time: bool = False) -> sp.Expr:
+def parse(value, *, allow_time: bool = False, declared=None) -> sp.Expr:
     """A number or an expression string -> sympy expression.
 
     Parameters
@@ -68,6 +69,10 @@ def parse(value, *, allow_time: bool = False) -> sp.Expr:
         ``"0.5*sin(t)"``.
     allow_time:
         whether the time ``t`` may appear (references and disturbances only).
+    declared:
+        the names that may appear as parameters (a network file's top-level
+        ``parameters:`` list); any other name is an error with a hint. None accepts every
+        well-formed name (library use, ``--set`` values).
 
     Raises
     ------
@@ -88,7 +93,7 @@ def parse(value, *, allow_time: bool = False) -> sp.Expr:
         tree = ast.parse(text.replace("^", "**"), mode="eval")
     except SyntaxError:
         raise SpecError(f"cannot parse expression {value!r}") from None
-    expr = _convert(tree.body, text, allow_time)
+    expr = _convert(tree.body, text, allow_time, declared)
     if expr.is_number:
         if expr.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
             raise SpecError(f"{value!r} is not a finite number")
@@ -97,7 +102,7 @@ def parse(value, *, allow_time: bool = False) -> sp.Expr:
     return expr
 
 
-def _convert(node, text: str, allow_time: bool) -> sp.Expr:
+def _convert(node, text: str, allow_time: bool, declared) -> sp.Expr:
     if isinstance(node, ast.Constant):
         if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
             raise SpecError(f"unexpected {node.value!r} in expression {text!r}")
@@ -105,16 +110,16 @@ def _convert(node, text: str, allow_time: bool) -> sp.Expr:
             raise SpecError(f"{text!r} is not a finite number")
         return number(node.value)
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
-        operand = _convert(node.operand, text, allow_time)
+        operand = _convert(node.operand, text, allow_time, declared)
         return -operand if isinstance(node.op, ast.USub) else operand
     if isinstance(node, ast.BinOp) and type(node.op) in _OPERATORS:
-        left = _convert(node.left, text, allow_time)
-        right = _convert(node.right, text, allow_time)
+        left = _convert(node.left, text, allow_time, declared)
+        right = _convert(node.right, text, allow_time, declared)
         if isinstance(node.op, ast.Div) and right == 0:
             raise SpecError(f"division by zero in {text!r}")
         return _OPERATORS[type(node.op)](left, right)
     if isinstance(node, ast.Name):
-        return _name(node.id, text, allow_time)
+        return _name(node.id, text, allow_time, declared)
     if isinstance(node, ast.Call):
         if not isinstance(node.func, ast.Name) or node.func.id not in _FUNCTIONS:
             known = ", ".join(sorted(_FUNCTIONS))
@@ -122,11 +127,11 @@ def _convert(node, text: str, allow_time: bool) -> sp.Expr:
             raise SpecError(f"unknown function {name!r} in {text!r} (known: {known})")
         if node.keywords or len(node.args) != 1:
             raise SpecError(f"{node.func.id}() takes one argument in {text!r}")
-        return _FUNCTIONS[node.func.id](_convert(node.args[0], text, allow_time))
+        return _FUNCTIONS[node.func.id](_convert(node.args[0], text, allow_time, declared))
     raise SpecError(f"unsupported syntax in expression {text!r}")
 
 
-def _name(name: str, text: str, allow_time: bool) -> sp.Expr:
+def _name(name: str, text: str, allow_time: bool, declared) -> sp.Expr:
     if name in _CONSTANTS:
         return _CONSTANTS[name]
     if name in _RESERVED:
@@ -140,7 +145,40 @@ def _name(name: str, text: str, allow_time: bool) -> sp.Expr:
         raise SpecError(f"the time t cannot appear here ({text!r}): this value must be constant")
     if not _NAME.match(name):
         raise SpecError(f"{name!r} cannot name a parameter (letters, digits and _ only)")
+    if declared is not None and name not in declared:
+        raise SpecError(undeclared(name, text, declared))
     return parameter(name)
+
+
+def undeclared(name: str, text: str, declared) -> str:
+    """The message for a name used in ``text`` that the file does not declare."""
+    where = "" if text == name else f" in {text!r}"
+    close = difflib.get_close_matches(name, sorted(declared), n=1)
+    if close:
+        hint = f"did you mean {close[0]!r}?"
+    elif declared:
+        hint = "the declared parameters are " + ", ".join(sorted(declared)) + ";"
+    else:
+        hint = "did you mean a number?"
+    return (f"{name!r}{where} is not a declared parameter; {hint} parameters are declared "
+            "in a top-level 'parameters:' list")
+
+
+def name_problem(name) -> str | None:
+    """Why ``name`` cannot be declared as a parameter (None when it can)."""
+    if isinstance(name, bool) or not isinstance(name, str):
+        return f"a parameter's name must be a string, got {_show(name)}"
+    if name in _FUNCTIONS:
+        return f"{name!r} is a function (sqrt, sin, ...) and cannot name a parameter"
+    if name in _CONSTANTS:
+        return f"{name!r} is the constant {_CONSTANTS[name]} and cannot name a parameter"
+    if name == "t":
+        return "'t' is the time (references, disturbances) and cannot name a parameter"
+    if name in _RESERVED:
+        return f"{name!r} is reserved and cannot name a parameter"
+    if not _NAME.match(name):
+        return (f"{name!r} cannot name a parameter (a letter, then letters, digits and _)")
+    return None
 
 
 def parameter_names(expr) -> set[str]:

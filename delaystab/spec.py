@@ -7,8 +7,10 @@ setting, section 3) and a *raw linear DDE* (``system``). The simulator's section
 (``robot``, ``controller``, ``reference``, ``initial``, ``disturbances``, ``simulation``)
 are kept as given for the simulator, which validates them.
 
-Numbers may be replaced by expressions of named parameters (``weight: a``, ``tau: h/2``);
-`with_values` substitutes values for them and validates the result again.
+Numbers may be replaced by expressions of named parameters (``weight: a``, ``tau: h/2``),
+which the file declares in a top-level list ``parameters: [a, h]``; a name used but not
+declared is an error at load (most often a mistyped number, ``weight: "one"``). The values
+come from ``--set`` (`with_values` substitutes them and validates the result again).
 """
 
 from __future__ import annotations
@@ -29,8 +31,9 @@ from .yaml_source import Mapping, parse_yaml
 
 SIMULATION_SECTIONS = ("robot", "controller", "reference", "initial", "disturbances",
                        "simulation")
-_NETWORK_KEYS = ("name", "description", "dof", "agents", "coupling", "delay") + SIMULATION_SECTIONS
-_RAW_KEYS = ("name", "description", "system")
+_NETWORK_KEYS = (("name", "description", "parameters", "dof", "agents", "coupling", "delay")
+                 + SIMULATION_SECTIONS)
+_RAW_KEYS = ("name", "description", "parameters", "system")
 
 
 def load(path) -> Network | RawSystem:
@@ -62,12 +65,37 @@ def loads(text: str, *, file: str = "<string>") -> Network | RawSystem:
     if "system" in data and network_keys:
         r.fail("system", "a file is either a network (" + ", ".join(sorted(network_keys))
                + ") or a raw DDE (system), not both", data.line_of("system"))
-    if "system" in data:
-        return _raw_system(r, data)
-    if not network_keys:
+    if not network_keys and "system" not in data:
         r.fail(None, "neither a network (dof, agents, coupling, delay) nor a raw DDE (system)",
                getattr(data, "line", None))
-    return _network(r, data)
+    r.declared = _declared(r, data)
+    spec = _raw_system(r, data) if "system" in data else _network(r, data)
+    unused = [name for name in r.declared if name not in parameters(spec)]
+    if unused:
+        warning = (f"{file}: parameters: declared but used nowhere: " + ", ".join(unused))
+        spec = dataclasses.replace(spec, warnings=spec.warnings + (warning,))
+    return spec
+
+
+def _declared(r: "_Reader", data) -> dict[str, int | None]:
+    """The top-level ``parameters:`` list: name -> its line."""
+    if data.get("parameters") is None:
+        return {}
+    line = data.line_of("parameters")
+    if isinstance(data["parameters"], dict):
+        r.fail("parameters", "expected a list of names, e.g. parameters: [a, h] (their "
+               "values are given with --set a=2,h=0.4), got a mapping", line)
+    items = r.sequence(data["parameters"], "parameters", line)
+    out: dict[str, int | None] = {}
+    for k, name in enumerate(items):
+        where = items.line_of(k) if hasattr(items, "line_of") else line
+        problem = expression.name_problem(name)
+        if problem:
+            r.fail(f"parameters[{k}]", problem, where)
+        if name in out:
+            r.fail(f"parameters[{k}]", f"parameter {name!r} is declared twice", where)
+        out[name] = where
+    return out
 
 
 # --------------------------------------------------------------------------- networks
@@ -221,7 +249,8 @@ def with_values(spec: Network | RawSystem, values: dict) -> Network | RawSystem:
     subs = {}
     for name, value in values.items():
         if name not in known:
-            has = ", ".join(known) if known else "none"
+            has = (", ".join(known) if known else
+                   "none; a file declares them in a top-level 'parameters:' list")
             raise SpecError(f"the file has no parameter {name!r} (its parameters: {has})",
                             file=spec.file, key="--set")
         value = expression.parse(value) if not isinstance(value, sp.Basic) else value
@@ -270,6 +299,7 @@ class _Reader:
     def __init__(self, file: str | None, context: str = ""):
         self.file = file
         self.context = context   # prefix of every problem, e.g. "with a=2, "
+        self.declared = {}       # the file's parameters (names allowed in expressions)
 
     def fail(self, key, problem, line=None):
         raise SpecError(self.context + problem, file=self.file, key=key, line=line)
@@ -306,7 +336,7 @@ class _Reader:
 
     def expr(self, value, key, line) -> sp.Expr:
         try:
-            return expression.parse(value)
+            return expression.parse(value, declared=self.declared)
         except SpecError as err:
             self.fail(key, err.problem, line)
 

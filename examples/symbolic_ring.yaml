@@ -1,6 +1,7 @@
 # Weights and delay as parameters: 'delaystab derive' keeps them symbolic; numeric analyses
 # ask for values, e.g. --set a=2,h=0.4.
 name: Cross-coupled ring of four 1-DOF agents, weight a, delay h
+parameters: [a, h]            # every name used below must be declared here
 dof: 1
 agents: [N1, N2, N3, N4]
 coupling:

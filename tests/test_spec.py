@@ -142,6 +142,7 @@ def test_parameters_and_values():
 def test_symbolic_weight_symmetry_is_checked():
     with pytest.raises(SpecError, match="not symmetric"):
         specs.loads("""
+parameters: [k, c, d]
 dof: 2
 agents: [a, b]
 coupling: {edges: [{between: [a, b], weight: [[k, c], [d, k]]}]}
@@ -152,3 +153,30 @@ delay: {tau: 1}
 def test_library_api_is_reexported():
     assert delaystab.load is specs.load
     assert callable(delaystab.derive)
+
+
+def test_parameters_are_declared():
+    """A name in an expression must be declared in the top-level `parameters:` list; a
+    declared name nowhere used is a warning; raw systems declare them the same way."""
+    raw = specs.loads("parameters: [a, h]\nsystem:\n  A: [[-a]]\n  delays:\n"
+                      "    - {B: [[-1]], tau: h/2}\n", file="raw.yaml")
+    assert specs.parameters(raw) == ["a", "h"] and raw.warnings == ()
+    net = specs.loads("parameters: [a, unused]\ndof: 1\nagents: [x, y]\n"
+                      "coupling: {edges: [{between: [x, y], weight: 2*a}]}\ndelay: {tau: 1}\n",
+                      file="net.yaml")
+    assert specs.parameters(net) == ["a"]
+    assert net.warnings == ("net.yaml: parameters: declared but used nowhere: unused",)
+    with pytest.raises(SpecError) as info:
+        specs.loads("dof: 1\nagents: [x, y]\ncoupling: {edges: [{between: [x, y], "
+                    "weight: one}]}\ndelay: {tau: 1}\n", file="f.yaml")
+    assert str(info.value) == (
+        "f.yaml: coupling.edges[0].weight: 'one' is not a declared parameter; did you mean a "
+        "number? parameters are declared in a top-level 'parameters:' list (line 3)")
+
+
+def test_set_of_an_unknown_name_says_where_parameters_come_from(capsys):
+    path = str(EXAMPLES / "benchmarks" / "scalar_hayes.yaml")
+    assert main(["derive", path, "--set", "b=1"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"{path}: --set: the file has no parameter 'b' (its parameters: none; a file declares "
+        "them in a top-level 'parameters:' list)")

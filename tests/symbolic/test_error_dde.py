@@ -121,6 +121,7 @@ def test_symbolic_and_numeric_agree(data):
     if value is not None:
         first["weight"] = "w"
     data["delay"] = {"tau": "h"}
+    data["parameters"] = ["h"] + (["w"] if value is not None else [])
     net = load(data)
     symbolic = derive(net)
     values = {"h": 0.3} | ({"w": value} if value is not None else {})

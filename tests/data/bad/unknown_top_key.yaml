@@ -1,4 +1,4 @@
-# expect: delays: unknown key (expected one of: name, description, dof, agents, coupling, delay, robot
+# expect: delays: unknown key (expected one of: name, description, parameters, dof, agents, coupling, delay, robot
 dof: 3
 agents: [R1, R2, R3]
 coupling:
