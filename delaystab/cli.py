@@ -605,7 +605,8 @@ def _cmd_report(args) -> int:
     shown = " ".join(["delaystab report", args.file, "-o", args.out]
                      + (["--quick"] if args.quick else [])
                      + [f"--set {s}" for s in (args.set or [])]
-                     + (["--pdf", args.pdf] if args.pdf else []))
+                     + (["--pdf", args.pdf] if args.pdf else [])
+                     + (["--paper", args.paper] if args.pdf and args.paper != "a4" else []))
     bar = _progress(args, "report")
 
     def progress(stage, fraction):
@@ -622,7 +623,7 @@ def _cmd_report(args) -> int:
     html_text = render(data)
     Path(args.out).write_text(html_text, encoding="utf-8")
     if args.pdf:
-        write_pdf(html_text, args.pdf)
+        write_pdf(html_text, args.pdf, paper=args.paper)
     if args.json:
         _print_json({"file": args.file, "out": args.out, "pdf": args.pdf,
                      "verdict": data.verdict, "verdict_ok": data.verdict_ok,
@@ -824,6 +825,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--out", required=True, metavar="REPORT.html", help="the HTML file to write")
     p.add_argument("--pdf", metavar="REPORT.pdf",
                    help="also write a PDF (headless Chromium when installed, else WeasyPrint)")
+    p.add_argument("--paper", choices=("a4", "letter"), default="a4",
+                   help="the PDF's paper size (default: a4)")
     p.add_argument("--quick", action="store_true",
                    help="skip the long simulations (nonlinear arms and validation)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")

@@ -7,6 +7,7 @@ coupling:
   edges:
     - {between: [P1, P2], weight: 1.0}
     - {between: [P2, P3], weight: 1.0}
+  pinning: {P1: 1.0}
 delay: {max: 0.5, rate: 0.2}
 
 # Read by the simulator: tau(t) within the bounds above (0.05 .. 0.45 s, |tau'| <= 0.2).

@@ -1,6 +1,6 @@
 """Figures and reports of delaystab's analyses: `build` runs every stage on a file and
 returns a `ReportData`, `render` writes it as one self-contained HTML page, `write_pdf`
-converts that page with WeasyPrint (optional)."""
+converts that page to PDF (A4 or Letter) with headless Chromium or WeasyPrint (optional)."""
 
 from .build import ReportData, build, render, write_pdf
 

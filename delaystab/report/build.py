@@ -188,6 +188,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
                                0: "touching (no change)"}.get(c["direction"], str(c["direction"]))
     for g in ex.get("peak_gains", []):
         g["peak"] = g["value"]
+    data.sections["gains"] = _gains(num, spec, ex.get("peak_gains", []))
     for p in ex.get("pade", []):
         p["margin"] = p["delay_margin"]
     data.sections["exact"] = {"summary": analysis.summary(), "json": ex,
@@ -240,8 +241,67 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
         data.verdict = (f"Not certified at the nominal delay {nominal} s. Exact analysis: "
                         f"{analysis.summary()}.")
     data.seconds = seconds
-    data.provenance = _provenance(data.command, seconds)
+    data.provenance = _provenance(data.command, seconds, path)
     return data
+
+
+_GAIN_LABELS = {
+    ("d", "state"): ("the forcing d(t)", "the error state ζ (all states)"),
+    ("d", "disagreement"): ("the forcing d(t)", "the disagreement (ζ projected off the "
+                            "consensus subspace)"),
+}
+
+
+def _gains(num, spec, gains: list[dict]) -> list[dict]:
+    """The peak gains as rows with readable labels. The reference-to-position gain of
+    `delaystab.frequency` is that of the stacked output [q_1; ...; q_p] (sqrt(p) times a
+    robot's gain when the robots move alike); the report gives each robot's (the largest
+    over the robots, seed's q_d -> q_i) and the stacked one, each labelled."""
+    rows = []
+    for g in gains:
+        key = (g["input"], g["output"])
+        if key != ("reference", "position"):
+            src, dst = _GAIN_LABELS.get(key, key)
+            rows.append({"from": src, "to": dst, "peak": g["value"], "omega": g["omega"]})
+            continue
+        p = len(spec.agents) if isinstance(spec, Network) else 1
+        if g["value"] is not None and p > 1:
+            value, omega = per_robot_gain(num, p)
+            rows.append({"from": "the reference q_d", "to": "one robot's position q_i (the "
+                         "largest over the robots)", "peak": value, "omega": omega})
+        rows.append({"from": "the reference q_d", "to": f"the stacked positions [q_1; …; q_{p}] "
+                     f"of all {p} robots (√{p} × a robot's gain when they move alike)"
+                     if p > 1 else "the position q", "peak": g["value"], "omega": g["omega"]})
+    return rows
+
+
+def per_robot_gain(num, p: int) -> tuple[float, float]:
+    """sup over omega and over the robots i of the largest singular value of the response
+    from q_d to q_i (n x n; exact, `delaystab.frequency.response`), refined around the grid's
+    best point. Returns (gain, omega [rad/s])."""
+    import numpy as np
+    from scipy.optimize import minimize_scalar
+
+    from ..frequency import default_frequencies, response
+
+    n = num.n_states // p
+
+    def gain(w):
+        H = response(num, [w], input="reference", output="position")[:, :, 0]
+        return max(float(np.linalg.svd(H[i * n:(i + 1) * n], compute_uv=False)[0])
+                   for i in range(p))
+
+    grid = default_frequencies(num, 300)
+    values = np.array([gain(w) for w in grid])
+    k = int(values.argmax())
+    best, best_w = float(values[k]), float(grid[k])
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    if hi > lo:
+        res = minimize_scalar(lambda w: -gain(w), bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-10 * hi})
+        if -res.fun > best:
+            best, best_w = float(-res.fun), float(res.x)
+    return best, best_w
 
 
 def _simulations(spec, dde, quick, figures, values) -> dict:
@@ -267,8 +327,12 @@ def _simulations(spec, dde, quick, figures, values) -> dict:
             clean = simulate(dataclasses.replace(spec, sections=sections), values=values)
             measured = [d for d in spec.sections["disturbances"] if d.get("kind") == "measurement"]
             affected = str(measured[0]["agent"]) if measured else spec.agents[0]
+            kinds = {str(d.get("kind")) for d in spec.sections["disturbances"]}
+            what = "measurement error" if kinds == {"measurement"} else "disturbances"
             for k in range(spec.dof):
-                figures[f"seed_joint{k + 1}"] = png_data_uri(plots.seed_joint(with_error, clean, k))
+                figures[f"seed_joint{k + 1}"] = png_data_uri(plots.seed_joint(
+                    with_error, clean, k, error_label=f"with {what}",
+                    clean_label=f"without {what}"))
                 out["figures"].append((f"seed_joint{k + 1}", f"Joint {k + 1}: positions against q_d "
                                        "and velocities, solid with the file's disturbances, dashed without "
                                        "(the seed's Figs. 1-3)"))
@@ -311,9 +375,38 @@ def _version(name: str) -> str:
         return "not installed"
 
 
-def _provenance(command, seconds) -> dict:
+def source_provenance(path) -> dict:
+    """Where the input file came from: its SHA-256, and the git commit of the repository it
+    lies in (``git rev-parse HEAD``; whether the file differs from that commit) when it is in
+    a git checkout and git is installed; the commit keys are absent otherwise."""
+    import hashlib
+    import subprocess
+    file = Path(path)
+    out = {"file": str(path), "sha256": hashlib.sha256(file.read_bytes()).hexdigest()}
+    folder = file.resolve().parent
+
+    def git(*args):
+        try:
+            done = subprocess.run(["git", "-C", str(folder), *args], capture_output=True,
+                                  text=True, timeout=20)
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return done.stdout.strip() if done.returncode == 0 else None
+
+    commit = git("rev-parse", "HEAD")
+    if commit:
+        out["git_commit"] = commit
+        status = git("status", "--porcelain", "--", file.resolve().name)
+        if status is not None:
+            out["git_file_state"] = ("unchanged since that commit" if status == "" else
+                                     "modified or untracked (not as committed)")
+    return out
+
+
+def _provenance(command, seconds, path=None) -> dict:
     from ..lmi.search import AUTO_SCS_ROWS, RTOL, SOLVER_OPTIONS
     return {
+        "input": source_provenance(path) if path is not None else {},
         "versions": {"delaystab": __version__, "python": platform.python_version(),
                      **{p: _version(p) for p in ("numpy", "scipy", "sympy", "cvxpy", "clarabel",
                                                  "scs", "python-flint", "control", "numba", "matplotlib")}},
@@ -347,14 +440,34 @@ def chromium() -> str | None:
     return None
 
 
-def write_pdf(html_text: str, path) -> str:
-    """Convert the report to PDF; returns the converter used.
+#: Paper sizes for the PDF: the CSS ``@page size`` keyword and the size in PostScript
+#: points (1/72 in), as a PDF's MediaBox gives it.
+PAPERS = {"a4": ("A4", (595.28, 841.89)), "letter": ("letter", (612.0, 792.0))}
+
+
+def with_paper(html_text: str, paper: str = "a4") -> str:
+    """The report with an ``@page {size: ...}`` rule for ``paper`` (``a4`` or ``letter``).
+    Both converters take the page size from it: Chromium's print-to-PDF prefers the page's
+    CSS size to its own default (Letter), and WeasyPrint reads @page (its default is A4)."""
+    if paper not in PAPERS:
+        raise SpecError(f"unknown paper {paper!r} (expected one of: {', '.join(PAPERS)})",
+                        key="--paper")
+    rule = f"<style>@page {{ size: {PAPERS[paper][0]}; margin: 14mm; }}</style>"
+    head, sep, tail = html_text.partition("</head>")
+    return head + rule + sep + tail if sep else rule + html_text
+
+
+def write_pdf(html_text: str, path, paper: str = "a4") -> str:
+    """Convert the report to PDF on ``paper`` (``a4``, the default, or ``letter``); returns
+    the converter used.
 
     Headless Chromium's print-to-PDF when it is installed (it lays out MathML as the browser
     shows it), else WeasyPrint (``pip install 'delaystab[pdf]'``; WeasyPrint does not lay
-    out MathML, Kozea/WeasyPrint#2171, so the equations come out unformatted)."""
+    out MathML, Kozea/WeasyPrint#2171, so the equations come out unformatted). The paper
+    size reaches both as a CSS ``@page`` rule (`with_paper`)."""
     import subprocess
     import tempfile
+    html_text = with_paper(html_text, paper)
     exe = chromium()
     if exe is not None:
         with tempfile.TemporaryDirectory() as tmp:
@@ -375,4 +488,4 @@ def write_pdf(html_text: str, path) -> str:
     return "weasyprint"
 
 
-__all__ = ["build", "render", "write_pdf", "ReportData", "math_block"]
+__all__ = ["build", "render", "write_pdf", "with_paper", "PAPERS", "ReportData", "math_block"]

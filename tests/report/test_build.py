@@ -2,14 +2,17 @@
 
 The proofs are cut to three fast ones here (every proof runs in tests/test_proofs.py)."""
 
+import hashlib
 import json
 import re
+import subprocess
 
 import pytest
 
 from delaystab import proofs
 from delaystab.cli import main
 from delaystab.report import build, render
+from delaystab.report.build import source_provenance
 
 from conftest import DATA, EXAMPLES
 
@@ -111,6 +114,45 @@ def test_provenance(pair):
         assert prov["versions"][name]
     assert prov["command"].startswith("delaystab report")
     assert "clarabel" in prov["solver_settings"]
+
+
+def test_provenance_names_the_input(pair):
+    """The input file's SHA-256, and the commit of its repository when it is in a git
+    checkout (absent, not empty, when it is not)."""
+    data, html = pair
+    source = data.provenance["input"]
+    path = DATA / "report_pair.yaml"
+    assert source["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    assert source["sha256"] in html
+    head = subprocess.run(["git", "-C", str(DATA), "rev-parse", "HEAD"], capture_output=True,
+                          text=True)
+    if head.returncode == 0:
+        assert source["git_commit"] == head.stdout.strip()
+        assert source["git_commit"] in html
+        assert source["git_file_state"] in ("unchanged since that commit",
+                                            "modified or untracked (not as committed)")
+    else:
+        assert "git_commit" not in source
+
+
+def test_provenance_outside_git(tmp_path):
+    path = tmp_path / "net.yaml"
+    path.write_text("dof: 1\n")
+    source = source_provenance(path)
+    assert source == {"file": str(path),
+                      "sha256": hashlib.sha256(b"dof: 1\n").hexdigest()}
+
+
+def test_gains_are_labelled_per_robot_and_stacked(pair):
+    """The report gives a robot's own reference -> position gain beside the stacked one; for
+    two robots moving alike (a symmetric pair) the stacked gain is sqrt(2) times it."""
+    data, html = pair
+    rows = {r["to"]: r for r in data.sections["gains"]}
+    one = rows["one robot's position q_i (the largest over the robots)"]
+    stacked = next(r for k, r in rows.items() if k.startswith("the stacked positions"))
+    assert stacked["peak"] == pytest.approx(2 ** 0.5 * one["peak"], rel=1e-6)
+    assert "the largest over the robots" in html and "stacked positions" in html
+    assert "R+MErrors" not in html
 
 
 def test_cli_report(tmp_path, fast_proofs, capsys):

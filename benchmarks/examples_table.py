@@ -1,0 +1,145 @@
+"""What `delaystab certify` says about every example: the table of examples/README.md.
+
+For every YAML file under examples/ (symbolic ones with the values in VALUES) runs
+``delaystab certify FILE --json`` and ``delaystab exact FILE --json`` in a fresh process and
+writes one Markdown row per file: states, the exact stable set (delay margin), the best
+certified delay with its criterion, the verdict at the nominal delay and certify's exit
+code. The table replaces what is between the markers ``<!-- examples-table -->`` and
+``<!-- /examples-table -->`` in examples/README.md (``--check`` only prints it).
+`tests/test_examples_readme.py` checks that the table lists exactly the files in examples/.
+
+Run:  python benchmarks/examples_table.py [--check]      (about 5 minutes on 2 cores)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+README = EXAMPLES / "README.md"
+BEGIN, END = "<!-- examples-table -->", "<!-- /examples-table -->"
+
+#: Parameter values for files with declared parameters (as the README's commands give them).
+VALUES = {"symbolic_ring.yaml": ["--set", "a=2,h=0.4"]}
+
+HEADER = ("| file | states | exact stable set [s] | best certified delay [s] (criterion) "
+          "| verdict at the nominal delay | exit |\n|---|---:|---|---|---|---:|")
+
+
+def run(command: str, path: Path) -> tuple[dict | None, int, str]:
+    """``delaystab COMMAND FILE --json -q`` in a fresh process: (JSON, exit code, stderr)."""
+    args = [sys.executable, "-m", "delaystab", command, str(path.relative_to(ROOT)),
+            *VALUES.get(path.name, []), "--json", "-q"]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [str(ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
+    out = subprocess.run(args, cwd=ROOT, env=env, capture_output=True, text=True)
+    try:
+        data = json.loads(out.stdout)
+    except json.JSONDecodeError:
+        data = None
+    return data, out.returncode, out.stderr.strip()
+
+
+def _num(x) -> str:
+    return "inf" if x is None or (isinstance(x, float) and math.isinf(x)) else f"{x:.6g}"
+
+
+def stable_set(exact: dict | None) -> str:
+    """The exact stable set of constant delays, as intervals."""
+    if exact is None:
+        return "-"
+    if exact.get("delay_independent"):
+        return "every delay"
+    parts = exact.get("stable_intervals") or []
+    if not parts:
+        return "none"
+    return " U ".join(f"({_num(lo)}, {_num(hi)})" if lo > 0 else f"[0, {_num(hi)})"
+                      for lo, hi in parts)
+
+
+def criterion(c: dict) -> str:
+    name = {"delay-independent": "delay-independent", "jensen": "Jensen",
+            "wirtinger": "Wirtinger", "bessel-legendre": "Bessel-Legendre"}.get(
+        c["method"], c["method"])
+    if c.get("order") is not None and c["method"] == "bessel-legendre":
+        name += f" N={c['order']}"
+    kind = c["kind"]
+    if kind == "time-varying":
+        rate = "unknown rate" if c.get("rate") is None else f"rate {c['rate']:g}"
+        kind = f"time-varying, {rate}"
+    return f"{name}, {kind}"
+
+
+def best(cert: dict | None) -> str:
+    """The largest delay certified (decay-rate rows left out: they claim something else)."""
+    if cert is None:
+        return "-"
+    rows = [c for c in cert["certificates"] if c["verified"] and c.get("decay") is None]
+    if not rows:
+        return "nothing certified"
+    def reach(c):
+        if c["kind"] == "delay-independent" or c["tau_certified"] is None:
+            return math.inf
+        return (c["interval"] or [0, c["tau_certified"]])[1]
+    top = max(rows, key=reach)      # max keeps the first (lowest) criterion on a tie
+    lo, hi = top.get("interval") or [0.0, reach(top)]
+    if math.isinf(reach(top)):
+        where = "every delay"
+    elif lo and lo > 0:
+        where = f"[{_num(lo)}, {_num(hi)}]"
+    else:
+        where = _num(hi)
+    return f"{where} ({criterion(top)})"
+
+
+def verdict(cert: dict | None, code: int, err: str) -> str:
+    if cert is None:
+        return f"error: {err.splitlines()[-1] if err else 'no output'}"
+    tau = _num(cert["nominal_tau"])
+    if cert["nominal_certified"]:
+        return f"{tau} s certified"
+    return f"{tau} s NOT certified"
+
+
+def table() -> str:
+    rows = []
+    for path in sorted(EXAMPLES.rglob("*.yaml")):
+        rel = path.relative_to(EXAMPLES).as_posix()
+        start = time.perf_counter()
+        cert, code, err = run("certify", path)
+        exact, _, _ = run("exact", path)
+        print(f"{rel}: exit {code}, {time.perf_counter() - start:.0f} s", file=sys.stderr)
+        states = exact["states"] if exact else "-"
+        extra = f" (`{' '.join(VALUES[path.name])}`)" if path.name in VALUES else ""
+        rows.append(f"| [{rel}]({rel}){extra} | {states} | {stable_set(exact)} | "
+                    f"{best(cert)} | {verdict(cert, code, err)} | {code} |")
+    return HEADER + "\n" + "\n".join(rows)
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    text = table()
+    if "--check" in argv:
+        print(text)
+        return 0
+    readme = README.read_text(encoding="utf-8")
+    head, sep, rest = readme.partition(BEGIN)
+    _, sep2, tail = rest.partition(END)
+    if not sep or not sep2:
+        raise SystemExit(f"{README}: markers {BEGIN} ... {END} not found")
+    stamp = time.strftime("%Y-%m-%d", time.gmtime())
+    README.write_text(f"{head}{BEGIN}\n<!-- written by benchmarks/examples_table.py on {stamp};"
+                      f" do not edit by hand -->\n{text}\n{END}{tail}", encoding="utf-8")
+    print(f"wrote {README.relative_to(ROOT)}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
