@@ -131,19 +131,23 @@ def main(argv=None) -> int:
         print("README.md: sample commands not in benchmarks/readme_samples.py: "
               + "; ".join(unknown), file=sys.stderr)
         return 2
-    drifted = []
+    drifted, bodies = [], {}
+    for command, body in blocks(readme):
+        if cheap_only and not SAMPLES[command].cheap:
+            continue
+        print(f"running: {command}", file=sys.stderr)
+        bodies[command] = block(command, output(command))
+        if bodies[command] != body:
+            drifted.append(command)
 
     def replace(m):
         command = m.group("command")
-        if cheap_only and not SAMPLES[command].cheap:
+        if command not in bodies:
             return m.group(0)
-        print(f"running: {command}", file=sys.stderr)
-        body = block(command, output(command))
-        if body != m.group("body"):
-            drifted.append(command)
-        return f"<!-- sample: {command} -->\n{body}<!-- /sample -->"
+        return f"<!-- sample: {command} -->\n{bodies[command]}<!-- /sample -->"
 
-    new = BLOCK.sub(replace, readme)
+    readme = README.read_text(encoding="utf-8")     # read again: it may have been edited
+    new = BLOCK.sub(replace, readme)                # while the commands ran
     for command in drifted:
         print(f"{'drifted' if check else 'rewritten'}: {command}", file=sys.stderr)
     if check:
