@@ -54,7 +54,24 @@ def network(edges, n, *, weights=None, scheme="cross-coupled", tau="0.4", edge_t
         text.append("  pinning:")
         text += [f"    {agents[i]}: {json.dumps(g)}" for i, g in pinning.items()]
     text.append(f"delay: {{tau: {tau}}}")
+    names = _names([weights, edge_taus, tau, list((pinning or {}).values())])
+    if names:
+        text.insert(0, f"parameters: [{', '.join(names)}]")     # symbols are declared
     return loads("\n".join(text) + "\n")
+
+
+def _names(values) -> list[str]:
+    """The parameter names used in (nested lists of) numbers and expression strings."""
+    from delaystab.expression import parameter_names, parse
+    out: set[str] = set()
+    stack = [values]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, (list, tuple)):
+            stack.extend(v)
+        elif isinstance(v, str):
+            out |= parameter_names(parse(v))
+    return sorted(out)
 
 
 def random_network(rng: random.Random, *, p=(2, 5), n=(1, 3), scheme="cross-coupled",
