@@ -8,7 +8,9 @@ code. The table replaces what is between the markers ``<!-- examples-table -->``
 ``<!-- /examples-table -->`` in examples/README.md (``--check`` only prints it).
 `tests/test_examples_readme.py` checks that the table lists exactly the files in examples/.
 
-Run:  python benchmarks/examples_table.py [--check]      (about 5 minutes on 2 cores)
+Run:  python benchmarks/examples_table.py [--check] [FILE ...]
+      (every file: about 10 minutes on 2 cores, the self-delayed ring's certify table most
+      of it; with FILEs only those rows are run again)
 """
 
 from __future__ import annotations
@@ -108,10 +110,25 @@ def verdict(cert: dict | None, code: int, err: str) -> str:
     return f"{tau} s NOT certified"
 
 
-def table() -> str:
+def existing_rows() -> dict[str, str]:
+    """The rows of the table now in examples/README.md, by file."""
+    text = README.read_text(encoding="utf-8")
+    table = text.partition(BEGIN)[2].partition(END)[0]
+    rows = [line for line in table.splitlines() if line.startswith("| [")]
+    return {row[3:row.index("]")]: row for row in rows}
+
+
+def table(only=None) -> str:
+    """The Markdown table; with ``only`` (paths relative to examples/) just those files are
+    run again and the other rows are kept from examples/README.md (files no longer present
+    are dropped, new ones run)."""
+    kept = existing_rows() if only else {}
     rows = []
     for path in sorted(EXAMPLES.rglob("*.yaml")):
         rel = path.relative_to(EXAMPLES).as_posix()
+        if only and rel not in only and rel in kept:
+            rows.append(kept[rel])
+            continue
         start = time.perf_counter()
         cert, code, err = run("certify", path)
         exact, _, _ = run("exact", path)
@@ -125,7 +142,9 @@ def table() -> str:
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    text = table()
+    only = {Path(a).resolve().relative_to(EXAMPLES).as_posix() for a in argv
+            if not a.startswith("--")}
+    text = table(only)
     if "--check" in argv:
         print(text)
         return 0

@@ -819,7 +819,9 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="examples:\n  delaystab report examples/paper_three_arms.yaml -o report.html\n"
                "  delaystab report examples/benchmarks/gu_p192.yaml -o gu.html --quick\n"
                "  delaystab report examples/paper_three_arms.yaml -o r.html --pdf r.pdf  "
-               "(needs Chromium, or pip install 'delaystab[pdf]')",
+               "(A4; needs Chromium, or pip install 'delaystab[pdf]')\n"
+               "  delaystab report examples/paper_three_arms.yaml -o r.html --pdf r.pdf "
+               "--paper letter",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("file", help="a network file (YAML)")
     p.add_argument("-o", "--out", required=True, metavar="REPORT.html", help="the HTML file to write")
