@@ -49,6 +49,33 @@ def run(command: str, path: Path) -> tuple[dict | None, int, str]:
     return data, out.returncode, out.stderr.strip()
 
 
+CACHE = Path(os.environ.get("DELAYSTAB_CACHE_DIR", Path.home() / ".cache" / "delaystab")) \
+    / "examples_table.json"
+
+
+def cached(command: str, path: Path) -> tuple[dict | None, int, str]:
+    """`run`, or its result from an earlier run on the same file content (the cache is
+    keyed by command, the file's SHA-256, the arguments and delaystab's source; remove
+    it to run everything again)."""
+    import hashlib
+    code_hash = hashlib.sha256()
+    for source in sorted((ROOT / "delaystab").rglob("*.py")):
+        code_hash.update(source.read_bytes())
+    key = " ".join([command, hashlib.sha256(path.read_bytes()).hexdigest(),
+                    *VALUES.get(path.name, []), code_hash.hexdigest()[:16]])
+    try:
+        store = json.loads(CACHE.read_text())
+    except (OSError, ValueError):
+        store = {}
+    if key in store:
+        return tuple(store[key])
+    result = run(command, path)
+    store[key] = list(result)
+    CACHE.parent.mkdir(parents=True, exist_ok=True)
+    CACHE.write_text(json.dumps(store))
+    return result
+
+
 def _num(x) -> str:
     return "inf" if x is None or (isinstance(x, float) and math.isinf(x)) else f"{x:.6g}"
 
@@ -58,7 +85,7 @@ def stable_set(exact: dict | None) -> str:
     if exact is None:
         return "-"
     if exact.get("delay_independent"):
-        return "every delay"
+        return "every constant delay"
     parts = exact.get("stable_intervals") or []
     if not parts:
         return "none"
@@ -66,38 +93,55 @@ def stable_set(exact: dict | None) -> str:
                       for lo, hi in parts)
 
 
+NAMES = {"delay-independent": "delay-independent LMI", "jensen": "Jensen",
+         "wirtinger": "Wirtinger", "bessel-legendre": "Bessel-Legendre",
+         "consensus-explicit": "explicit LaSalle certificate", "tv-jensen": "Jensen + RCC",
+         "tv-wirtinger": "Wirtinger + RCC", "tv-wirtinger-split": "Wirtinger + RCC, split"}
+
+
 def criterion(c: dict) -> str:
-    name = {"delay-independent": "delay-independent", "jensen": "Jensen",
-            "wirtinger": "Wirtinger", "bessel-legendre": "Bessel-Legendre"}.get(
-        c["method"], c["method"])
+    name = NAMES.get(c["method"], c["method"])
     if c.get("order") is not None and c["method"] == "bessel-legendre":
         name += f" N={c['order']}"
-    kind = c["kind"]
-    if kind == "time-varying":
-        rate = "unknown rate" if c.get("rate") is None else f"rate {c['rate']:g}"
-        kind = f"time-varying, {rate}"
-    return f"{name}, {kind}"
+    if c["kind"] == "time-varying":
+        bound = "unknown rate" if c.get("rate") is None else (
+            f"|tau'| <= {c['rate']:g}" if "split" in c["method"] else f"tau' <= {c['rate']:g}")
+        return f"{name}, {bound}"
+    return f"{name}, {c['kind']}" if c["kind"] in ("range", "point") else name
 
 
-def best(cert: dict | None) -> str:
-    """The largest delay certified (decay-rate rows left out: they claim something else)."""
+#: Which claim a row makes, in the order the table prefers them: every constant delay, the
+#: delay margin (range [0, h] or [h1, h2]), a time-varying delay, one delay.
+PREFERENCE = ("delay-independent", "range", "time-varying", "point")
+
+
+def best(cert: dict | None, tau_max: float | None) -> str:
+    """The strongest delay claim certified: the claims of the most preferred kind (see
+    `PREFERENCE`; time-varying first when the file's delay is time-varying), the largest of
+    them (decay-rate rows left out: they claim something else)."""
     if cert is None:
         return "-"
     rows = [c for c in cert["certificates"] if c["verified"] and c.get("decay") is None]
     if not rows:
         return "nothing certified"
-    def reach(c):
-        if c["kind"] == "delay-independent" or c["tau_certified"] is None:
-            return math.inf
-        return (c["interval"] or [0, c["tau_certified"]])[1]
-    top = max(rows, key=reach)      # max keeps the first (lowest) criterion on a tie
-    lo, hi = top.get("interval") or [0.0, reach(top)]
-    if math.isinf(reach(top)):
-        where = "every delay"
-    elif lo and lo > 0:
-        where = f"[{_num(lo)}, {_num(hi)}]"
+    order = list(PREFERENCE)
+    if any(c["kind"] == "time-varying" for c in cert["certificates"]):
+        order.remove("time-varying")
+        order.insert(0, "time-varying")
+    kind = next(k for k in order if any(c["kind"] == k for c in rows))
+    rows = [c for c in rows if c["kind"] == kind]
+    if kind == "delay-independent":
+        return f"every constant delay ({criterion(rows[0])})"
+    top = max(rows, key=lambda c: c["interval"][1])   # the first (lowest) criterion on a tie
+    lo, hi = top["interval"]
+    capped = tau_max is not None and hi >= tau_max * (1 - 1e-9)
+    h = f"{hi:.8g}" + (" (the search cap)" if capped else "")
+    if kind == "point":
+        where = f"the point {h}"
+    elif kind == "time-varying":
+        where = f"tau(t) in [{lo:g}, {h}]"
     else:
-        where = _num(hi)
+        where = f"[{lo:.8g}, {h}]" if lo > 0 else f"[0, {h}]"
     return f"{where} ({criterion(top)})"
 
 
@@ -107,7 +151,7 @@ def verdict(cert: dict | None, code: int, err: str) -> str:
     tau = _num(cert["nominal_tau"])
     if cert["nominal_certified"]:
         return f"{tau} s certified"
-    return f"{tau} s NOT certified"
+    return f"{tau} s NOT certified (the file's header says why)"
 
 
 def existing_rows() -> dict[str, str]:
@@ -121,7 +165,7 @@ def existing_rows() -> dict[str, str]:
 def table(only=None) -> str:
     """The Markdown table; with ``only`` (paths relative to examples/) just those files are
     run again and the other rows are kept from examples/README.md (files no longer present
-    are dropped, new ones run)."""
+    are dropped, new ones run). Results come from `cached`."""
     kept = existing_rows() if only else {}
     rows = []
     for path in sorted(EXAMPLES.rglob("*.yaml")):
@@ -130,13 +174,14 @@ def table(only=None) -> str:
             rows.append(kept[rel])
             continue
         start = time.perf_counter()
-        cert, code, err = run("certify", path)
-        exact, _, _ = run("exact", path)
+        cert, code, err = cached("certify", path)
+        exact, _, _ = cached("exact", path)
         print(f"{rel}: exit {code}, {time.perf_counter() - start:.0f} s", file=sys.stderr)
         states = exact["states"] if exact else "-"
         extra = f" (`{' '.join(VALUES[path.name])}`)" if path.name in VALUES else ""
         rows.append(f"| [{rel}]({rel}){extra} | {states} | {stable_set(exact)} | "
-                    f"{best(cert)} | {verdict(cert, code, err)} | {code} |")
+                    f"{best(cert, exact and exact.get('tau_max'))} | "
+                    f"{verdict(cert, code, err)} | {code} |")
     return HEADER + "\n" + "\n".join(rows)
 
 

@@ -1,6 +1,9 @@
 # A star (not a regular graph) in the seed's cross-coupled scheme: the consensus subspace is
 # not invariant under A alone (A maps 'all equal' onto the degree vector), so the dynamics
 # do not decouple into consensus and disagreement parts; analyses use the full system.
+# delaystab certify: certified, exit 0: the explicit LaSalle certificate (P = I, Q = D, no
+# solver) proves convergence to consensus for every constant delay, with no reduction needed;
+# delaystab exact agrees (no crossing).
 name: Cross-coupled star of four 2-DOF agents
 dof: 2
 agents: [hub, a, b, c]

@@ -1,5 +1,7 @@
 # Every weight form (scalar, diagonal, full SPD), a per-edge delay and pinning of R1 to the
 # reference: two distinct delays give two delayed terms B_1, B_2; pinning removes the zero root.
+# delaystab certify: certified, exit 0: with the zero root gone the delay-independent LMI
+# certifies every constant delay (both delays together); delaystab exact agrees.
 name: Three 3-DOF arms, mixed weights, R1 pinned
 dof: 3
 agents: [R1, R2, R3]

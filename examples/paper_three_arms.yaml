@@ -1,5 +1,8 @@
 # The seed's application (section 6): three cooperative 3-DOF arms, cross-coupled SMC,
 # Lambda_ij = 2 I on the complete graph, constant communication delay 0.4 s.
+# delaystab certify: certified, exit 0: the explicit LaSalle certificate proves convergence
+# to consensus (not to q_d: the zero root of multiplicity 3 stays) for every constant delay;
+# the best certified decay rate of the disagreement at 0.4 s is 2.319 1/s (exact 2.320).
 name: Three cooperative 3-DOF arms (seed, section 6)
 dof: 3
 agents: [R1, R2, R3]

@@ -1,5 +1,8 @@
 # Weights and delay as parameters: 'delaystab derive' keeps them symbolic; numeric analyses
 # ask for values, e.g. --set a=2,h=0.4.
+# delaystab certify --set a=2,h=0.4: certified, exit 0: the explicit LaSalle certificate,
+# consensus for every constant delay. Without --set every numeric command stops with exit 2,
+# 'parameters a, h need values'.
 name: Cross-coupled ring of four 1-DOF agents, weight a, delay h
 parameters: [a, h]            # every name used below must be declared here
 dof: 1

@@ -1,4 +1,6 @@
 # Stable for every constant delay (no imaginary-axis crossing).
+# delaystab certify: certified, exit 0: the delay-independent LMI certifies every constant
+# delay, as delaystab exact finds.
 name: Delay-independent example 3
 system:
   A: [[-0.5, -2], [1, -1]]
