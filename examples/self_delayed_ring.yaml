@@ -2,7 +2,7 @@
 # (self-delayed scheme): zeta' = -L zeta(t - tau). Olfati-Saber & Murray (2004): consensus
 # iff tau < pi / (2 lambda_max(L)); here lambda_max(L) = 4, so the margin is pi/8 = 0.3927 s.
 # delaystab certify: certified, exit 0 (nominal 0.3 s), on the exact 10-state disagreement
-# dynamics: Bessel-Legendre N=2 certifies [0, 0.39268935] against the exact pi/8 = 0.39269908
+# dynamics: Bessel-Legendre N=2 certifies [0, 0.3926894] against the exact pi/8 = 0.3926991
 # (the slowest example: the table takes minutes).
 name: Self-delayed ring of six 2-DOF agents
 dof: 2
