@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import delaystab  # noqa: E402
-from delaystab.lmi.hierarchy import certify  # noqa: E402
+from delaystab.lmi.table import certify  # noqa: E402
 
 BENCH = ROOT / "examples" / "benchmarks"
 TIMEOUT = 2400        # seconds per configuration of part 3

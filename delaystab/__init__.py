@@ -18,9 +18,8 @@ from __future__ import annotations
 
 import importlib
 
+from ._version import __version__
 from .errors import CertificationError, DelaystabError, SpecError
-
-__version__ = "0.1.0"
 
 #: public name -> the submodule that defines it (imported on first access)
 _LAZY = {
@@ -81,7 +80,7 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
 
     Returns a `delaystab.lmi.Report` (rows of certified delays [s], each with its
     `Certificate` proven in ball arithmetic, and the verdict at the nominal delay); see
-    `delaystab.lmi.hierarchy.certify`.
+    `delaystab.lmi.table.certify`.
 
     Parameters
     ----------

@@ -530,12 +530,12 @@ def _certify_text(report, args) -> str:
                      f"{r['ratio']:>8} {r['verified']:>9} {r['solves']:>7d} {r['seconds']:>8.2f}")
         if r["from"] is not None:
             lines.append(f"  {'':<22} {'':<18} {'from':>16} {r['from_text']:>12}")
-        if r["note"] and r["note"] != "not certified" and "search cap" not in r["note"]:
+        if r["note"] and r["note"] != "not certified" and not r["capped"]:
             lines.append(f"  {'':<22} {r['note']}")
     lines.append("")
     for note in report.notes:
         lines.append(f"  note: {note}")
-    if any("search cap" in r.note for r in report.rows):
+    if any(r.capped for r in report.rows):
         lines.append("  >= h: certified up to the search cap tau_max (--tau-max); the exact margin is infinite.")
     lines.append("  kinds: range [0, h] = every constant delay up to h (the delay margin certificate); "
                  "point h = that one delay (the literature's tables); all delays = delay-independent; "

@@ -121,7 +121,7 @@ def validate(source, *, values: dict | None = None, certify_method=("wirtinger",
 
     from . import spec as specs
     from .crossings import stability_intervals
-    from .lmi.hierarchy import certify
+    from .lmi.table import certify
     from .sim import simulate
     from .spectrum import rightmost_roots
     from .symbolic.error_dde import derive

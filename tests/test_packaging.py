@@ -108,9 +108,9 @@ print(json.dumps({{"modules": len(names), "bad": bad}}))
 
 def _implementations():
     from delaystab import exact_analysis, lmi
-    from delaystab.lmi import hierarchy
+    from delaystab.lmi import table
 
-    return {"exact": exact_analysis.exact, "certify": hierarchy.certify, "verify": lmi.verify,
+    return {"exact": exact_analysis.exact, "certify": table.certify, "verify": lmi.verify,
             "simulate": importlib.import_module("delaystab.sim.simulate").simulate}
 
 

@@ -2,13 +2,16 @@
 
 - `system`: the exact rational system (and its exact reduction to the disagreement);
 - `ops`, `criterion`: the shared program form, in floats for cvxpy and in balls for proofs;
-- the criteria: `delay_independent`, `jensen`, `wirtinger`, `bessel_legendre`,
-  `time_varying` (their definitions live in the trusted kernel, `delaystab.kernel`, which
-  checks certificates without any of this package);
+- the criteria: `delay_independent`, `bessel_legendre` (Jensen is its order 0, Wirtinger
+  its order 1), `time_varying` (their definitions live in the trusted kernel,
+  `delaystab.kernel`, which checks certificates without any of this package), and
+  `consensus` (the explicit certificate of a cross-coupled network);
 - `search`: solving and proving at chosen delays, the largest certified delay;
 - `verify`: the kernel's ball-arithmetic definiteness proofs; `certificate`: the JSON
   certificate (docs/certificate-format.md);
-- `hierarchy`: ``delaystab certify``'s table.
+- `table`: ``delaystab certify``'s table (`certify`: the plan of rows, escalation, windows,
+  the verdict); `claims`: the search for each kind of claim; `result`: the `Row`,
+  `ConsensusMode` and `Report` it returns (`ClaimKind`, the typed kind of a claim).
 """
 
 from __future__ import annotations
@@ -19,14 +22,14 @@ from pathlib import Path
 from ..errors import CertificationError
 from .certificate import Certificate, Verification
 from .certificate import verify as _verify_data
-from .hierarchy import Report, Row
-from .hierarchy import certify as _certify
+from .result import ClaimKind, Report, Row
+from .table import certify as _certify
 
-__all__ = ["certify", "verify", "Certificate", "Verification", "Report", "Row"]
+__all__ = ["certify", "verify", "Certificate", "Verification", "Report", "Row", "ClaimKind"]
 
 
 def certify(source, **options) -> Report:
-    """Certify an `ErrorDDE`, a `LinearDDE` or a file path (see `hierarchy.certify`)."""
+    """Certify an `ErrorDDE`, a `LinearDDE` or a file path (see `table.certify`)."""
     if isinstance(source, (str, Path)):
         from ..symbolic.error_dde import derive
         source = derive(source)

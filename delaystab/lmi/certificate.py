@@ -18,7 +18,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..errors import CertificationError
 from ..kernel import FORMAT, Model, Result
 from ..kernel import check as _check

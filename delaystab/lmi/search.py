@@ -21,6 +21,7 @@ from decimal import Decimal, localcontext
 from fractions import Fraction
 
 import cvxpy as cp
+import numpy as np
 
 from ..errors import CertificationError
 from .criterion import build, compile_problem, evaluate_blocks
@@ -134,9 +135,19 @@ class Attempt:
     solver: str = ""
 
 
+#: ``gain`` objective: the relative slack added to the solver's gain g before the proof (a
+#: little slack helps the proof), tried in turn.
+GAIN_SLACK = (1e-6, 1e-4, 1e-2)
+
+
 @dataclass
 class Certifier:
-    """A criterion compiled once for a system and a number of factors per claim."""
+    """A criterion compiled once for a system and a number of factors per claim.
+
+    ``objective``: ``margin`` (the default: strict feasibility, the margin t < 0) or ``gain``
+    (the smallest gain g of an ``l2`` program, `criterion.compile_problem`; the proof is of g
+    raised by the first of `GAIN_SLACK` that proves, and the attempt's ``values`` hold that g).
+    """
 
     system: object
     builder: object
@@ -144,10 +155,11 @@ class Certifier:
     solver: str = "auto"
     params: dict = field(default_factory=dict)
     solves: int = 0
+    objective: str = "margin"
 
     def __post_init__(self):
         self.float_program, self.ball_program = build(self.builder, self.system, **self.params)
-        self.compiled = compile_problem(self.float_program, self.npoints)
+        self.compiled = compile_problem(self.float_program, self.npoints, self.objective)
         self.attempts: list[Attempt] = []
         rows = max(b.size for b in self.float_program.blocks)
         if self.solver == "auto":
@@ -184,11 +196,24 @@ class Certifier:
         if status in ("optimal", "optimal_inaccurate") and margin is not None and margin < 0:
             values = {k: v.value for k, v in self.compiled.variables.items()}
             if all(v is not None for v in values.values()):
-                results = check_blocks(evaluate_blocks(self.ball_program, values, points))
-                failed = tuple(name for name, ok in results if not ok)
+                values, failed = self._prove(values, points)
                 verified = not failed
         return Attempt(points, None if margin is None else float(margin), status, verified,
                        values if verified else None, failed, time.perf_counter() - t0, solver)
+
+
+    def _prove(self, values, points):
+        """The values proven (for a gain: with g raised by a slack) and the failed blocks."""
+        trials = [values]
+        if self.objective == "gain":
+            g = float(values["g"][0, 0])
+            trials = [dict(values, g=np.array([[g * (1 + f) + 1e-12]])) for f in GAIN_SLACK]
+        for trial in trials:
+            results = check_blocks(evaluate_blocks(self.ball_program, trial, points))
+            failed = tuple(name for name, ok in results if not ok)
+            if not failed:
+                break
+        return trial, failed
 
 
 def largest(attempt_at, hi: float, lo: float | None = None, rtol: float = RTOL,

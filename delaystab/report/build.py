@@ -19,7 +19,7 @@ from pathlib import Path
 import sympy as sp
 from sympy.printing.mathml import mathml
 
-from .. import __version__
+from .._version import __version__
 from ..delay import format_value
 from ..errors import DelaystabError, SpecError
 from ..network import Network
@@ -209,7 +209,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
                                     "nominal_tau": report.nominal_tau,
                                     "notes": list(report.notes),
                                     "exact_text": report.exact_text(),
-                                    "capped": any("search cap" in r["note"] for r in rows),
+                                    "capped": any(r["capped"] for r in rows),
                                     "reduction": report.system.reduction,
                                     "certified_states": report.system.n}
     except DelaystabError as err:

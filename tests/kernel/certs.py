@@ -3,7 +3,7 @@
 import json
 
 import delaystab
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 
 RING = """
 name: self-delayed triangle

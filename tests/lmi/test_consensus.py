@@ -5,7 +5,7 @@ from hypothesis import assume, given, settings
 
 import delaystab
 from delaystab.lmi import verify
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 
 from conftest import EXAMPLES
 from strategies import networks

@@ -7,7 +7,7 @@ import pytest
 import delaystab
 from delaystab.lmi.certificate import builder
 from delaystab.lmi.criterion import compile_problem
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 from delaystab.lmi.ops import FloatOps
 from delaystab.lmi.search import Certifier
 from delaystab.lmi.system import cert_system

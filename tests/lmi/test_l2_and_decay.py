@@ -2,7 +2,7 @@ import pytest
 
 import delaystab
 from delaystab.lmi import verify
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 
 from conftest import EXAMPLES
 

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 from delaystab import LinearDDE
 from delaystab.crossings import stability_intervals
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 
 
 @st.composite

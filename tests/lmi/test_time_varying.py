@@ -3,7 +3,7 @@
 import pytest
 
 import delaystab
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 
 from conftest import EXAMPLES
 

@@ -10,7 +10,7 @@ import pytest
 import delaystab
 from delaystab import exact
 from delaystab.cli import main
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 from delaystab.lmi.search import float_down, float_up, fmt_down, fmt_exact, fmt_up
 
 from conftest import DATA, EXAMPLES

@@ -9,7 +9,7 @@ from delaystab.cli import main
 from delaystab.errors import CertificationError
 from delaystab.kernel import check
 from delaystab.lmi import verify
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 from delaystab.lmi.verify import positive_definite
 
 from conftest import EXAMPLES

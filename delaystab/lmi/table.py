@@ -1,0 +1,391 @@
+"""``delaystab certify``'s table: the criteria's certified delays beside the exact margin.
+
+`certify` runs, for one system, a criterion (or by default the table `DEFAULT`:
+delay-independent, Jensen, Wirtinger, Bessel–Legendre of orders 2 and 3) for the requested
+kinds of claim (`delaystab.lmi.result.ClaimKind`; the searches are in `delaystab.lmi.claims`):
+
+- ``range``: the delay margin certificate, every constant delay in [0, h] (for a system
+  unstable without delay, an interval [h1, h2] around the nominal delay), covered by pieces
+  each proven at both of its ends;
+- ``point``: the largest single delay h proven (what the literature's tables report);
+- ``delay-independent``: every constant delay;
+
+and the plan around them: orders skipped once a claim is tight or every constant delay is
+certified, Bessel–Legendre orders raised for a nominal delay far from 0 (`ESCALATION`), one
+range per other exact stability window, the decay-rate, L2-gain and time-varying rows, the
+consensus mode's own analysis, and the verdict on the nominal delay.
+
+Every certified number is checked against the exact analysis: a certificate beyond the
+exact stability set is a bug and raises `CertificationError` instead of being reported.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+from fractions import Fraction
+
+import numpy as np
+
+from ..crossings import stability_intervals
+from ..errors import CertificationError
+from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
+                     explicit_consensus, l2_gain, linear, rate_bound, search_window,
+                     time_varying_rows)
+from .result import (ClaimKind, ConsensusMode, Report, Row, home_window, row_label,
+                     sound_intervals)
+from .search import RTOL, fmt_down, fmt_exact, fmt_up, rational
+from .system import CertSystem, cert_system, consensus_block
+
+__all__ = ["certify", "DEFAULT", "TIGHT", "ESCALATION", "MAX_OTHER_WINDOWS"]
+
+#: The default table: (method, order).
+DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
+           ("bessel-legendre", 2), ("bessel-legendre", 3))
+#: The default table stops raising the order for a kind of claim once a certificate of that
+#: kind is within this (relative) of the exact margin.
+TIGHT = 1e-4
+#: At most this many stability windows besides the nominal delay's get a row of their own.
+MAX_OTHER_WINDOWS = 3
+
+
+def certify(source, *, methods=None, kinds=None, solver: str = "auto",
+            tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
+            rate="file", l2: bool = False, progress=None) -> Report:
+    """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
+
+    Parameters
+    ----------
+    methods: [(method, order)] (default `DEFAULT`).
+    kinds: the claims to search for: ``range``, ``point``, ``time-varying`` (default range and
+        point, and time-varying too when the file's delay is time-varying).
+    rate: the bound mu on the delay's rate for time-varying claims: a number, None (unknown
+        rate), or "file" (the file's, unknown if it gives none).
+    l2: also certify a bound on the L2 gain from the forcing d(t) to the state (to the
+        disagreement for a consensus mode) at the nominal delay, beside the exact peak gain.
+    tau_max: the largest delay [s] searched when the exact margin is infinite (default the
+        larger of 10 s and ten times the nominal delay).
+    decay: a decay rate alpha [1/s]: also find the largest delay at which every solution is
+        certified to decay like e^{-alpha t}, and the best rate certified at the nominal
+        delay. Without it, these two rows are added when the system is stable for every
+        delay (then the margin says nothing), with alpha half the exact rate at the nominal
+        delay.
+    progress: called with (the row just finished, fraction of the planned rows done).
+    """
+    t_start = time.perf_counter()
+    explicit = explicit_consensus(source)
+    try:
+        system = source if isinstance(source, CertSystem) else cert_system(source)
+    except CertificationError:
+        if explicit is None:
+            raise
+        return _lasalle_only(source, explicit, t_start)
+    exact = stability_intervals(linear(system), check=False)
+    c_max = float(system.tau_max)
+    if tau_max is None:
+        tau_max = max(10.0, 10.0 * c_max)
+    cap = tau_max / c_max
+    file_tv = next((tv for tv in system.time_varying if tv is not None), None)
+    if kinds is None:
+        kinds = ("range", "point") + (("time-varying",) if file_tv else ())
+    kinds_asked = tuple(kinds)
+    rate, rate_applies, rate_note = rate_bound(rate, file_tv)
+    default = methods is None
+    methods = DEFAULT if methods is None else methods
+    skipped, tight = [], []
+    rows = [] if explicit is None else [explicit]
+    delay_dependent = [(m, o) for m, o in methods if m != "delay-independent"]
+    with_decay = bool(delay_dependent) and (decay is not None or exact.delay_independent)
+    decay_note = None
+    if with_decay and decay is None and len(system.delays) > 1:
+        # the automatic decay rows: with several delays each search takes minutes
+        with_decay = False
+        decay_note = ("decay-rate rows not computed by default for several delays (each "
+                      "search takes minutes); ask with --decay ALPHA")
+    planned = (("time-varying" in kinds) + sum(1 if m == "delay-independent" else
+                                               len([k for k in kinds if k != "time-varying"])
+                                               for m, _ in methods)
+               + bool(l2) + 2 * with_decay)
+
+    finished = []
+
+    def add(new_rows):
+        rows.extend(new_rows)
+        finished.append(1)
+        if progress is not None and new_rows:
+            progress(new_rows[-1].label, min(1.0, len(finished) / planned))
+
+    if "time-varying" in kinds:
+        tv_rows = time_varying_rows(system, rate, exact, cap, solver, rtol, file_tv)
+        if not rate_applies:
+            tv_rows = [replace(r, applies=False, note=f"assumed by --rate, not the file's bound "
+                                                      f"(see the note): {r.note}")
+                       for r in tv_rows]
+        add(tv_rows)
+        kinds = tuple(k for k in kinds if k != "time-varying")
+    notes = []
+    for method, order in methods:
+        if method == "delay-independent":
+            add([delay_independent_row(system, solver)])
+            continue
+        if default and kinds and any(r.claim is ClaimKind.DELAY_INDEPENDENT
+                                     and r.certificate is not None for r in rows):
+            # every constant delay is certified: a delay-dependent criterion could only add
+            # "certified up to the search cap", at a cost that grows fast with the delays
+            finished.extend([1] * len(kinds))
+            skipped.append(row_label(method, order))
+            continue
+        done = {}
+        for kind in kinds:
+            if default and _tight_already(rows, kind, exact, c_max):
+                finished.append(1)
+                tight.append(f"{row_label(method, order)} ({kind})")
+                continue
+            row = search_window(system, method, order, kind, exact, cap, solver, rtol)
+            if isinstance(row, tuple):
+                row, done["lowest"] = row
+                add([row, done["lowest"]])
+            else:
+                add([row])
+            done[kind] = row
+        _merge_lowest(done, rows)
+    if default and file_tv is None and kinds and _covering(rows, file_tv, full=False) is None:
+        escalated = _escalate(system, exact, cap, solver, rtol, kinds)
+        for row in escalated:
+            add([row])
+        if escalated:
+            notes.append("the nominal delay lies in a stability window the default orders do "
+                         "not certify: Bessel-Legendre orders raised to "
+                         f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while n (N + 1) <= "
+                         f"{ESCALATION_SIZE} for n states)")
+    add(_other_windows(system, rows, exact, cap, solver, rtol, kinds))
+    if l2:
+        method, order = delay_dependent[-1] if delay_dependent else ("bessel-legendre", 2)
+        add([l2_gain(system, method, order, solver)])
+    if with_decay:
+        method, order = delay_dependent[-1]
+        if method == "bessel-legendre" and order > 2:
+            order = 2          # decay rows: order 2 is nearly as tight, and twice as fast
+        best = best_decay(system, method, order, solver, rtol)
+        add([best])
+        alpha = decay
+        if alpha is None and best.decay:
+            alpha = float(rational(0.5 * exact_rate(system, Fraction(1)), digits=3))
+        if alpha:
+            add([decay_delay(system, method, order, alpha, cap, solver, rtol)])
+    consensus = _consensus_mode(source, system, file_tv, explicit, cap)
+    nominal_by = _covering(rows, file_tv, full=False)
+    full_by = _covering(rows, file_tv, full=True)
+    disagreement_by = None
+    if consensus is not None:
+        # the reduced rows prove the disagreement only; the verdict on the file needs the
+        # consensus mode too (or the explicit certificate, which covers the whole state)
+        disagreement_by = nominal_by
+        if full_by is not None:
+            nominal_by = full_by
+        elif not consensus.converges:
+            nominal_by = None
+    elif full_by is not None:
+        nominal_by = full_by
+    if rate_note and not rate_applies and "time-varying" in kinds_asked:
+        notes.append(rate_note)
+    if decay_note:
+        notes.append(decay_note)
+    if tight:
+        notes.append(f"{', '.join(tight)}: not searched, since a lower order already "
+                     f"certifies within {TIGHT:g} (relative) of the exact margin; ask for it "
+                     "with --method")
+    if skipped:
+        what = " for the disagreement" if system.reduction == "disagreement" else ""
+        notes.append(f"{', '.join(skipped)}: not searched, since every constant delay is "
+                     f"already certified{what} (delay-independent); ask for one with --method")
+    return Report(system.name, system, c_max, exact, tuple(rows), nominal_by is not None,
+                  nominal_by, time.perf_counter() - t_start, tuple(notes), consensus,
+                  disagreement_by)
+
+
+#: Bessel-Legendre orders tried, in turn, when the default table leaves a nominal delay
+#: that the exact analysis calls stable uncertified (windows far from 0 need high orders),
+#: while n (N + 1) <= ESCALATION_SIZE.
+ESCALATION, ESCALATION_SIZE = (4, 6, 8), 40
+
+
+def _escalate(system, exact, cap, solver, rtol, kinds) -> list[Row]:
+    """Rows of higher Bessel-Legendre orders for the nominal delay's window, up to the first
+    that certifies the nominal delay (a range covering it, else a point there)."""
+    home = home_window(exact)
+    if home is None or not (home[0] <= 1 and (home[1] is None or 1 < home[1])):
+        return []                  # the nominal delay is not stable: nothing to certify
+    out = []
+    for order in ESCALATION:
+        if system.n * (order + 1) > ESCALATION_SIZE:
+            break
+        for kind in ("range", "point"):
+            if kind not in kinds:
+                continue
+            row = search_window(system, "bessel-legendre", order, kind, exact, cap, solver, rtol)
+            row = row[0] if isinstance(row, tuple) else row
+            out.append(row)
+            if _covering([row], None, full=False) is not None:
+                return out
+    return out
+
+
+def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
+    """A range certificate inside each exact stability window other than the nominal
+    delay's (at most `MAX_OTHER_WINDOWS`, nearest first), by the strongest delay-dependent
+    criterion the table ran: the stability set is a union of windows, and each is certified
+    on its own."""
+    home = home_window(exact)
+    windows = [w for w in sound_intervals(exact) if w != home]
+    ran = [(r.method, r.order) for r in rows if r.window is not None
+           and r.claim in (ClaimKind.RANGE, ClaimKind.POINT)
+           and r.method in ("jensen", "wirtinger", "bessel-legendre")]
+    if not windows or not ran or "range" not in kinds and "point" not in kinds:
+        return []
+    method, order = max(ran, key=lambda mo: (mo[0] == "bessel-legendre", mo[0] == "wirtinger",
+                                             mo[1] or 0))
+    windows.sort(key=lambda w: abs(w[0] - home[0]))
+    return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w)
+            for w in windows[:MAX_OTHER_WINDOWS]]
+
+
+def _covering(rows, file_tv, full: bool) -> str | None:
+    """The widest certificate covering the nominal delay (factor 1), described; ``full``:
+    among the certificates of the whole state (the explicit one), else among the others."""
+    by, widest = None, None
+    for row in rows:
+        c = row.certificate
+        if c is None or not row.applies or (row.method == "consensus-explicit") != full:
+            continue
+        if row.claim is ClaimKind.L2_GAIN:
+            continue           # a gain bound: its claim is the gain (a decay row's implies stability)
+        lo, hi = c.factors
+        if row.claim is ClaimKind.DELAY_INDEPENDENT:
+            if file_tv is not None:
+                continue       # every *constant* delay: not a time-varying one
+            return f"{row.label}: every constant delay"
+        if file_tv is not None and row.claim is not ClaimKind.TIME_VARYING:
+            continue           # a time-varying delay needs a time-varying certificate
+        covers = (row.kind in ("range", "time-varying") and lo <= 1 <= hi) or \
+            (row.kind == "point" and lo == hi == 1)
+        if covers and (widest is None or hi - lo > widest):
+            a, b = row.exact_interval
+            ends = f"[{'0' if a == 0 else fmt_up(a)}, {fmt_down(b)}] s"
+            by, widest = f"{row.label}, {row.kind} {ends}", hi - lo
+    return by
+
+
+def _is_network(source) -> bool:
+    from ..raw_system import RawSystem
+    spec = getattr(source, "spec", None)
+    return spec is not None and not isinstance(spec, RawSystem)
+
+
+def _consensus_mode(source, system, file_tv, explicit, cap) -> ConsensusMode | None:
+    """The consensus mode's own analysis (see `ConsensusMode`), None without one."""
+    if system.reduction != "disagreement":
+        return None
+    from ..dde import LinearDDE
+    from ..spectrum import ABSCISSA_TOL, rightmost_roots
+    from .system import fmpq_of
+    if system.original is None:         # a reduced CertSystem given without its original
+        return ConsensusMode(system.consensus_dimension, False, "unknown", False)
+    C, A_C, Bs_C = consensus_block(system)
+    dim, network = C.shape[1], _is_network(source)
+    explicit_ok = (explicit is not None and explicit.certificate is not None and file_tv is None)
+    if all(v == 0 for M in [A_C, *Bs_C] for v in M.ravel()):
+        return ConsensusMode(dim, network, "constant", True, True, None, ((0.0, None),))
+    if file_tv is not None:
+        # c_i' = sum_k b_ki (c_i(t - tau_k(t)) - c_i(t)) with b_ki >= 0 (every B_C,k diagonal
+        # and nonnegative; A_C = -sum B_C,k): c_i(t) is a convex combination of its past
+        # values, so |c_i| never exceeds its initial bound, for every time-varying delay
+        diagonal = all(B[i, j] == 0 if i != j else B[i, i] >= 0
+                       for B in Bs_C for i in range(dim) for j in range(dim))
+        return ConsensusMode(dim, network, "bounded" if diagonal else "time-varying", diagonal)
+    # zero root semisimple iff Delta'(0) = I + sum_k c_k B_C,k is nonsingular: exactly
+    D = fmpq_of(_eye(dim))
+    for c, B in zip(system.delays, Bs_C):
+        D = D + fmpq_of(B * c)
+    semisimple = D.det() != 0
+    block = LinearDDE.from_matrices(A_C.astype(float), [(B.astype(float), float(c))
+                                                        for B, c in zip(Bs_C, system.delays)])
+    spectrum = rightmost_roots(block, k=4)
+    abscissa = float(spectrum.spectral_abscissa)
+    converges = bool(semisimple and abscissa < -ABSCISSA_TOL * spectrum.scale)
+    stable = stability_intervals(block, cap, check=False)
+    intervals = tuple(stable.intervals_tau())
+    if explicit_ok:
+        # the explicit certificate is an exact proof for the whole state and every constant
+        # delay; the block's numerical spectrum is shown beside it, never overrides it
+        return ConsensusMode(dim, network, "explicit", True, semisimple, abscissa, intervals)
+    return ConsensusMode(dim, network, "block", converges, semisimple, abscissa, intervals)
+
+
+def _eye(n):
+    out = np.zeros((n, n), dtype=object)
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = Fraction(int(i == j))
+    return out
+
+
+def _tight_already(rows, kind: str, exact, tau_scale: float) -> bool:
+    """Whether a row of this kind already certifies within TIGHT of the upper end of the
+    nominal delay's exact stability window (the margin when that window starts at 0), so
+    that a higher order cannot improve on it by more than the search's tolerance."""
+    home = home_window(exact)
+    if home is None or home[1] is None:
+        return False
+    lo, hi = home[0] * tau_scale, home[1] * tau_scale
+    return any(r.claim is ClaimKind(kind) and r.certificate is not None
+               and r.window is not None and r.window[0] == lo
+               and r.tau_certified is not None and r.tau_certified >= (1 - TIGHT) * hi
+               for r in rows)
+
+
+
+def _merge_lowest(done: dict, rows: list) -> None:
+    """A range certificate [a, b] proves every point in it, so for a system unstable without
+    delay the smallest point-certified delay is at most its lower end: then the point row
+    says so (`Row.lowest` and its note, a new row in place of the old one), backed by the
+    range certificate (its lower end printed rounded up, still inside [a, b]), in place of
+    the separate lowest-point row."""
+    rng, pt, low = done.get("range"), done.get("point"), done.get("lowest")
+    if not (rng and pt and rng.certificate and pt.certificate) or rng.certificate.factors[0] == 0:
+        return
+    a, b = rng.exact_interval
+    if low is not None and low.exact_interval[0] <= a:
+        return
+    shown = fmt_up(a)
+    if Fraction(shown) > b:
+        shown = fmt_exact(a)
+    if low is not None:
+        rows.remove(low)
+    rows[rows.index(pt)] = replace(pt, lowest=shown,
+                                   note=f"{LOWEST}{shown} s (inside the range certificate "
+                                        f"[{shown}, {fmt_down(b)}] s)")
+
+
+
+def _lasalle_only(source, explicit: Row, t_start) -> Report:
+    """The report for a network whose disagreement does not decouple: only the explicit
+    certificate applies (a strict LMI on a reduced system would be wrong)."""
+    num = source.numeric()
+    exact = stability_intervals(num, check=False)
+    system = explicit.certificate.system
+    note = ("the disagreement does not decouple (consensus subspace not invariant under A and "
+            "every B_k): delay-dependent criteria would need a reduction that does not exist")
+    rows = [explicit, Row("bessel-legendre", 2, ClaimKind.RANGE, None, 0.0, 0, note)]
+    varying = any(t.delay.varying for t in num.terms)
+    if varying:
+        rows.append(Row("tv-wirtinger", None, ClaimKind.TIME_VARYING, None, 0.0, 0,
+                        "the delay is time-varying: the explicit certificate covers constant "
+                        "delays only, and the time-varying criteria need the reduction too"))
+    by = None if varying else f"{explicit.label}: every constant delay"
+    dim = source.consensus_dimension
+    consensus = (ConsensusMode(dim, _is_network(source), "time-varying", False) if varying else
+                 ConsensusMode(dim, _is_network(source), "explicit", True))
+    return Report(source.name, system, float(max(num.taus)), exact, tuple(rows), by is not None,
+                  by, time.perf_counter() - t_start, (), consensus)
+
