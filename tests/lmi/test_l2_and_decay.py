@@ -33,3 +33,23 @@ def test_decay_rate_is_below_the_exact_rate():
     for row in rows:
         v = verify(row.certificate.to_json())[0]
         assert v.verified and "decays at least like e^(-" in v.claim
+
+
+def test_claims_are_typed():
+    """The kind of claim, the search cap and the lowest point are fields, not prose: decay,
+    L2 rows say what they claim (their certificates stay ``point``), the JSON carries it."""
+    from delaystab.lmi import ClaimKind
+    scalar = delaystab.LinearDDE.from_matrices([[-1.0]], [([[-0.5]], 1.0)])   # every delay
+    r = certify(scalar, methods=[("jensen", None)], kinds=("point",), decay=0.25, l2=True,
+                tau_max=2.0)
+    claims = [row.claim for row in r.rows]
+    assert claims == [ClaimKind.POINT, ClaimKind.L2_GAIN, ClaimKind.DECAY_RATE, ClaimKind.DECAY]
+    assert all(row.kind == "point" and row.certificate.kind == "point" for row in r.rows)
+    point = r.rows[0]
+    assert point.capped and not any(row.capped for row in r.rows[1:])
+    table = r.table()
+    assert table[0]["capped"] and table[0]["h"].startswith(">= ")
+    data = r.to_json()["certificates"]
+    assert [d["claim"] for d in data] == ["point", "l2-gain", "decay-rate", "decay"]
+    assert [d["kind"] for d in data] == ["point"] * 4
+    assert data[0]["capped"] and data[0]["lowest"] is None

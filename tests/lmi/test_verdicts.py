@@ -200,12 +200,13 @@ def test_lowest_point_certificate_is_backed():
     r = certify(delaystab.derive(EXAMPLES / "benchmarks" / "gu_p193.yaml"),
                 methods=[("wirtinger", None)])
     _check_rounding(r)
-    notes = [row for row in r.rows if row.note.startswith("lowest delay with a point")]
+    notes = [row for row in r.rows if row.lowest is not None]
     ranges = [row.exact_interval for row in r.rows
               if row.kind == "range" and row.certificate is not None]
     assert notes and ranges
     for row in notes:
-        shown = Fraction(re.search(r"certificate: ([\d.e+-/]+) s", row.note).group(1))
+        shown = Fraction(row.lowest)
+        assert row.note.startswith(f"lowest delay with a point certificate: {row.lowest} s")
         own = row.exact_interval is not None and row.exact_interval[0] == row.exact_interval[1] == shown
         inside = any(a <= shown <= b for a, b in ranges)
         assert own or inside, row.note
