@@ -5,7 +5,8 @@
 (`l2_gain`), every constant delay (`delay_independent_row`) and the explicit consensus
 certificate (`explicit_consensus`). Every solve goes through `search.Certifier`; every
 certified number is checked against the exact analysis (a certificate beyond it raises
-`CertificationError`).
+`CertificationError`). (About 400 lines: one search per kind of claim, each short; the
+range/point search in a window, `search_window`, is a third of it.)
 """
 
 from __future__ import annotations
@@ -23,8 +24,8 @@ from .search import (Certifier, approach, check_sound, float_down, fmt_down, fmt
                      largest, rational)
 from .system import CertSystem, to_fraction
 
-__all__ = ["search_window", "time_varying_rows", "rate_bound", "l2_gain", "best_decay", "decay_delay",
-           "delay_independent_row", "explicit_consensus", "exact_rate", "linear"]
+__all__ = ["search_window", "time_varying_rows", "rate_bound", "l2_gain", "best_decay",
+           "decay_delay", "delay_independent_row", "explicit_consensus", "exact_rate", "linear"]
 
 #: At most this many pieces cover a range; growth below 1% stops the covering.
 MAX_PIECES, MIN_GAIN = 12, 0.002
@@ -34,6 +35,7 @@ DECAY_RTOL = 1e-3
 LOWEST = "lowest delay with a point certificate: "
 #: The note of a search stopped by the cap tau_max (`Row.capped`).
 CAPPED_NOTE = "reached the search cap tau_max (the exact margin is infinite)"
+
 
 def explicit_consensus(source) -> Row | None:
     """The explicit LaSalle certificate of a cross-coupled network with a consensus mode
@@ -57,7 +59,8 @@ def explicit_consensus(source) -> Row | None:
                        (Fraction(0), Fraction(1)), (), True, "none (explicit)",
                        time.perf_counter() - t0, 0,
                        extra={"explicit": consensus.to_json(A, Bs, Ds, delays)})
-    return Row("consensus-explicit", None, ClaimKind.DELAY_INDEPENDENT, cert, time.perf_counter() - t0, 0,
+    return Row("consensus-explicit", None, ClaimKind.DELAY_INDEPENDENT, cert,
+               time.perf_counter() - t0, 0,
                "exact: P = I, Q_k = D_k, Krasovskii-LaSalle (no solver)")
 
 
@@ -248,8 +251,6 @@ def linear(system: CertSystem):
                                                             [float(c) for c in system.delays])))
 
 
-
-
 def delay_independent_row(system, solver) -> Row:
     t0 = time.perf_counter()
     cert = Certifier(system, builder("delay-independent"), 1, solver)
@@ -261,7 +262,6 @@ def delay_independent_row(system, solver) -> Row:
                         solver, time.perf_counter() - t0, cert.solves)
     return Row("delay-independent", None, ClaimKind.DELAY_INDEPENDENT, c, time.perf_counter() - t0,
                cert.solves, "" if c else "not certified")
-
 
 
 def _seed(attempt_at, lo: float, top: float):

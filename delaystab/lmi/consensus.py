@@ -9,10 +9,10 @@ from fractions import Fraction
 import numpy as np
 
 from ..errors import CertificationError
-from ..kernel.consensus import check, lyapunov_matrix, psd_exact
+from ..kernel.consensus import check
 from .system import fractions_of
 
-__all__ = ["check", "explicit_matrices", "lyapunov_matrix", "psd_exact"]
+__all__ = ["check", "explicit_matrices", "to_json"]
 
 
 def explicit_matrices(spec, dde):

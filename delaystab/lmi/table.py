@@ -344,7 +344,6 @@ def _tight_already(rows, kind: str, exact, tau_scale: float) -> bool:
                for r in rows)
 
 
-
 def _merge_lowest(done: dict, rows: list) -> None:
     """A range certificate [a, b] proves every point in it, so for a system unstable without
     delay the smallest point-certified delay is at most its lower end: then the point row
@@ -365,7 +364,6 @@ def _merge_lowest(done: dict, rows: list) -> None:
     rows[rows.index(pt)] = replace(pt, lowest=shown,
                                    note=f"{LOWEST}{shown} s (inside the range certificate "
                                         f"[{shown}, {fmt_down(b)}] s)")
-
 
 
 def _lasalle_only(source, explicit: Row, t_start) -> Report:
