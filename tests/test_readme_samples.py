@@ -26,7 +26,7 @@ def test_readme_has_samples():
     assert len(commands) == len(set(commands)), "a sample appears twice"
     assert {"delaystab certify examples/benchmarks/gu_p192.yaml",
             "delaystab derive examples/paper_three_arms.yaml",
-            "delaystab exact examples/benchmarks/gu_p193.yaml"} <= set(commands)
+            "delaystab exact examples/benchmarks/gu_p193.yaml --pade"} <= set(commands)
 
 
 @pytest.mark.parametrize("command, body", BLOCKS, ids=[c for c, _ in BLOCKS])
