@@ -156,8 +156,8 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         if escalated:
             notes.append("the nominal delay lies in a stability window the default orders do "
                          "not certify: Bessel-Legendre orders raised to "
-                         f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while n (N + 1) <= "
-                         f"{ESCALATION_SIZE} for n states)")
+                         f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while "
+                         f"n (1 + K N) <= {ESCALATION_SIZE} for n states and K delays)")
     add(_other_windows(system, rows, exact, cap, solver, rtol, kinds))
     if l2:
         method, order = delay_dependent[-1] if delay_dependent else ("bessel-legendre", 2)
@@ -206,7 +206,8 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
 
 #: Bessel-Legendre orders tried, in turn, when the default table leaves a nominal delay
 #: that the exact analysis calls stable uncertified (windows far from 0 need high orders),
-#: while n (N + 1) <= ESCALATION_SIZE.
+#: while the functional's state [x; its Legendre moments] has n (1 + K N) <= ESCALATION_SIZE
+#: entries (n states, K delays).
 ESCALATION, ESCALATION_SIZE = (4, 6, 8), 40
 
 
@@ -218,7 +219,7 @@ def _escalate(system, exact, cap, solver, rtol, kinds) -> list[Row]:
         return []                  # the nominal delay is not stable: nothing to certify
     out = []
     for order in ESCALATION:
-        if system.n * (order + 1) > ESCALATION_SIZE:
+        if system.n * (1 + len(system.delays) * order) > ESCALATION_SIZE:
             break
         for kind in ("range", "point"):
             if kind not in kinds:
