@@ -112,7 +112,7 @@ def commensurate(delays) -> tuple[Fraction, list[int]]:
     return g, [n // gnum for n in nums]
 
 
-def program(system, ops, order: int = 2, coupling: str = "full", weighted_s: bool = True,
+def program(system, ops, order: int = 2, coupling: str = "s", weighted_s: bool = True,
             **_) -> Program:
     """The coupled order-``order`` program of ``system`` in backend ``ops``.
 
