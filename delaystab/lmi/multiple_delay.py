@@ -112,6 +112,17 @@ def commensurate(delays) -> tuple[Fraction, list[int]]:
     return g, [n // gnum for n in nums]
 
 
+def pieces(system) -> int | None:
+    """M = c_K / gcd(c_k), or None when it exceeds `MAX_PIECES` (the criterion does not
+    apply: the delays are incommensurate, or their ratio needs too many pieces; note that
+    float delays are taken exactly, so 0.1, 0.2, 0.3 given as binary floats are not
+    commensurate, while 0.25, 0.5, 1 or the decimals of a YAML file are)."""
+    if not system.delays:
+        return None
+    _, ns = commensurate(system.delays)
+    return ns[-1] if ns[-1] <= MAX_PIECES else None
+
+
 def program(system, ops, order: int = 2, coupling: str = "s", weighted_s: bool = True,
             **_) -> Program:
     """The coupled order-``order`` program of ``system`` in backend ``ops``.
