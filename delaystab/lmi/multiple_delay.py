@@ -21,16 +21,30 @@ functional handle when they couple the pieces.
 
 Functional. With L_j the Legendre polynomials shifted to [t - h, t] (L_j(t) = 1,
 L_j(t - h) = (-1)^j, int L_i L_j = delta_ij h / (2j + 1)), Omega_j = int_{t-h}^t L_j(s) y(s) ds
-(M n each) and eta = [x(t); Omega_0; ...; Omega_{N-1}]:
+(M n each), eta = [x(t); Omega_0; ...; Omega_{N-1}], and pieces i = 1..M of y (x on
+[t - i h, t - (i - 1) h]):
 
     V = eta^T P eta                                               (P symmetric, free)
-        + int_{t-h}^t y(s)^T S y(s) ds                            (S > 0)
-        + int_{t-h}^t ((s - t + h) / h) y(s)^T T y(s) ds          (T > 0, only for N >= 1)
-        + h int_{t-h}^t y'(s)^T [h Ra + (s - t + h) Rb] y'(s) ds  (Ra > 0, Rb > 0),
+        + int_{t-h}^t y(s)^T S y(s) ds                            (S > 0, full M n x M n)
+        + int_{t-h}^t ((s - t + h) / h) y(s)^T T y(s) ds          (T > 0, full; only N >= 1)
+        + V_R,
 
-all of S, T, Ra, Rb full M n x M n matrices. V >= eta^T P eta + int y^T S y, and with the
-Bessel (projection) inequality int y^T S y >= (1/h) sum_{j<N} (2j + 1) Omega_j^T S Omega_j
-(S >= 0; the Legendre polynomials are orthogonal):
+with V_R in one of two forms (``coupling``):
+
+  ``s`` (the default):  V_R = sum_i h int_{-ih}^{-(i-1)h} int_{t+theta}^t x'^T R_i x'
+        (R_i > 0, n x n: the R term of `bessel_legendre` on M pieces of length h). In the
+        coordinates y it is h int_{t-h}^t y'^T [h Ra + (s - t + h) Rb] y' with
+        Ra = diag(sum_{l>i} R_l), Rb = diag(R_i), and its derivative needs no x' but x'(t).
+  ``full``:  V_R = h int_{t-h}^t y'(s)^T [h Ra + (s - t + h) Rb] y'(s) ds, Ra > 0, Rb > 0
+        full M n x M n (derivative values x'(t - i h) then enter as free vectors, below).
+        On every system tried it certified the same as ``s`` (to 1e-5) at a higher cost.
+
+``none`` makes S, T block-diagonal and drops T: exactly `bessel_legendre` for the delays
+h, 2h, ..., Mh (kept for comparisons and tests).
+
+Positivity. V >= eta^T P eta + int y^T S y (the other terms are >= 0: T > 0, and the weights
+h Ra + (s - t + h) Rb >= 0 on [t - h, t]), and with the Bessel (projection) inequality
+int y^T S y >= (1/h) sum_{j<N} (2j + 1) Omega_j^T S Omega_j (S >= 0; the L_j are orthogonal):
 
     V >= eta^T [P + (1/h) diag(0, S, 3 S, ..., (2N - 1) S)] eta >= eps |x(t)|^2     (1)
 
@@ -40,53 +54,58 @@ one). V <= c sup |x|^2 + c sup |x'|^2 on the window, as for every functional wit
 term (the same class as the Jensen and Bessel–Legendre functionals).
 
 Derivative. Write x_i = x(t - i h) (i = 0..M), y(t) = [x_0; ...; x_{M-1}],
-y(t - h) = [x_1; ...; x_M], u_i = x'(t - i h) (i = 1..M), so y'(t) = [x'(t); u_1; ...;
-u_{M-1}], y'(t - h) = [u_1; ...; u_M], and x'(t) = F xi = A x_0 + sum_k B_k x_{n_k}. The
-vectors u_i are derivatives of the history at interior points: they are NOT functions of
-the other entries of xi, so they enter xi as free components v_i = h u_i (free for h > 0;
-the scaling keeps the criterion polynomial and convex in r, below). With the identities
-(integration by parts, d/ds L_j = (2/h) sum_{i<j, i+j odd} (2i + 1) L_i)
+y(t - h) = [x_1; ...; x_M], x'(t) = F xi = A x_0 + sum_k B_k x_{n_k}, and (``full`` only)
+u_i = x'(t - i h) (i = 1..M), so y'(t) = [x'(t); u_1; ...; u_{M-1}], y'(t - h) = [u_1; ...;
+u_M]. The u_i are derivatives of the history at interior points, NOT functions of the other
+entries of xi: they enter xi as free components v_i = h u_i (free for h > 0; the scaling
+keeps the criterion polynomial and convex in r, below). With the identities (integration by
+parts, d/ds L_j = (2/h) sum_{i<j, i+j odd} (2i + 1) L_i)
 
     d/dt Omega_j = int L_j y' = y(t) - (-1)^j y(t - h)
                    - sum_{i<j} (2i + 1)(1 - (-1)^{i+j}) Omega_i / h  =: Gamma_j xi,
 
-with xi = [x_0; ...; x_M; Omega_0/h; ...; Omega_{N-1}/h; v_1; ...; v_M]
+with xi = [x_0; ...; x_M; Omega_0/h; ...; Omega_{N-1}/h (; v_1; ...; v_M)]
 (eta = G0 xi + h G1 xi, eta' = H xi, H = [F; Gamma_0; ...; Gamma_{N-1}]):
 
     d/dt eta^T P eta = He(xi^T (G0 + h G1)^T P H xi)
     d/dt int y^T S y = y(t)^T S y(t) - y(t-h)^T S y(t-h)
     d/dt int ((s-t+h)/h) y^T T y = y(t)^T T y(t) - (1/h) int y^T T y
                                  <= y(t)^T T y(t) - h sum_{j<N} (2j+1) (Omega_j/h)^T T (Omega_j/h)
-    d/dt h int y'^T [h Ra + (s-t+h) Rb] y' = (h y'(t))^T (Ra + Rb) (h y'(t))
-                                 - (h y'(t-h))^T Ra (h y'(t-h)) - h int y'^T Rb y'
-                                 <= (D_t xi)^T (Ra + Rb) (D_t xi) - (D_b xi)^T Ra (D_b xi)
-                                    - sum_{j=0}^{N} (2j+1) (Gamma_j xi)^T Rb (Gamma_j xi),
+  ``s``:  d/dt V_R = h^2 x'(t)^T (sum_i R_i) x'(t) - sum_i h int_{piece i} x'^T R_i x'
+                   <= h^2 (F xi)^T (sum_i R_i) (F xi)
+                      - sum_i sum_{j=0}^{N} (2j+1) (Gamma_{j,i} xi)^T R_i (Gamma_{j,i} xi)
+          (Gamma_{j,i}: the rows of piece i of Gamma_j, = int L_j over piece i of x');
+  ``full``:  d/dt V_R = (h y'(t))^T (Ra + Rb) (h y'(t)) - (h y'(t-h))^T Ra (h y'(t-h))
+                        - h int y'^T Rb y'
+                   <= (D_t xi)^T (Ra + Rb) (D_t xi) - (D_b xi)^T Ra (D_b xi)
+                      - sum_{j=0}^{N} (2j+1) (Gamma_j xi)^T Rb (Gamma_j xi),
+          h y'(t) = D_t xi = [h F xi; v_1; ...; v_{M-1}], h y'(t - h) = D_b xi = [v_1; ...; v_M].
 
-h y'(t) = D_t xi = [h F xi; v_1; ...; v_{M-1}], h y'(t - h) = D_b xi = [v_1; ...; v_M]; the
-two inequalities are the Bessel–Legendre inequality (Seuret & Gouaisbaut 2015, Lemma 3):
+The inequalities are the Bessel–Legendre inequality (Seuret & Gouaisbaut 2015, Lemma 3):
 h int_{t-h}^t w^T R w >= sum_{j=0}^{N} (2j + 1) (int L_j w)^T R (int L_j w) for R >= 0 (for T
-with w = y and N - 1 terms; for Rb with w = y' and int L_j y' = Gamma_j xi, which uses only
-Omega_i for i < j <= N). Hence V' <= xi^T Phi(r) xi with Phi(r) the sum of the right-hand
-sides, and Phi(r) < 0 gives V' <= -eps |x(t)|^2; with (1) the Lyapunov–Krasovskii theorem
-(for functionals of x and x' on the window, e.g. Fridman, "Introduction to Time-Delay
-Systems", 2014, Thm 3.1 and Sec. 3.6) gives asymptotic stability for the delays r c_k.
-(V is absolutely continuous along solutions and the identities hold almost everywhere: x' is
-piecewise continuous; that is all the theorem needs.)
+with w = y and N - 1 terms, divided by h^2; for the R terms with w = x' on a piece, or
+w = y', and int L_j w = Gamma xi, which uses only Omega_i for i < j <= N). Hence
+V' <= xi^T Phi(r) xi with Phi(r) the sum of the right-hand sides, and Phi(r) < 0 gives
+V' <= -eps |x(t)|^2; with (1) the Lyapunov–Krasovskii theorem (for functionals of x and x'
+on the window, e.g. Fridman, "Introduction to Time-Delay Systems", 2014, Sec. 3.6) gives
+asymptotic stability for the delays r c_k. (V is absolutely continuous along solutions and
+the identities hold almost everywhere: x' is piecewise continuous; that is all the theorem
+needs.) `tests/lmi/test_multiple_delay.py` checks xi^T Phi xi = dV/dt + (the slack of the
+bounds) on polynomial trajectories, with V written out from the formulas above.
 
-The range argument. Phi(r) = Phi_0 + r Phi_1 + r^2 Phi_2 with
-Phi_2 = g^2 E_F^T (Ra + Rb)_{11} E_F (E_F xi = F xi, (.)_{11} the first n x n block): the only
-r^2 term is h^2 x'^T (Ra + Rb)_{11} x', the free v enter at powers 0 and 1 (this is why xi
-carries v = h u and not u). With Ra, Rb > 0, Phi_2 >= 0, so for every fixed vector w,
-w^T Phi(r) w is a convex function of r: Phi(r_1) < 0 and Phi(r_2) < 0 give Phi(r) < 0 on
+The range argument. Phi(r) = Phi_0 + r Phi_1 + r^2 Phi_2 with Phi_2 = g^2 F^T (sum_i R_i) F
+(``s``) or g^2 E_F^T (Ra + Rb)_{11} E_F (``full``; (.)_{11} the first n x n block): the only
+r^2 term is h^2 x'(t)^T (...) x'(t) (the free v enter at powers 0 and 1: this is why xi
+carries v = h u and not u). With the R matrices > 0, Phi_2 >= 0, so for every fixed vector
+w, w^T Phi(r) w is a convex function of r: Phi(r_1) < 0 and Phi(r_2) < 0 give Phi(r) < 0 on
 [r_1, r_2] (the same decision matrices), and the positivity block holds at r <= r_2 from
 r_2 (above). The decision matrices do not depend on r and the functional is the same
 formula at every r in the range, so the range claim is the pointwise theorem at each r.
 
-Special case. S = diag(S_k), T = 0, Rb = diag(R_k), Ra = diag(sum_{l>k} R_l) (pieces
-k = 1..M, each of length h) is the functional of `bessel_legendre` for the delays h, 2h, ...,
-Mh (its R_k term weighs x' on piece j < k by h^2 R_k and on piece k by h (theta + k h) R_k);
-Ra's last block is then 0, and Ra + eps I costs eps |x'(t)|^2 - eps |u_M|^2: the coupled
-criterion is never weaker, up to strictness.
+Special case. S = diag(S_i), T = 0 (``none``) is the functional of `bessel_legendre` for
+the delays h, 2h, ..., Mh; so is ``full`` with Rb = diag(R_i), Ra = diag(sum_{l>i} R_l)
+(Ra's last block is then 0; Ra + eps I costs eps |x'(t)|^2 - eps |u_M|^2): the coupled
+criteria are never weaker than the partitioned one on the same pieces, up to strictness.
 
 Requires commensurate nominal delays with M = c_K / g <= `MAX_PIECES` (else ValueError).
 """
