@@ -143,13 +143,18 @@ def pieces(system) -> int | None:
 
 
 def program(system, ops, order: int = 2, coupling: str = "s", weighted_s: bool = True,
-            **_) -> Program:
+            l2: bool = False, **_) -> Program:
     """The coupled order-``order`` program of ``system`` in backend ``ops``.
 
     ``coupling``: ``full`` (S, T, Ra, Rb full M n x M n), ``s`` (S and T full, Rb
     block-diagonal and Ra in the telescoping form of `bessel_legendre`, which needs no
     free v), ``none`` (everything block-diagonal: for comparisons).
-    ``weighted_s``: include the T term (N >= 1)."""
+    ``weighted_s``: include the T term (N >= 1).
+    ``l2``: not implemented (ValueError): the L2-gain variant exists for `bessel_legendre`.
+    A decay rate set on the system (``system.decay``) is honoured through
+    ``system.matrices``, as in the other criteria."""
+    if l2:
+        raise ValueError("the coupled criterion has no L2-gain variant (use bessel-legendre)")
     if order < 0:
         raise ValueError("the order must be >= 0")
     if coupling not in ("full", "s", "none"):
