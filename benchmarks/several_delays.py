@@ -22,6 +22,8 @@ stopped and printed as such.
 Run:  python benchmarks/several_delays.py [--systems scalar G4 chain3 osc4 net6]
           [--criteria BL1 BL2 BL3 C1 C2] [--kinds point range] [--rtol 1e-4]
           [--budget 300] [--json out.json]
+(solves "75/9p": 75 solves for a range covered by 9 pieces; "cover": the certified range's
+length over the exact interval's.)
 """
 
 from __future__ import annotations
@@ -136,8 +138,10 @@ def run(dde, key, kind, rtol, budget):
         lo, hi = c.interval
         out["certified"] = [lo, hi]
         out["ratio"] = None if home is None or home[1] is None else hi / (home[1] * tau)
-        if kind == "range" and home is not None and home[1] is not None:
-            out["coverage"] = (hi - lo) / ((home[1] - home[0]) * tau)
+        if kind == "range":
+            out["pieces"] = len(c.pieces)
+            if home is not None and home[1] is not None:
+                out["coverage"] = (hi - lo) / ((home[1] - home[0]) * tau)
     elif row is not None:
         out["status"] = "not certified"
     return out
@@ -193,6 +197,8 @@ def main(argv=None):
                 ratio = "-" if r.get("ratio") is None else f"{r['ratio']:.4f}"
                 cover = "-" if r.get("coverage") is None else f"{r['coverage']:.3f}"
                 solves = "-" if r["solves"] is None else str(r["solves"])
+                if r.get("pieces"):
+                    solves += f"/{r['pieces']}p"
                 print(f"{name:7} {dde.n_states:>2} {delays:14} {key:4} {kind:5} {cert_s:>22} "
                       f"{ex_s:>22} {ratio:>7} {cover:>6} {solves:>6} {r['wall']:7.1f} "
                       f"{r['cpu']:7.1f}", flush=True)
