@@ -286,3 +286,24 @@ def test_a_removed_term_is_caught():
     assert a.verified                         # the broken criterion "proves" it ...
     results = check_blocks(evaluate_blocks(bprog, a.values, [beyond]))
     assert not all(ok for _, ok in results)   # ... and the true program's proof does not
+
+
+# --------------------------------------------------------------------------- literature
+
+def test_literature_g4_and_scalar_cases():
+    """G4 (Peet's Example D, delays tau/2 and tau, stable exactly on (0.202452, 1.372294)):
+    the point certificate lies inside and reaches 0.99 of the upper end at order 2. G3 (one
+    delay, M = 1: the single-delay Bessel–Legendre functional plus the T term): at least
+    the literature's order-2 values, below the exact margins pi/2 and 1.209200."""
+    import delaystab
+    from conftest import EXAMPLES
+    bench = EXAMPLES / "benchmarks"
+    g4 = delaystab.derive(bench / "peet_example_d.yaml")
+    s = cert_system(g4)
+    best = point(s, coupled(2), 1.372294)
+    assert 0.99 * 1.372294 < float(best.points[0]) < 1.372294
+    for name, exact, literature in (("scalar_pure_delay.yaml", np.pi / 2, 1.57076),
+                                    ("scalar_hayes.yaml", 1.209200, 1.2090)):
+        s = cert_system(delaystab.derive(bench / name))
+        r = float(point(s, coupled(2), exact).points[0])
+        assert literature * (1 - 2 * RTOL) <= r < exact
