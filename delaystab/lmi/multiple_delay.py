@@ -6,8 +6,8 @@ greatest common divisor of the nominal delays c_k, M = c_K / g): the history on
 
 and the single-delay Bessel–Legendre functional (Seuret & Gouaisbaut, Systems & Control
 Letters 81, 2015) is written for y with FULL matrices over the M pieces (delay partitioning
-with cross terms, Gouaisbaut & Peaucelle, IFAC TDS 2006; Han, "A discretized
-Lyapunov-Krasovskii functional", Automatica 45, 2009, for the partitioning idea).
+with cross terms between the pieces, in the spirit of Gouaisbaut & Peaucelle's delay
+partitioning, IFAC TDS 2006, here with the Bessel–Legendre moments of y).
 
 Why it is needed. The complete (Kharitonov) functional of a system with delays n_k h has
 double-integral kernels U(theta_1 - theta_2 + tau_k - tau_l) whose derivative jumps where
@@ -81,14 +81,14 @@ with xi = [x_0; ...; x_M; Omega_0/h; ...; Omega_{N-1}/h (; v_1; ...; v_M)]
                       - sum_{j=0}^{N} (2j+1) (Gamma_j xi)^T Rb (Gamma_j xi),
           h y'(t) = D_t xi = [h F xi; v_1; ...; v_{M-1}], h y'(t - h) = D_b xi = [v_1; ...; v_M].
 
-The inequalities are the Bessel–Legendre inequality (Seuret & Gouaisbaut 2015, Lemma 3):
+The inequalities are the Bessel–Legendre inequality (Seuret & Gouaisbaut 2015):
 h int_{t-h}^t w^T R w >= sum_{j=0}^{N} (2j + 1) (int L_j w)^T R (int L_j w) for R >= 0 (for T
 with w = y and N - 1 terms, divided by h^2; for the R terms with w = x' on a piece, or
 w = y', and int L_j w = Gamma xi, which uses only Omega_i for i < j <= N). Hence
 V' <= xi^T Phi(r) xi with Phi(r) the sum of the right-hand sides, and Phi(r) < 0 gives
 V' <= -eps |x(t)|^2; with (1) the Lyapunov–Krasovskii theorem (for functionals of x and x'
-on the window, e.g. Fridman, "Introduction to Time-Delay Systems", 2014, Sec. 3.6) gives
-asymptotic stability for the delays r c_k. (V is absolutely continuous along solutions and
+on the window, the form every criterion of this package uses; Gu, Kharitonov & Chen 2003,
+Fridman 2014) gives asymptotic stability for the delays r c_k. (V is absolutely continuous along solutions and
 the identities hold almost everywhere: x' is piecewise continuous; that is all the theorem
 needs.) `tests/lmi/test_multiple_delay.py` checks xi^T Phi xi = dV/dt + (the slack of the
 bounds) on polynomial trajectories, with V written out from the formulas above.
