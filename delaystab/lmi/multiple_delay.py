@@ -70,7 +70,7 @@ with xi = [x_0; ...; x_M; Omega_0/h; ...; Omega_{N-1}/h (; v_1; ...; v_M)]
     d/dt eta^T P eta = He(xi^T (G0 + h G1)^T P H xi)
     d/dt int y^T S y = y(t)^T S y(t) - y(t-h)^T S y(t-h)
     d/dt int ((s-t+h)/h) y^T T y = y(t)^T T y(t) - (1/h) int y^T T y
-                                 <= y(t)^T T y(t) - h sum_{j<N} (2j+1) (Omega_j/h)^T T (Omega_j/h)
+                                 <= y(t)^T T y(t) - sum_{j<N} (2j+1) (Omega_j/h)^T T (Omega_j/h)
   ``s``:  d/dt V_R = h^2 x'(t)^T (sum_i R_i) x'(t) - sum_i h int_{piece i} x'^T R_i x'
                    <= h^2 (F xi)^T (sum_i R_i) (F xi)
                       - sum_i sum_{j=0}^{N} (2j+1) (Gamma_{j,i} xi)^T R_i (Gamma_{j,i} xi)
@@ -239,7 +239,9 @@ def program(system, ops, order: int = 2, coupling: str = "s", weighted_s: bool =
     if use_t:
         add_quadratic("T", Mn, Y0, 1, 0, full_s)
         for j in range(N):
-            add_quadratic("T", Mn, ops.scale(Fraction(1), W(j)), -(2 * j + 1) * g, 1, full_s)
+            # -(1/h) int y^T T y <= -(1/h^2) sum (2j+1) Omega_j^T T Omega_j
+            #                     = -sum (2j+1) (Omega_j/h)^T T (Omega_j/h): no power of r
+            add_quadratic("T", Mn, W(j), -(2 * j + 1), 0, full_s)
 
     if free_v:
         variables += [Var("Ra", Mn), Var("Rb", Mn)]

@@ -36,11 +36,13 @@ def scalar(a, b1, b2, c=(1.0, 2.0)):
                                                             (np.array([[b2]], float), c[1])])
 
 
-def point(system, builder, top):
-    """The largest proven factor below ``top`` (an exact margin), or None."""
+def point(system, builder, top, beyond=1.0):
+    """The largest proven factor below ``beyond * top`` (top an exact margin), or None.
+    A soundness test must let the search go beyond the exact margin (beyond > 1): a search
+    capped at it cannot see a criterion that certifies too much."""
     cert = Certifier(system, builder, 1)
-    best = largest(lambda r: cert.attempt([rational(r)]), top * (1 - 1e-9), rtol=RTOL,
-                   open_top=True)
+    best = largest(lambda r: cert.attempt([rational(r)]), top * (1 - 1e-9) * beyond,
+                   rtol=RTOL, open_top=beyond == 1.0)
     return None if best is None else best
 
 
@@ -74,10 +76,11 @@ def spd(rng, k):
     return X @ X.T + 0.5 * np.eye(k)
 
 
+@pytest.mark.parametrize("r", [0.7, 2.3])          # h below and above 1: a wrong power of h shows
 @pytest.mark.parametrize("seed, delays, order, coupling", [
     (1, (1, 2), 1, "s"), (2, (1, 2), 2, "s"), (3, (1, 3), 2, "s"), (4, (2, 3), 1, "s"),
     (5, (1, 2), 2, "full"), (6, (1, 3), 1, "full"), (7, (1, 2), 0, "s"), (8, (1, 2), 2, "none")])
-def test_phi_is_the_functionals_derivative(seed, delays, order, coupling):
+def test_phi_is_the_functionals_derivative(seed, delays, order, coupling, r):
     """On a random polynomial trajectory x(s) (degree N + 1, so that the Bessel–Legendre
     bound on int y'^T Rb y' is an equality) and a system whose A makes x'(t) = A x(t) +
     sum B_k x(t - tau_k) hold at the time t: xi^T Phi(r) xi = dV/dt + (the slack of the
@@ -88,7 +91,6 @@ def test_phi_is_the_functionals_derivative(seed, delays, order, coupling):
     n, N = 2, order
     g, ns = multiple_delay.commensurate([Fraction(d) for d in delays])
     M = ns[-1]
-    r = 0.7
     h = r * float(g)
     deg = N + 1
     coef = rng.normal(size=(deg + 1, n))                 # x(s) = sum coef_k s^k
@@ -158,8 +160,9 @@ def test_phi_is_the_functionals_derivative(seed, delays, order, coupling):
     if coupling == "full":
         xi += [h * dx(t0 - i * h) for i in range(1, M + 1)]
     xi = np.concatenate(xi)
+    # the Bessel bound: (1/h) int y^T T y >= (1/h) sum_j (2j+1)/h Omega_j^T T Omega_j
     slack_T = (integral(lambda s: y(s) @ T @ y(s), t0) / h
-               - sum((2 * j + 1) / h * om[j] @ T @ om[j] for j in range(N)))
+               - sum((2 * j + 1) / h ** 2 * om[j] @ T @ om[j] for j in range(N)))
     got = xi @ blocks["Phi"] @ xi
     assert got == pytest.approx(dV + slack_T, rel=1e-7, abs=1e-7)
     # and the Rb bound was an equality (x' of degree N): the check above has no slack there
@@ -209,7 +212,7 @@ def test_certified_inside_the_exact_set(seed):
         pytest.skip("unstable without delay")
     top = exact.margin_scale or 20.0
     s = cert_system(dde)
-    best = point(s, coupled(2), top)
+    best = point(s, coupled(2), top, beyond=1.5 if exact.margin_scale else 1.0)
     if best is None:
         return
     r = best.points[0]
