@@ -149,7 +149,9 @@ def run(dde, key, kind, rtol, budget):
 
 def point(system, method, order, exact, cap, rtol):
     """The upper end of the table's point search (`hierarchy._search` also searches for the
-    lowest point certificate of a system unstable without delay; not timed here)."""
+    lowest point certificate of a system unstable without delay; not timed here), plus one
+    attempt 0.1% beyond the exact end, which must fail (the search itself never looks
+    there, so it could not see a criterion that proves too much)."""
     from fractions import Fraction
     sound = [(lo, hi) for lo, hi in exact.intervals]
     home = next(((lo, hi) for lo, hi in sound if lo <= 1 and (hi is None or 1 < hi)), sound[0])
@@ -158,6 +160,12 @@ def point(system, method, order, exact, cap, rtol):
     best = search.largest(lambda r: cert.attempt([search.rational(r)]), top, rtol=rtol,
                           open_top=home[1] is not None)
     c = None
+    if home[1] is not None:
+        # the search is capped at the exact end: one attempt just beyond it must fail
+        beyond = search.rational(home[1] * 1.001, down=False)
+        if cert.attempt([beyond]).verified:
+            raise RuntimeError(f"soundness violation: {method} N={order} proved factor "
+                               f"{float(beyond)} beyond the exact {home[1]}")
     if best is not None:
         r = best.points[0]
         search.check_sound(method, float(r), float(r), sound)
