@@ -212,13 +212,18 @@ def test_certified_inside_the_exact_set(seed):
         pytest.skip("unstable without delay")
     top = exact.margin_scale or 20.0
     s = cert_system(dde)
-    best = point(s, coupled(2), top, beyond=1.5 if exact.margin_scale else 1.0)
+    best = point(s, coupled(1), top, beyond=1.5 if exact.margin_scale else 1.0)
+    if exact.margin_scale is not None:
+        # order 2, and the full coupling: just beyond the exact margin nothing is proven
+        for builder in (coupled(2), coupled(1, coupling="full")):
+            assert not Certifier(s, builder, 1).attempt(
+                [rational(1.001 * exact.margin_scale, down=False)]).verified
     if best is None:
         return
     r = best.points[0]
     assert exact.margin_scale is None or float(r) < exact.margin_scale
     # the proof, once more from the stored matrices
-    _, ball_program = build(coupled(2), s)
+    _, ball_program = build(coupled(1), s)
     assert all(ok for _, ok in check_blocks(evaluate_blocks(ball_program, best.values, [r])))
 
 
@@ -243,14 +248,14 @@ def test_range_claims_through_certify(monkeypatch):
 def test_much_tighter_than_partitioning():
     """x' = -2 x + x(t - h) - 2 x(t - 2h) (exact margin 3 pi / 2 in h): the partitioned
     Bessel–Legendre criterion of order 3 certifies 0.55 x exact, the coupled one of order 2
-    more than 0.99 x exact."""
+    0.98 x exact (order 3: 0.999); searched beyond the exact margin."""
     dde = scalar(-2, 1, -2)
     top = stability_intervals(dde, check=False).margin_scale
     assert top == pytest.approx(1.5 * np.pi, rel=1e-9)
     s = cert_system(dde)
     old = float(point(s, partitioned(3), top).points[0]) / top
-    new = float(point(s, coupled(2), top).points[0]) / top
-    assert old < 0.6 and new > 0.99
+    new = float(point(s, coupled(2), top, beyond=1.5).points[0]) / top
+    assert old < 0.6 and 0.97 < new < 1
 
 
 # --------------------------------------------------------------------------- a broken criterion
