@@ -37,7 +37,12 @@ with V_R in one of two forms (``coupling``):
         Ra = diag(sum_{l>i} R_l), Rb = diag(R_i), and its derivative needs no x' but x'(t).
   ``full``:  V_R = h int_{t-h}^t y'(s)^T [h Ra + (s - t + h) Rb] y'(s) ds, Ra > 0, Rb > 0
         full M n x M n (derivative values x'(t - i h) then enter as free vectors, below).
-        On every system tried it certified the same as ``s`` (to 1e-5) at a higher cost.
+        On the systems of benchmarks/several_delays.py (scalar, G4, chain3) it certified
+        the same as ``s`` to the search tolerance (1e-4), at a higher cost.
+
+The T term (``weighted_s``) is the piecewise-linear weight of the complete functional's
+single integral; on those systems it changed nothing measurable either (kept as the default
+since the benchmark's figures were measured with it; ``weighted_s=False`` is smaller).
 
 ``none`` makes S, T block-diagonal and drops T: exactly `bessel_legendre` for the delays
 h, 2h, ..., Mh (kept for comparisons and tests).
