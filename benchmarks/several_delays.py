@@ -24,6 +24,21 @@ Run:  python benchmarks/several_delays.py [--systems scalar G4 chain3 osc4 net6]
           [--budget 300] [--json out.json]
 (solves "75/9p": 75 solves for a range covered by 9 pieces; "cover": the certified range's
 length over the exact interval's.)
+
+Measured 2026-12-16 (rtol 1e-4, a 2-core machine shared with other jobs: wall >> cpu),
+ratio of the certified upper end to the exact one, cpu seconds [solves]:
+
+  point    BL1            BL2            BL3             C1             C2             C3
+  scalar   0.3076 0.2     0.4895 0.2     0.5503 0.4      0.8385 0.1     0.9845 0.2     0.9990 0.3
+  G4       0.9507 0.2     0.9991 0.5     0.9999 0.7      0.9655 0.2     0.9996 0.4     0.9999 0.9
+  chain3   0.8405 1.3     0.9714 10.6    0.9985 26.1     0.9950 1.3     0.9999 4.0     -
+  osc4     0.8822 1.1     0.9636 2.7     0.9661 10.6     0.8938 3.4     0.9947 23.8    > 120 s wall
+  net6     0.8777 18.0    > 120 s wall   > 120 s wall    0.9019 36.5    0.9941 185.5 [12]  > 120 s wall
+
+  range    scalar C2 0.9845 (39 solves, 0.7 s) | BL2 0.4870 | C1 0.8384;
+           G4 C2 [0.20245, 1.3717] 0.9996 (44 solves, 4.1 s) | BL2 0.9991 | C1 0.9602;
+           osc4 C2 and net6 C1, C2, BL2: over a 300 s wall budget (the table's covering
+           needs 40-80 two-point solves).
 """
 
 from __future__ import annotations
