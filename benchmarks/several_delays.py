@@ -167,7 +167,6 @@ def point(system, method, order, exact, cap, rtol):
     lowest point certificate of a system unstable without delay; not timed here), plus one
     attempt 0.1% beyond the exact end, which must fail (the search itself never looks
     there, so it could not see a criterion that proves too much)."""
-    from fractions import Fraction
     sound = [(lo, hi) for lo, hi in exact.intervals]
     home = next(((lo, hi) for lo, hi in sound if lo <= 1 and (hi is None or 1 < hi)), sound[0])
     top = cap if home[1] is None else home[1] * (1 - 1e-9)

@@ -174,7 +174,7 @@ def program(system, ops, order: int = 2, coupling: str = "s", weighted_s: bool =
                          f"(c_K / gcd = {M} > {MAX_PIECES} pieces)")
     Mn = M * n
     free_v = coupling == "full"
-    x_base, w_base = 0, M + 1
+    w_base = M + 1                                       # x_0..x_M come first
     v_base = w_base + N * M
     m0 = v_base + (M if free_v else 0)                   # blocks of n in xi
     mz = 1 + N * M                                       # blocks of n in eta
@@ -214,11 +214,6 @@ def program(system, ops, order: int = 2, coupling: str = "s", weighted_s: bool =
     variables = [Var("P", mz * n)]
     phi = [Term(0, G0, "P", H, sym=True), Term(1, G1, "P", H, sym=True)]
     static = []
-    if coupling == "none":
-        s_names = [f"S{i}" for i in range(M)]
-    else:
-        s_names = ["S"]
-
     def piece(i):                                        # rows of piece i of an Mn vector
         return ops.selector(i, M, n)
 
