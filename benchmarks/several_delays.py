@@ -37,8 +37,8 @@ ratio of the certified upper end to the exact one, cpu seconds [solves]:
 
   range    scalar C2 0.9845 (39 solves, 0.7 s) | BL2 0.4870 | C1 0.8384;
            G4 C2 [0.20245, 1.3717] 0.9996 (44 solves, 4.1 s) | BL2 0.9991 | C1 0.9602;
-           osc4 C2 and net6 C1, C2, BL2: over a 300 s wall budget (the table's covering
-           needs 40-80 two-point solves).
+           osc4 C2 and net6 C1, C2, BL2: over a 300 s wall budget, net6 C2 over 1200 s wall
+           (756 s cpu) (the table's covering needs 40-80 two-point solves).
 """
 
 from __future__ import annotations
