@@ -13,7 +13,7 @@ Systems (2-3 commensurate delays, 1-6 states), the exact stability set from
            coupling at 2h and 3h: unstable at h = 0, stable on a window.
 
 For each system, criterion and kind of claim (point: the largest single h proven; range:
-the table's covering of the exact interval by pieces, `hierarchy._search`), the certified
+the table's covering of the exact interval by pieces, `delaystab.lmi.claims.search_window`), the certified
 value, its ratio to the exact upper end, the solves, the wall time and the process CPU time
 (the machine may be shared: CPU time is the fairer cost). Every certificate is checked
 against the exact set by the search itself (a violation raises). A row over the budget is
@@ -57,7 +57,7 @@ sys.path.insert(0, str(ROOT))
 import delaystab  # noqa: E402
 from delaystab import LinearDDE  # noqa: E402
 from delaystab.crossings import stability_intervals  # noqa: E402
-from delaystab.lmi import certificate, hierarchy, multiple_delay, search  # noqa: E402
+from delaystab.lmi import certificate, claims, multiple_delay, result, search  # noqa: E402
 from delaystab.lmi.system import cert_system  # noqa: E402
 
 CRITERIA = {"BL1": ("bessel-legendre", 1), "BL2": ("bessel-legendre", 2),
@@ -135,7 +135,7 @@ def run(dde, key, kind, rtol, budget):
         if kind == "point":
             row = point(system, method, order, exact, cap, rtol)
         else:
-            row = hierarchy._search(system, method, order, kind, exact, cap, "auto", rtol)
+            row = claims.search_window(system, method, order, kind, exact, cap, "auto", rtol)
         status = "ok"
     except OverBudget:
         row, status = None, f"over budget ({budget:g} s)"
@@ -163,7 +163,7 @@ def run(dde, key, kind, rtol, budget):
 
 
 def point(system, method, order, exact, cap, rtol):
-    """The upper end of the table's point search (`hierarchy._search` also searches for the
+    """The upper end of the table's point search (`delaystab.lmi.claims.search_window` also searches for the
     lowest point certificate of a system unstable without delay; not timed here), plus one
     attempt 0.1% beyond the exact end, which must fail (the search itself never looks
     there, so it could not see a criterion that proves too much)."""
@@ -184,7 +184,7 @@ def point(system, method, order, exact, cap, rtol):
         r = best.points[0]
         search.check_sound(method, float(r), float(r), sound)
         c = certificate.Certificate(system, method, order, "point", (r, r), (), True)
-    return hierarchy.Row(method, order, "point", c, 0.0, cert.solves)
+    return result.Row(method, order, result.ClaimKind.POINT, c, 0.0, cert.solves)
 
 
 def main(argv=None):

@@ -475,14 +475,16 @@ def _cmd_certify(args) -> int:
         raise SpecError("the system has no delayed term: nothing to certify", file=args.file)
     if args.order is not None and args.order < 0:
         raise SpecError(f"must be >= 0, got {args.order}", key="--order")
-    if args.order is not None and args.method not in (None, "bessel-legendre"):
-        raise SpecError("applies to --method bessel-legendre only", key="--order")
+    if args.order is not None and args.method not in (None, "bessel-legendre",
+                                                      "coupled-bessel-legendre"):
+        raise SpecError("applies to --method bessel-legendre or coupled-bessel-legendre only",
+                        key="--order")
     if args.tau_max is not None and args.tau_max <= 0:
         raise SpecError(f"must be positive, got {args.tau_max}", key="--tau-max")
     if args.method is None:
         methods = None
-    elif args.method == "bessel-legendre":
-        methods = [("bessel-legendre", 2 if args.order is None else args.order)]
+    elif args.method in ("bessel-legendre", "coupled-bessel-legendre"):
+        methods = [(args.method, 2 if args.order is None else args.order)]
     else:
         methods = [_METHODS[args.method]]
     kinds = None if args.kind is None else (args.kind,)
@@ -783,8 +785,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("file", help="a network file (YAML)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
     p.add_argument("--method", choices=["delay-independent", "jensen", "wirtinger",
-                                        "bessel-legendre"],
-                   help="one criterion (default: the hierarchy up to Bessel-Legendre N=3)")
+                                        "bessel-legendre", "coupled-bessel-legendre"],
+                   help="one criterion (default: the hierarchy up to Bessel-Legendre N=3; "
+                        "coupled-bessel-legendre: several commensurate delays, one functional "
+                        "over the stacked history)")
     p.add_argument("--order", type=int, metavar="N", help="Bessel-Legendre order (default 2)")
     p.add_argument("--kind", choices=["point", "range", "time-varying"],
                    help="the claim searched (default: range and point, and time-varying when "

@@ -101,7 +101,7 @@ def test_certify_and_verify(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--method", "jensen", "--order", "2"], "--order: applies to --method bessel-legendre only"),
+    (["--method", "jensen", "--order", "2"], "--order: applies to --method bessel-legendre or coupled-bessel-legendre only"),
     (["--rate", "-1"], "--rate: a rate bound cannot be negative"),
     (["--decay", "0"], "--decay: must be positive"),
 ])

@@ -15,7 +15,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from . import bessel_legendre, consensus, delay_independent, time_varying
+from . import bessel_legendre, consensus, delay_independent, multiple_delay, time_varying
 from .model import FormatError, Model, fields, matrix, rational
 from .ops import BallOps, ball
 from .program import check_blocks, evaluate_blocks
@@ -24,10 +24,12 @@ from .system import CertSystem, consensus_basis, full, reduce
 FORMAT = "delaystab-certificate/2"
 BUNDLE_FORMATS = ("delaystab-certificates/1", "delaystab-certificates/2")
 BL = ("jensen", "wirtinger", "bessel-legendre")
+#: the coupled Bessel-Legendre criterion of commensurate delays (`multiple_delay`)
+COUPLED = "coupled-bessel-legendre"
 TV = {"tv-jensen": ("jensen", "none"), "tv-wirtinger": ("wirtinger", "whole"),
       "tv-wirtinger-split": ("wirtinger", "split")}
 #: kind -> the criteria that prove it
-KINDS = {"point": BL, "range": BL, "time-varying": tuple(TV),
+KINDS = {"point": BL + (COUPLED,), "range": BL + (COUPLED,), "time-varying": tuple(TV),
          "delay-independent": ("delay-independent", "consensus-explicit")}
 MAX_ORDER = 10
 REQUIRED = {"format", "model", "criterion", "kind", "pieces"}
@@ -87,9 +89,9 @@ def _criterion(c, kind):
     if method not in KINDS[kind]:
         raise FormatError(f"the criterion {method!r} does not prove a {kind!r} claim "
                           f"(criteria for it: {', '.join(KINDS[kind])})")
-    if method == "bessel-legendre":
+    if method in ("bessel-legendre", COUPLED):
         if type(order) is not int or not 0 <= order <= MAX_ORDER:
-            raise FormatError(f"criterion.order: an integer in [0, {MAX_ORDER}] for bessel-legendre")
+            raise FormatError(f"criterion.order: an integer in [0, {MAX_ORDER}] for {method}")
     elif order is not None:
         raise FormatError(f"criterion.order: must be null for {method}")
     if method in TV:
@@ -270,6 +272,11 @@ def _program(c: Claim, system: CertSystem):
     if c.method in TV:
         inequality, augmentation = TV[c.method]
         return time_varying.program(system, _ops(), inequality, augmentation, c.rate)
+    if c.method == COUPLED:
+        try:
+            return multiple_delay.program(system, _ops(), c.order)
+        except ValueError as err:          # delays not commensurate enough for it
+            raise FormatError(f"criterion: {err}") from None
     order = {"jensen": 0, "wirtinger": 1}.get(c.method, c.order)
     return bessel_legendre.program(system, _ops(), order, c.gamma is not None)
 

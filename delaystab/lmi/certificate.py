@@ -24,7 +24,7 @@ from ..kernel import FORMAT, Model, Result
 from ..kernel import check as _check
 from ..kernel import theorem as _theorem
 from ..kernel.checker import read as _read
-from . import bessel_legendre, delay_independent, time_varying
+from . import bessel_legendre, delay_independent, multiple_delay, time_varying
 from .system import CertSystem
 
 #: The result of `verify` (the kernel's `Result`: ``proven``/``verified``, ``theorem``, ``checks``).
@@ -37,6 +37,8 @@ CRITERIA = {
     "wirtinger": lambda system, ops, l2=False, **_: bessel_legendre.program(system, ops, 1, l2),
     "bessel-legendre": lambda system, ops, order=2, l2=False, **_: bessel_legendre.program(
         system, ops, order, l2),
+    "coupled-bessel-legendre": lambda system, ops, order=2, l2=False, **_: multiple_delay.program(
+        system, ops, order, l2=l2),
     "tv-jensen": lambda system, ops, rate=None, **_: time_varying.program(
         system, ops, "jensen", "none", None if rate is None else Fraction(rate)),
     "tv-wirtinger": lambda system, ops, rate=None, **_: time_varying.program(

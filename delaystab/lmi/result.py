@@ -66,6 +66,8 @@ def row_label(method: str, order: int | None) -> str:
                 "tv-wirtinger-split": "Wirtinger + RCC, split"}[method]
     if method == "bessel-legendre":
         return f"Bessel-Legendre N={order}"
+    if method == "coupled-bessel-legendre":
+        return f"coupled BL N={order}"
     if method == "consensus-explicit":
         return "explicit (LaSalle)"
     return {"jensen": "Jensen (BL N=0)", "wirtinger": "Wirtinger (BL N=1)",

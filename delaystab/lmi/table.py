@@ -35,6 +35,7 @@ from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exa
 from .result import (ClaimKind, ConsensusMode, Report, Row, home_window, row_label,
                      sound_intervals)
 from .search import RTOL, fmt_down, fmt_exact, fmt_up, rational
+from . import multiple_delay
 from .system import CertSystem, cert_system, consensus_block
 
 __all__ = ["certify", "DEFAULT", "TIGHT", "ESCALATION", "MAX_OTHER_WINDOWS"]
@@ -42,6 +43,12 @@ __all__ = ["certify", "DEFAULT", "TIGHT", "ESCALATION", "MAX_OTHER_WINDOWS"]
 #: The default table: (method, order).
 DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
            ("bessel-legendre", 2), ("bessel-legendre", 3))
+#: The default table for several commensurate delays (at most `multiple_delay.MAX_PIECES`
+#: pieces of their common divisor): the coupled criterion (one Bessel-Legendre functional of
+#: the stacked history) is as tight or tighter than the partitioned Bessel-Legendre orders
+#: 1-3 on every system of `benchmarks/several_delays.py`, and mostly cheaper.
+DEFAULT_SEVERAL = (("delay-independent", None), ("jensen", None),
+                   ("coupled-bessel-legendre", 1), ("coupled-bessel-legendre", 2))
 #: The default table stops raising the order for a kind of claim once a certificate of that
 #: kind is within this (relative) of the exact margin.
 TIGHT = 1e-4
@@ -91,7 +98,9 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     kinds_asked = tuple(kinds)
     rate, rate_applies, rate_note = rate_bound(rate, file_tv)
     default = methods is None
-    methods = DEFAULT if methods is None else methods
+    if methods is None:
+        several = len(system.delays) > 1 and multiple_delay.pieces(system) is not None
+        methods = DEFAULT_SEVERAL if several else DEFAULT
     skipped, tight = [], []
     rows = [] if explicit is None else [explicit]
     delay_dependent = [(m, o) for m, o in methods if m != "delay-independent"]
@@ -159,11 +168,14 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
                          f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while "
                          f"n (1 + K N) <= {ESCALATION_SIZE} for n states and K delays)")
     add(_other_windows(system, rows, exact, cap, solver, rtol, kinds))
+    # the L2 and decay rows are Bessel-Legendre's (the kernel checks those claims for the
+    # Bessel-Legendre family only; the coupled criterion has no L2 variant)
+    bl_like = [(m, o) for m, o in delay_dependent if m in ("jensen", "wirtinger", "bessel-legendre")]
     if l2:
-        method, order = delay_dependent[-1] if delay_dependent else ("bessel-legendre", 2)
+        method, order = bl_like[-1] if bl_like else ("bessel-legendre", 2)
         add([l2_gain(system, method, order, solver)])
     if with_decay:
-        method, order = delay_dependent[-1]
+        method, order = bl_like[-1] if bl_like else ("bessel-legendre", 2)
         if method == "bessel-legendre" and order > 2:
             order = 2          # decay rows: order 2 is nearly as tight, and twice as fast
         best = best_decay(system, method, order, solver, rtol)

@@ -343,7 +343,8 @@ def _code_lines(path):
 def test_the_kernel_is_small():
     files = list((ROOT / "delaystab" / "kernel").glob("*.py"))
     code = sum(_code_lines(p) for p in files)
-    assert code < 1000, code                 # README: "What verify proves"
+    # README: "What verify proves" (1,040 with the coupled criterion of several delays)
+    assert code < 1100, code
 
 
 def test_canonical_form_and_hash():

@@ -14,7 +14,7 @@ from delaystab import LinearDDE
 from delaystab.crossings import stability_intervals
 from delaystab.lmi import bessel_legendre, certificate, multiple_delay
 from delaystab.lmi.criterion import Block, Program, build, evaluate_blocks
-from delaystab.lmi.hierarchy import certify
+from delaystab.lmi.table import certify
 from delaystab.lmi.ops import FloatOps
 from delaystab.lmi.search import Certifier, largest, rational
 from delaystab.lmi.system import CertSystem, cert_system
