@@ -95,13 +95,14 @@ def stable_set(exact: dict | None) -> str:
 
 NAMES = {"delay-independent": "delay-independent LMI", "jensen": "Jensen",
          "wirtinger": "Wirtinger", "bessel-legendre": "Bessel-Legendre",
+         "coupled-bessel-legendre": "coupled Bessel-Legendre",
          "consensus-explicit": "explicit LaSalle certificate", "tv-jensen": "Jensen + RCC",
          "tv-wirtinger": "Wirtinger + RCC", "tv-wirtinger-split": "Wirtinger + RCC, split"}
 
 
 def criterion(c: dict) -> str:
     name = NAMES.get(c["method"], c["method"])
-    if c.get("order") is not None and c["method"] == "bessel-legendre":
+    if c.get("order") is not None and c["method"] in ("bessel-legendre", "coupled-bessel-legendre"):
         name += f" N={c['order']}"
     if c["kind"] == "time-varying":
         bound = "unknown rate" if c.get("rate") is None else (

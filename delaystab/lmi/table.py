@@ -48,7 +48,8 @@ DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
 #: the stacked history) is as tight or tighter than the partitioned Bessel-Legendre orders
 #: 1-3 on every system of `benchmarks/several_delays.py`, and mostly cheaper.
 DEFAULT_SEVERAL = (("delay-independent", None), ("jensen", None),
-                   ("coupled-bessel-legendre", 1), ("coupled-bessel-legendre", 2))
+                   ("coupled-bessel-legendre", 1), ("coupled-bessel-legendre", 2),
+                   ("coupled-bessel-legendre", 3))
 #: The default table stops raising the order for a kind of claim once a certificate of that
 #: kind is within this (relative) of the exact margin.
 TIGHT = 1e-4
