@@ -2,6 +2,10 @@
 
 Exit codes: 0 success (or a positive verdict), 1 a negative verdict, 2 bad input (one line
 on standard error: ``FILE: key.path: what is wrong``), 3 an internal or solver failure.
+
+Size: over 400 lines because every command's text formatting still lives here; issue 13
+moves it into the result objects' ``to_text()`` and splits this module into ``cli/``, one
+module per command.
 """
 
 from __future__ import annotations

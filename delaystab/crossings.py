@@ -39,6 +39,9 @@ A zero root present for every delay (A + sum B_k singular, the consensus mode) d
 cross; its branch near phi = 0 is ignored, and a change of its multiplicity (a real root
 passing through 0), which happens where Y^T (I + r sum_k c_k B_k) X is singular, is an
 event of its own.
+
+Size: about 450 lines, the results and the analysis of one idea (the stability set along
+the ray); the candidates and the root tendency are their own modules.
 """
 
 from __future__ import annotations

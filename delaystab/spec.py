@@ -11,6 +11,9 @@ Numbers may be replaced by expressions of named parameters (``weight: a``, ``tau
 which the file declares in a top-level list ``parameters: [a, h]``; a name used but not
 declared is an error at load (most often a mistyped number, ``weight: "one"``). The values
 come from ``--set`` (`with_values` substitutes them and validates the result again).
+
+Size: about 480 lines: the whole network and raw-system grammar with its located errors
+and the declared parameters, kept in one place so that every input error is raised here.
 """
 
 from __future__ import annotations

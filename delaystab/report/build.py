@@ -5,6 +5,9 @@ document (figures embedded as PNG data, styles inline, equations as MathML).
 validate, proofs — and returns a `ReportData`; `render` turns it into HTML with the Jinja2
 template ``templates/report.html.j2``; `write_pdf` converts that HTML with WeasyPrint when
 it is installed (the optional extra ``pdf``).
+
+Size: about 490 lines because it still re-runs and re-phrases the stages; issue 13 makes
+it take the stages' typed results and compute each once.
 """
 
 from __future__ import annotations

@@ -33,6 +33,9 @@ step, reproducible from its seed. ``simulation.tau`` is the delay tau(t) [s] of 
 time-varying edges (required when the network has any), checked against the bounds the
 network declares. Values are numbers (or expressions of t where stated): the simulator does
 not take parameters.
+
+Size: about 490 lines, one validator per simulator section with its located errors;
+issue 13 moves this typed setup into `delaystab.spec`.
 """
 
 from __future__ import annotations
