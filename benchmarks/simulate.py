@@ -62,21 +62,22 @@ def median_process(cmd, repeat, env=None, cwd=None):
     return walls[len(walls) // 2], max(r[1] for r in runs), runs[-1][2]
 
 
-def scenario_json(setup) -> dict:
+def scenario_json(net) -> dict:
     """The seed scenario's numbers and the arm's expressions for jitcdde_seed.py."""
     from delaystab.expression import TIME
     from delaystab.symbolic.arm import parametric_arm
 
-    arm = parametric_arm(setup.arms[0].model, setup.network.dof)
-    values = dict(zip(arm.parameters, setup.arms[0].parameters))
+    setup = net.setup
+    first = setup.robot.arm(net.agents[0])
+    arm = parametric_arm(first.model, net.dof)
+    values = dict(zip(arm.parameters, first.parameters))
     names = {s: sp.Symbol(s.name) for s in arm.q + arm.dq}
     M = arm.M.subs(values).subs(names)
     h = (arm.C * sp.Matrix(arm.dq)).subs(values).subs(names)
     G = arm.G.subs(values).subs(names)
-    net = setup.network
-    amplitudes = [float(sp.simplify(e / sp.sin(TIME))) for e in setup.reference]
+    amplitudes = [float(sp.simplify(e / sp.sin(TIME))) for e in setup.reference.q_d]
     gains = [1.0] * len(net.agents)
-    for d in setup.measurements:
+    for d in setup.disturbances.measurements:
         assert d.on == "position" and d.noise_std == 0
         gains[net.agents.index(d.agent)] = 1.0 + float(d.gain)
     weights = {float(e.weight[0, 0]) for e in net.edges}
@@ -88,8 +89,8 @@ def scenario_json(setup) -> dict:
             "K": c.K[0], "phi": c.boundary_layer, "amplitudes": amplitudes,
             "position_gain": gains, "weight": weights.pop(),
             "tau": float(net.edges[0].delay.max),
-            "q0": [list(setup.initial.offset[a]) for a in net.agents],
-            "t_end": setup.settings.t_end, "record_dt": RECORD_DT, "tolerance": TOLERANCE}
+            "q0": [list(setup.initial.offset_of(a, net.dof)) for a in net.agents],
+            "t_end": setup.simulation.t_end, "record_dt": RECORD_DT, "tolerance": TOLERANCE}
 
 
 def main() -> int:
@@ -100,7 +101,7 @@ def main() -> int:
     args = ap.parse_args()
 
     import delaystab
-    from delaystab.sim import sections, simulate
+    from delaystab.sim import simulate
     from delaystab.symbolic.arm import parametric_arm
 
     start = time.perf_counter()
@@ -109,10 +110,10 @@ def main() -> int:
     derivation = time.perf_counter() - start
 
     work = Path(tempfile.mkdtemp(prefix="delaystab-bench-"))
-    setup = sections.read(delaystab.load(SEED))
-    (work / "scenario.json").write_text(json.dumps(scenario_json(setup)))
-    delaystab_cli = [sys.executable, "-m", "delaystab"]
     net = delaystab.load(SEED)
+    setup = net.setup
+    (work / "scenario.json").write_text(json.dumps(scenario_json(net)))
+    delaystab_cli = [sys.executable, "-m", "delaystab"]
 
     def ours(dt, **kw):
         return simulate(net, dt=dt, record_dt=RECORD_DT, **kw)
@@ -142,7 +143,7 @@ def main() -> int:
             chosen = dt
     chosen = chosen or 0.001
     single = ours(chosen)
-    rtf = setup.settings.t_end / single.seconds["integrate"]
+    rtf = setup.simulation.t_end / single.seconds["integrate"]
 
     cmd = delaystab_cli + ["simulate", str(SEED), "--dt", str(chosen), "--record-dt",
                            str(RECORD_DT), "--out", str(work / "ours.npz"), "--quiet"]
@@ -175,7 +176,7 @@ def main() -> int:
     batch_wall, batch_mem, _ = process(cmd_batch)
     ours_batch = np.load(work / "ours_batch.npz")
     our_batch_err = max(error(ours_batch["q"][k], batch_ref.q[i]) for i, k in enumerate(spot))
-    batch_rtf = setup.settings.t_end * args.batch / ours(batch_dt, sweep=taus).seconds["integrate"]
+    batch_rtf = setup.simulation.t_end * args.batch / ours(batch_dt, sweep=taus).seconds["integrate"]
 
     print("delaystab simulate vs jitcdde 1.8.3, seed scenario (3 arms x 3 joints, 10 s, "
           "tau = 0.4 s, 20% position error on R1)")

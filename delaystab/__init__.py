@@ -118,8 +118,8 @@ def verify(certificate):
     return run(certificate)
 
 
-def simulate(source, *, tau=None, sweep=None, seeds=None, linear=False, t_end=None, dt=None,
-             record_dt=None, values=None, progress=None):
+def simulate(source, setup=None, *, tau=None, sweep=None, seeds=None, linear=False,
+             t_end=None, dt=None, record_dt=None, values=None, progress=None):
     """Simulate a network file, a `Network` or a `RawSystem` in time: what ``delaystab
     simulate`` runs (numba is imported, and the kernels compiled or loaded from the cache, on
     first use).
@@ -131,6 +131,8 @@ def simulate(source, *, tau=None, sweep=None, seeds=None, linear=False, t_end=No
     Parameters
     ----------
     source: a path, a `Network` or a `RawSystem`.
+    setup: the run's `delaystab.sim.setup.Setup` (default None: the network's own,
+        ``network.setup``); vary a run with ``dataclasses.replace(network.setup, ...)``.
     tau: one constant delay [s] for every edge, replacing the file's delays (default None).
     sweep: delays [s], one scenario each, run as one batch (default None).
     seeds: noise seeds, one scenario each: Monte-Carlo runs of measurement noise (default
@@ -144,7 +146,7 @@ def simulate(source, *, tau=None, sweep=None, seeds=None, linear=False, t_end=No
     Raises `SpecError` for bad input.
     """
     from .sim import simulate as run
-    return run(source, tau=tau, sweep=sweep, seeds=seeds, linear=linear, t_end=t_end, dt=dt,
+    return run(source, setup, tau=tau, sweep=sweep, seeds=seeds, linear=linear, t_end=t_end, dt=dt,
                record_dt=record_dt, values=values, progress=progress)
 
 

@@ -18,6 +18,7 @@ import numpy as np
 import sympy as sp
 
 from .delay import Delay
+from .sim.setup import Setup
 
 #: Coupling schemes (seed eq. 8 is the first):
 #: cross-coupled  zeta2_i = sum_j Lambda_ij (q_i(t) - q_j(t - tau_ij))
@@ -52,7 +53,9 @@ class Edge:
 class Network:
     """p agents with ``dof`` joints each, coupled by undirected edges (seed section 3).
 
-    Built by `delaystab.spec.load`; the fields are validated there.
+    Built by `delaystab.spec.load`; the fields are validated there. ``setup`` is what the
+    simulator runs (its sections of the file: robot, controller, reference, initial state,
+    disturbances, settings; `delaystab.sim.setup`).
     """
 
     name: str
@@ -62,7 +65,7 @@ class Network:
     edges: tuple[Edge, ...]
     pinning: tuple[tuple[str, sp.ImmutableMatrix], ...] = ()
     delay: Delay | None = None
-    sections: dict = field(default_factory=dict)
+    setup: Setup = field(default_factory=Setup)
     file: str | None = None
     warnings: tuple[str, ...] = ()
 

@@ -23,7 +23,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import SpecError
-from .expression import TIME, parse
 from .network import Network
 from .raw_system import RawSystem
 
@@ -97,21 +96,13 @@ def measured_rate(t: np.ndarray, y: np.ndarray, growing: bool) -> float | None:
     return float(slope)
 
 
-def _constant_reference(spec: Network) -> Network:
-    """The network with its reference frozen at q_d(0) and no disturbances: then d = 0 and
-    the runs show the homogeneous dynamics the analyses are about."""
-    from .yaml_source import Mapping, Sequence
+def _constant_reference(setup):
+    """The run's setup with its reference frozen at q_d(0) and no disturbances: then d = 0
+    and the runs show the homogeneous dynamics the analyses are about."""
+    from .sim.setup import Disturbances
 
-    sections = dict(spec.sections)
-    sections.pop("disturbances", None)
-    ref = sections.get("reference")
-    if ref is not None and "q_d" in ref:
-        q0 = Sequence(repr(float(parse(e, allow_time=True).subs(TIME, 0))) for e in ref["q_d"])
-        q0.line, q0.item_lines = getattr(ref, "line", None), []
-        frozen = Mapping(q_d=q0)
-        frozen.line, frozen.key_lines = getattr(ref, "line", None), {}
-        sections["reference"] = frozen
-    return dataclasses.replace(spec, sections=sections)
+    return dataclasses.replace(setup, reference=setup.reference.frozen(),
+                               disturbances=Disturbances())
 
 
 def validate(source, *, values: dict | None = None, certify_method=("wirtinger", None),
@@ -167,8 +158,8 @@ def validate(source, *, values: dict | None = None, certify_method=("wirtinger",
     U = num.disagreement_basis
     measure = ("distance to the consensus subspace |U^T zeta|" if num.has_consensus_mode
                else "|zeta|" if isinstance(source, Network) else "|x|")
-    robots = isinstance(source, Network) and "robot" in source.sections
-    frozen = _constant_reference(source) if isinstance(source, Network) else source
+    robots = isinstance(source, Network) and source.setup.has_robots
+    frozen = _constant_reference(source.setup) if isinstance(source, Network) else None
     checks = []
     # the distance to the consensus subspace of a decoupled system decays like the roots of
     # the disagreement block alone; the consensus block's other roots only move the
@@ -189,7 +180,7 @@ def validate(source, *, values: dict | None = None, certify_method=("wirtinger",
         record = dt * max(1, round(t_end / 20000 / dt))
         rates = []
         for linear in ((True, False) if robots else (True,)):
-            run = simulate(frozen, tau=tau, linear=linear, t_end=float(t_end), dt=dt,
+            run = simulate(source, frozen, tau=tau, linear=linear, t_end=float(t_end), dt=dt,
                            record_dt=record)
             if isinstance(source, RawSystem):
                 y = np.linalg.norm(run.q[0].reshape(len(run.t), -1), axis=1)

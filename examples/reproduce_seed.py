@@ -22,16 +22,15 @@ import numpy as np
 
 import delaystab
 from delaystab.sim import plots, simulate
-from delaystab.yaml_source import Mapping
+from delaystab.sim.setup import Disturbances
 
 HERE = Path(__file__).resolve().parent
 SEED = HERE / "paper_three_arms.yaml"
 
 
 def without_disturbances(net):
-    sections = Mapping({k: v for k, v in net.sections.items() if k != "disturbances"})
-    sections.key_lines = {k: net.sections.line_of(k) for k in sections}
-    return dataclasses.replace(net, sections=sections)
+    """The network's simulation setup without its disturbances."""
+    return dataclasses.replace(net.setup, disturbances=Disturbances())
 
 
 def amplitude(x, t, since=4.0):
@@ -44,7 +43,7 @@ def main(outdir: Path) -> int:
     outdir.mkdir(parents=True, exist_ok=True)
     net = delaystab.load(SEED)
     with_error = simulate(net)
-    without = simulate(without_disturbances(net))
+    without = simulate(net, without_disturbances(net))
     for k in range(net.dof):
         fig = plots.seed_joint(with_error, without, k)
         fig.savefig(outdir / f"seed_fig{k + 1}.png", dpi=100)
@@ -66,18 +65,16 @@ def main(outdir: Path) -> int:
               + " ".join(f"{v:.4f}" for v in run.mean_error()[0]))
     # the common offset: the same run with the buffer holding q_d before t = 0 differs from
     # the constant history by a constant (the sliding-phase dynamics are linear)
-    ref_net = dataclasses.replace(without_disturbances(net))
-    sections = Mapping(ref_net.sections)
-    sections.key_lines = dict(ref_net.sections.key_lines)
-    sections["initial"] = Mapping({**ref_net.sections["initial"], "history": "reference"})
-    reference_history = simulate(dataclasses.replace(ref_net, sections=sections))
+    clean = without_disturbances(net)
+    reference_history = simulate(net, dataclasses.replace(
+        clean, initial=dataclasses.replace(clean.initial, history="reference")))
     shift = reference_history.zeta[0].mean(axis=1) - without.zeta[0].mean(axis=1)
     late = t >= 4.0
     print("history 'reference' minus 'constant', mean error over the robots after 4 s: "
           + " ".join(f"{shift[late, k].mean():.4f} (spread {np.ptp(shift[late, k]):.1e})"
                      for k in range(net.dof)))
     for tau in (0.0, 0.1):
-        run = simulate(without_disturbances(net), tau=tau)
+        run = simulate(net, without_disturbances(net), tau=tau)
         ratios = [amplitude(run.q[0, :, 0, k], t) / amplitude(run.q_d[:, k], t)
                   for k in range(net.dof)]
         print(f"tau = {tau:g} s: R1's amplitude / q_d's per joint "

@@ -6,7 +6,7 @@ validate, proofs — and returns a `ReportData`; `render` turns it into HTML wit
 template ``templates/report.html.j2``; `write_pdf` converts that HTML with WeasyPrint when
 it is installed (the optional extra ``pdf``).
 
-Size: about 490 lines because it still re-runs and re-phrases the stages; issue 13 makes
+Size: about 510 lines because it still re-runs and re-phrases the stages; issue 13 makes
 it take the stages' typed results and compute each once.
 """
 
@@ -100,21 +100,45 @@ def _setting(spec) -> dict:
     out["edges"] = [{"between": " - ".join(e.between),
                      "weight": _weight_text(e.weight), "delay": e.delay.label()} for e in spec.edges]
     out["pinning"] = [{"agent": a, "gain": _weight_text(K)} for a, K in spec.pinning]
-    robot = spec.sections.get("robot")
-    if robot:
-        out["robot"] = {"model": robot.get("model", "planar-rods"), "gravity": robot.get("gravity", 9.81),
-                        "links": [{"mass": link.get("mass"), "length": link.get("length")}
-                                  for link in robot.get("links", [])]}
-    ctrl = spec.sections.get("controller")
-    if ctrl:
-        out["controller"] = {k: ctrl[k] for k in ctrl}
-    ref = spec.sections.get("reference")
-    if ref:
-        out["reference"] = list(ref.get("q_d", []))
-    dist = spec.sections.get("disturbances")
-    if dist:
-        out["disturbances"] = [{k: d[k] for k in d} for d in dist]
+    setup = spec.setup
+    if setup.robot is not None:
+        arm = setup.robot.common
+        out["robot"] = {"model": arm.model, "gravity": arm.gravity,
+                        "links": [{"mass": link.mass, "length": link.length}
+                                  for link in arm.links]}
+    c = setup.controller
+    if c is not None:
+        out["controller"] = {"lambda": _per_joint(c.lam), "K": _per_joint(c.K),
+                             "boundary_layer": c.boundary_layer, "law": c.law}
+    if setup.reference.q_d:
+        out["reference"] = [str(e) for e in setup.reference.q_d]
+    if setup.disturbances:
+        out["disturbances"] = _disturbance_rows(setup.disturbances)
     return out
+
+
+def _per_joint(values):
+    """A per-joint tuple as the file may give it: one number when all joints share it."""
+    return values[0] if len(set(values)) == 1 else list(values)
+
+
+def _disturbance_rows(d) -> list[dict]:
+    """One row per agent and disturbance: agent, kind, what it does."""
+    rows = []
+    for m in d.measurements:
+        what = [f"on {m.on}"]
+        if m.gain != 0:
+            what.append(f"gain {m.gain}")
+        if m.noise_std:
+            what.append(f"noise std {m.noise_std:g} (seed {m.noise_seed})")
+        rows.append({"agent": m.agent, "kind": "measurement", "value": ", ".join(what)})
+    for t in d.torques:
+        rows.append({"agent": t.agent, "kind": "torque",
+                     "value": "[" + ", ".join(str(e) for e in t.expr) + "] N m"})
+    for s in d.saturations:
+        rows.append({"agent": s.agent, "kind": "saturation",
+                     "value": f"limit {_per_joint(s.limit)} N m"})
+    return rows
 
 
 def _weight_text(W) -> str:
@@ -314,24 +338,24 @@ def _simulations(spec, dde, quick, figures, values) -> dict:
 
     from ..sim import plots, simulate
     from ..validate import validate
-    from ..yaml_source import Mapping
+    from ..sim.setup import Disturbances
     from .figures import png_data_uri
 
     out = {"ran": False, "figures": [], "validation": None, "quick": quick}
-    if not isinstance(spec, Network) or "robot" not in spec.sections:
+    if not isinstance(spec, Network) or not spec.setup.has_robots:
         out["reason"] = "the file has no robot section (a raw linear DDE): no arms to simulate"
     elif quick:
         out["reason"] = "--quick: the nonlinear simulations and the validation were skipped"
     else:
         with_error = simulate(spec, values=values)
-        if "disturbances" in spec.sections:
-            sections = Mapping({k: v for k, v in spec.sections.items() if k != "disturbances"})
-            sections.key_lines = {k: spec.sections.line_of(k) for k in sections}
-            clean = simulate(dataclasses.replace(spec, sections=sections), values=values)
-            measured = [d for d in spec.sections["disturbances"] if d.get("kind") == "measurement"]
-            affected = str(measured[0]["agent"]) if measured else spec.agents[0]
-            kinds = {str(d.get("kind")) for d in spec.sections["disturbances"]}
-            what = "measurement error" if kinds == {"measurement"} else "disturbances"
+        disturbances = spec.setup.disturbances
+        if disturbances:
+            clean = simulate(spec, dataclasses.replace(spec.setup, disturbances=Disturbances()),
+                             values=values)
+            measured = disturbances.measurements
+            affected = measured[0].agent if measured else spec.agents[0]
+            what = ("measurement error" if disturbances.kinds == ("measurement",)
+                    else "disturbances")
             for k in range(spec.dof):
                 figures[f"seed_joint{k + 1}"] = png_data_uri(plots.seed_joint(
                     with_error, clean, k, error_label=f"with {what}",

@@ -33,7 +33,7 @@ from ..symbolic import smc
 from ..symbolic.arm import MODELS, parametric_arm
 from . import compiled, integrator, signals
 from .integrator import lookup_pair, table_linear
-from .sections import Setup
+from .setup import Setup
 
 #: rows of the per-scenario vector workspace (each of length n) and matrices (n x n)
 VECTORS, MATRICES = 24, 3
@@ -287,8 +287,10 @@ def kernel(n: int):
                            lambda: _text(n)).integrate_chunk
 
 
-def integrate(setup: Setup, *, taus=None, seeds=None, progress=None) -> integrator.Run:
-    """Run the closed loop of ``setup`` for a batch of scenarios.
+def integrate(net, setup: Setup, *, taus=None, seeds=None, progress=None) -> integrator.Run:
+    """Run the closed loop of the `delaystab.network.Network` ``net`` with ``setup`` (its
+    robots, controller, ...; `delaystab.sim.setup`, e.g. ``net.setup``) for a batch of
+    scenarios.
 
     Parameters
     ----------
@@ -299,8 +301,11 @@ def integrate(setup: Setup, *, taus=None, seeds=None, progress=None) -> integrat
 
     Returns the integrator's `Run`: x (S, R, 3 p n) = [q, q', I], aux (S, R, 2 p n) = [u, s].
     """
-    net, st = setup.network, setup.settings
+    st = setup.simulation
     n, p = net.dof, len(net.agents)
+    reference = setup.reference.expressions(n)
+    arms = setup.robot.arms(net.agents)
+    dist = setup.disturbances
     E = len(net.edges)
     if taus is not None and seeds is not None and len(taus) != len(seeds):
         raise ValueError("taus and seeds must have the same length (one per scenario)")
@@ -320,7 +325,7 @@ def integrate(setup: Setup, *, taus=None, seeds=None, progress=None) -> integrat
                            st.record_every)
     times = grid.table_times
     J = len(times)
-    qd, dqd, ddqd = signals.tabulate(setup.reference, times, derivatives=2)
+    qd, dqd, ddqd = signals.tabulate(reference, times, derivatives=2)
     tau_table = np.zeros((J, E))
     dtau_table = np.zeros((J, E))
     if varying.any():
@@ -329,20 +334,20 @@ def integrate(setup: Setup, *, taus=None, seeds=None, progress=None) -> integrat
         dtau_table[:, varying] = dtv
     index = {a: k for k, a in enumerate(net.agents)}
     torque = np.zeros((J, p, n))
-    for d in setup.torques:
+    for d in dist.torques:
         torque[:, index[d.agent], :] += signals.tabulate(d.expr, times)[0]
     gain = np.zeros((J, p, 2))
     noise_std = np.zeros((p, 2))
     noise_seed = np.zeros((S, p, 2), dtype=np.int64)
     error = np.zeros((p, 2), dtype=np.bool_)   # channels (position, velocity) read with an error
-    for d in setup.measurements:
+    for d in dist.measurements:
         i, c = index[d.agent], (0 if d.on == "position" else 1)
         gain[:, i, c] = signals.tabulate([d.gain], times)[0][:, 0]
         noise_std[i, c] = d.noise_std
         noise_seed[:, i, c] = d.noise_seed if seeds is None else np.asarray(seeds, dtype=np.int64)
         error[i, c] = True
     umax = np.full((p, n), np.inf)
-    for d in setup.saturations:
+    for d in dist.saturations:
         umax[index[d.agent]] = np.minimum(umax[index[d.agent]], d.limit)
     pinned = np.zeros(p, dtype=np.bool_)
     Kpin = np.zeros((p, n, n))
@@ -366,9 +371,9 @@ def integrate(setup: Setup, *, taus=None, seeds=None, progress=None) -> integrat
               np.array([index[e.between[1]] for e in net.edges], dtype=np.int64),
               W, edge_class, class_rep, needed, varying, tau_const, tau_table, dtau_table, pinned, Kpin,
               np.array(c.lam), np.array(c.K), qd, dqd, ddqd, torque, gain, noise_std,
-              noise_seed, np.array([MODELS.index(a.model) for a in setup.arms], dtype=np.int64),
-              np.array([a.parameters for a in setup.arms]), umax, error)
-    offsets = np.array([setup.initial.offset[a] for a in net.agents])          # (p, n)
+              noise_seed, np.array([MODELS.index(a.model) for a in arms], dtype=np.int64),
+              np.array([a.parameters for a in arms]), umax, error)
+    offsets = np.array([setup.initial.offset_of(a, n) for a in net.agents])          # (p, n)
     q0 = qd[2 * grid.history_nodes] + offsets
     dq0 = (np.zeros((p, n)) if setup.initial.velocity == "zero"
            else np.repeat(dqd[2 * grid.history_nodes][None, :], p, axis=0))

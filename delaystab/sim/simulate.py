@@ -5,6 +5,10 @@ A network with a ``robot`` section runs the full nonlinear closed loop
 sliding-phase error DDE (`delaystab.derive`) on the same integrator, with the same
 reference, initial offsets and history, so the two can be laid over each other. A raw
 linear DDE runs from the constant history x = 1 (the usual test initial function).
+
+A network's run is described by its typed setup (`delaystab.sim.setup.Setup`, read and
+checked by `delaystab.spec.load`); another run is a `dataclasses.replace` of it given as
+``simulate(network, setup)``. Times are in seconds, angles in rad, torques in N m.
 """
 
 from __future__ import annotations
@@ -12,27 +16,37 @@ from __future__ import annotations
 import dataclasses
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import sympy as sp
 
-from .. import spec as specs
 from ..delay import Delay
 from ..errors import SpecError
 from ..expression import TIME
-from ..network import Network
 from ..raw_system import RawSystem
-from . import closed_loop, compiled, linear_dde, sections, signals
+from . import signals
 from .result import SimulationResult
+from .setup import Settings, Setup
+
+if TYPE_CHECKING:
+    from ..network import Network
+
+# `delaystab.spec` and the numba kernels (closed_loop, compiled, linear_dde) are imported on
+# first use: `delaystab.network` imports this package (for `Setup`), and loading a file must
+# not import numba.
 
 
-def simulate(source, *, tau: float | None = None, sweep=None, seeds=None, linear: bool = False,
+def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sweep=None, seeds=None, linear: bool = False,
              t_end: float | None = None, dt: float | None = None, record_dt: float | None = None,
              values: dict | None = None, progress=None) -> SimulationResult:
     """Simulate a network file, a `Network` or a `RawSystem`.
 
     Parameters
     ----------
+    setup: the run's `delaystab.sim.setup.Setup` (robot, controller, reference, initial
+        state, disturbances, settings); default None: the network's own (``source.setup``).
+        Vary a run with ``dataclasses.replace(network.setup, ...)``.
     tau: one constant delay [s] for every edge (replaces the file's delays).
     sweep: delays [s], one scenario each (a batch; every edge gets the scenario's delay).
     seeds: noise seeds, one scenario each (Monte-Carlo runs of measurement noise).
@@ -41,8 +55,10 @@ def simulate(source, *, tau: float | None = None, sweep=None, seeds=None, linear
     values: values of the file's parameters (``{"a": 2}``, like ``--set``).
     progress: called with the fraction done.
 
-    Raises `SpecError` for bad input (sections, options).
+    Raises `SpecError` for bad input (options, a setup that does not fit the network).
     """
+    from .. import spec as specs
+    from . import closed_loop, compiled
     if isinstance(source, (str, Path)):
         source = specs.load(source)
     source = specs.with_values(source, values or {})
@@ -64,26 +80,63 @@ def simulate(source, *, tau: float | None = None, sweep=None, seeds=None, linear
         if taus is not None and len(taus) == 1:
             taus = np.repeat(taus, len(seeds))
     if isinstance(source, RawSystem):
+        if setup is not None:
+            raise SpecError("a raw linear DDE has no simulation setup", file=source.file)
         return _raw(source, taus, t_end, dt, record_dt, progress)
-    setup = sections.read(source, t_end=t_end, dt=dt, record_dt=record_dt,
-                          constant_tau=taus is not None)
+    setup = _for_run(source, source.setup if setup is None else setup, t_end, dt, record_dt,
+                     constant_tau=taus is not None)
     if linear or not setup.has_robots:
-        return _linear(setup, taus, progress)
+        return _linear(source, setup, taus, progress)
     start = time.perf_counter()
     cached = compiled.has_machine_code(closed_loop.kernel(source.dof))   # timed apart
     built = time.perf_counter()
-    run = closed_loop.integrate(setup, taus=taus, seeds=seeds, progress=progress)
+    run = closed_loop.integrate(source, setup, taus=taus, seeds=seeds, progress=progress)
     done = time.perf_counter()
     p, n = len(source.agents), source.dof
     S, R = run.x.shape[:2]
     x = run.x.reshape(S, R, 3, p, n)
     aux = run.aux.reshape(S, R, 2, p, n)
-    qd, dqd = signals.tabulate(setup.reference, run.t, derivatives=1)
+    qd, dqd = signals.tabulate(setup.reference.expressions(n), run.t, derivatives=1)
     return SimulationResult(
         name=source.name, kind="closed-loop", agents=source.agents, dof=n, t=run.t,
         q=x[:, :, 0], dq=x[:, :, 1], u=aux[:, :, 0], s=aux[:, :, 1], q_d=qd, dq_d=dqd,
-        tau=taus, status=run.status, dt=setup.settings.dt, law=setup.controller.law,
+        tau=taus, status=run.status, dt=setup.simulation.dt, law=setup.controller.law,
         seconds={"kernel": built - start, "integrate": done - built, "compiled": not cached})
+
+
+def _for_run(net: Network, setup: Setup, t_end, dt, record_dt, constant_tau: bool) -> Setup:
+    """The setup with the run's times (command-line values [s] take precedence), checked
+    against the network and the run (``constant_tau``: every delay is replaced by a
+    constant, so no tau(t) is needed)."""
+    problem = setup.problem(net.agents, net.dof)
+    if problem:
+        raise SpecError(problem[1], file=net.file, key=problem[0])
+    given = {}
+    for k, v in (("t_end", t_end), ("dt", dt), ("record_dt", record_dt)):
+        if v is not None:
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise SpecError(f"must be a positive number, got {v!r}",
+                                key=f"--{k.replace('_', '-')}")
+            given[k] = float(v)
+    st = dataclasses.replace(setup.simulation, **given)
+    problem = st.problem()
+    if problem:
+        key = f"simulation.{problem[0]}"
+        raise SpecError(problem[1], file=net.file, key=key,
+                        line=None if problem[0] in given else setup.line_of(key))
+    varying = [e for e in net.edges if e.delay.varying]
+    if varying and not constant_tau:
+        if st.tau is None:
+            raise SpecError(f"missing: edge {varying[0].label} has a time-varying delay "
+                            f"({varying[0].delay.label()}); give tau(t), an expression of t "
+                            "within those bounds, e.g. simulation: {tau: \"0.2 + 0.1*sin(t)\"}",
+                            file=net.file, key="simulation.tau",
+                            line=setup.line_of("simulation"))
+        problem = st.tau_problem(varying)
+        if problem:
+            raise SpecError(problem, file=net.file, key="simulation.tau",
+                            line=setup.line_of("simulation.tau"))
+    return dataclasses.replace(setup, simulation=st)
 
 
 def _delay(value, key) -> float:
@@ -102,11 +155,14 @@ def _with_constant_delay(net: Network, tau: float) -> Network:
                                delay=d)
 
 
-def _linear(setup: sections.Setup, taus, progress) -> SimulationResult:
+def _linear(net: Network, setup: Setup, taus, progress) -> SimulationResult:
     from ..symbolic.error_dde import derive
+    from . import compiled, linear_dde
 
-    net, st = setup.network, setup.settings
+    st = setup.simulation
+    name = net.name
     p, n = len(net.agents), net.dof
+    reference = setup.reference.expressions(n)
     if taus is not None:
         net = _with_constant_delay(net, float(taus[0]))
     dde = derive(net).numeric()
@@ -114,11 +170,11 @@ def _linear(setup: sections.Setup, taus, progress) -> SimulationResult:
     term_taus = None
     if taus is not None:
         term_taus = np.repeat(taus.reshape(-1, 1), K, axis=1) if K else np.zeros((len(taus), 0))
-    offsets = np.array([setup.initial.offset[a] for a in net.agents]).ravel()
-    qd0 = signals.tabulate(setup.reference, np.array([0.0]))[0][0]
+    offsets = np.array([setup.initial.offset_of(a, n) for a in net.agents]).ravel()
+    qd0 = signals.tabulate(reference, np.array([0.0]))[0][0]
 
     def qd(times):
-        v, d = signals.tabulate(setup.reference, times, derivatives=1)
+        v, d = signals.tabulate(reference, times, derivatives=1)
         return v, d
 
     def history(times):
@@ -147,7 +203,7 @@ def _linear(setup: sections.Setup, taus, progress) -> SimulationResult:
     dzeta = run.dx.reshape(S, R, p, n)
     nan = np.full_like(zeta, np.nan)
     return SimulationResult(
-        name=setup.network.name, kind="linear-error-dde", agents=net.agents, dof=n, t=run.t,
+        name=name, kind="linear-error-dde", agents=net.agents, dof=n, t=run.t,
         q=zeta + v[None, :, None, :], dq=dzeta + d[None, :, None, :], u=nan, s=nan.copy(),
         q_d=v, dq_d=d, tau=taus, status=run.status, dt=st.dt,
         seconds={"kernel": built - start, "integrate": done - built, "compiled": not cached})
@@ -155,6 +211,7 @@ def _linear(setup: sections.Setup, taus, progress) -> SimulationResult:
 
 def _raw(raw: RawSystem, taus, t_end, dt, record_dt, progress) -> SimulationResult:
     from ..symbolic.error_dde import derive
+    from . import compiled, linear_dde
 
     dde = derive(raw).numeric()
     if any(t.delay.varying for t in dde.terms) and taus is None:
@@ -163,7 +220,8 @@ def _raw(raw: RawSystem, taus, t_end, dt, record_dt, progress) -> SimulationResu
     for key, v in (("--t-end", t_end), ("--dt", dt), ("--record-dt", record_dt)):
         if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
             raise SpecError(f"must be a positive number, got {v!r}", key=key)
-    st = sections.Settings(t_end or sections.DEFAULT_T_END, dt or sections.DEFAULT_DT, record_dt)
+    given = {"t_end": t_end, "dt": dt, "record_dt": record_dt}
+    st = Settings(**{k: float(v) for k, v in given.items() if v is not None})
     if abs(st.n_steps * st.dt - st.t_end) > 1e-9 * st.t_end or st.dt > st.t_end:
         raise SpecError(f"t_end ({st.t_end:g} s) must be a whole number of steps dt "
                         f"({st.dt:g} s)", key="--t-end")
