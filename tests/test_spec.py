@@ -77,11 +77,14 @@ dof: 1
 agents: [a, b]
 coupling: {edges: [{between: [a, b], weight: 2e-1}]}
 delay: {tau: 1e-3}
+robot: {links: [{mass: 1, length: 0.3}]}
+controller: {lambda: 5, K: 20}
 disturbances: [{agent: a, kind: measurement, on: position, gain: 0.2}]
 """)
     assert net.edges[0].weight[0, 0] == sp.Rational(1, 5)
     assert net.delay.max == sp.Rational(1, 1000)
-    assert "on" in net.sections["disturbances"][0]      # not the boolean True of YAML 1.1
+    # "on" is a key, not the boolean True of YAML 1.1
+    assert net.setup.disturbances.measurements[0].on == "position"
 
 
 def test_disconnected_graph_is_a_warning(capsys):
@@ -118,11 +121,12 @@ delay: {max: 0.5}
     assert unknown.delay.varying and unknown.delay.rate is None
 
 
-def test_simulator_sections_are_kept():
+def test_simulator_sections_are_read_into_the_typed_setup():
     net = specs.load(EXAMPLES / "paper_three_arms.yaml")
-    assert set(net.sections) == {"robot", "controller", "reference", "initial",
-                                 "disturbances", "simulation"}
-    assert net.sections["robot"]["links"][0]["mass"] == 8.0
+    assert net.setup.robot.links[0].mass == 8.0
+    assert net.setup.controller.lam == (5.0, 5.0, 5.0)
+    assert net.setup.disturbances.measurements[0].agent == "R1"
+    assert not hasattr(net, "sections")
 
 
 def test_parameters_and_values():

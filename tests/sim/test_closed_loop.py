@@ -6,17 +6,23 @@ import numpy as np
 import pytest
 
 import delaystab
-from delaystab.sim import closed_loop, linear_dde, sections, signals, simulate
+from delaystab.sim import closed_loop, linear_dde, signals, simulate
+from delaystab.sim.setup import Disturbances, Reference, Saturation, Torque
 from delaystab.symbolic.error_dde import derive
 
 from conftest import EXAMPLES
 
 SEED = EXAMPLES / "paper_three_arms.yaml"
+SEED_NET = delaystab.load(SEED)
 
 
 def setup_of(path=SEED, **settings):
-    s = sections.read(delaystab.load(path))
-    return dataclasses.replace(s, settings=dataclasses.replace(s.settings, **settings))
+    s = delaystab.load(path).setup
+    return dataclasses.replace(s, simulation=dataclasses.replace(s.simulation, **settings))
+
+
+def integrate(setup, net=SEED_NET):
+    return closed_loop.integrate(net, setup)
 
 
 def with_(setup, **fields):
@@ -34,14 +40,14 @@ def sliding(run, p, n):
 @pytest.fixture(scope="module")
 def clean():
     """The seed's scenario without the measurement error."""
-    return with_(setup_of(t_end=0.5), measurements=())
+    return with_(setup_of(t_end=0.5), disturbances=Disturbances())
 
 
 @pytest.mark.parametrize("dt, tol", [(1e-3, 2e-5), (5e-4, 2e-6)])
 def test_sliding_variable_obeys_eq_13_with_the_boundary_layer(clean, dt, tol):
     """Corrected law: s' = -K tanh(s / phi), whose solution is
     s(t) = phi asinh(sinh(s0 / phi) e^{-K t / phi}), joint by joint, to integrator accuracy."""
-    run = closed_loop.integrate(with_(clean, settings=dataclasses.replace(clean.settings, dt=dt)))
+    run = integrate(with_(clean, simulation=dataclasses.replace(clean.simulation, dt=dt)))
     s = sliding(run, 3, 3)
     phi, K = clean.controller.boundary_layer, clean.controller.K[0]
     predicted = phi * np.arcsinh(np.sinh(s[0] / phi)[None, :] * np.exp(-K * run.t / phi)[:, None])
@@ -54,8 +60,8 @@ def test_sliding_variable_with_sign_reaches_zero_in_finite_time(clean):
     stays within the chattering band of one step."""
     dt = 1e-4
     setup = controller(clean, boundary_layer=0.0)
-    run = closed_loop.integrate(with_(setup, settings=dataclasses.replace(clean.settings,
-                                                                         dt=dt, t_end=0.2)))
+    run = integrate(with_(setup, simulation=dataclasses.replace(clean.simulation,
+                                                               dt=dt, t_end=0.2)))
     s, t = sliding(run, 3, 3), run.t
     K = clean.controller.K[0]
     reach = np.abs(s[0]) / K
@@ -70,8 +76,8 @@ def test_seed_literal_law_does_not_slide_like_eq_13(clean):
     """Eqs. 11-12 as printed: s does not follow s' = -K tanh(s / phi) (the corrected law
     does, to 2e-5 above), and it does not reach zero."""
     setup = controller(clean, law="seed-literal")
-    run = closed_loop.integrate(with_(setup, settings=dataclasses.replace(clean.settings,
-                                                                         dt=1e-4)))
+    run = integrate(with_(setup, simulation=dataclasses.replace(clean.simulation,
+                                                               dt=1e-4)))
     s = sliding(run, 3, 3)
     phi, K = clean.controller.boundary_layer, clean.controller.K[0]
     predicted = phi * np.arcsinh(np.sinh(s[0] / phi)[None, :] * np.exp(-K * run.t / phi)[:, None])
@@ -79,15 +85,15 @@ def test_seed_literal_law_does_not_slide_like_eq_13(clean):
     assert np.abs(s[-1]).max() > 0.1
 
 
-def linear_from(setup, run, t1):
+def linear_from(net, setup, run, t1):
     """The error DDE of the setup's network, started at t1 from the closed-loop run's
     zeta = q - q_d and zeta' on the history nodes; returns (linear run, nonlinear zeta on
     the same times)."""
-    dde = derive(setup.network).numeric()
-    dt = setup.settings.dt
-    p, n = len(setup.network.agents), setup.network.dof
+    dde = derive(net).numeric()
+    dt = setup.simulation.dt
+    p, n = len(net.agents), net.dof
     x = run.x[0].reshape(len(run.t), 3, p * n)
-    qd, dqd = signals.tabulate(setup.reference, run.t, derivatives=1)
+    qd, dqd = signals.tabulate(setup.reference.expressions(n), run.t, derivatives=1)
     zeta = x[:, 0] - np.tile(qd, (1, p))
     dzeta = x[:, 1] - np.tile(dqd, (1, p))
 
@@ -96,11 +102,11 @@ def linear_from(setup, run, t1):
         return zeta[k], dzeta[k]
 
     def reference(times):
-        return signals.tabulate(setup.reference, times, derivatives=1)
+        return signals.tabulate(setup.reference.expressions(n), times, derivatives=1)
 
     tau_t = None
-    if setup.settings.tau is not None:
-        tau_t = lambda t: signals.tabulate([setup.settings.tau], t)[0][:, 0]  # noqa: E731
+    if setup.simulation.tau is not None:
+        tau_t = lambda t: signals.tabulate([setup.simulation.tau], t)[0][:, 0]  # noqa: E731
     k1 = int(round(t1 / dt))
     lin = linear_dde.integrate(dde, x0=zeta[k1], history=history, grid_h=dt, t_end=run.t[-1],
                                t0=t1, qd=reference, tau_t=tau_t)
@@ -114,12 +120,13 @@ def test_linear_error_dde_matches_the_arms_in_the_sliding_phase(example):
     the full nonlinear loop of the arms and the derived linear error DDE (seed eqs. 24-28, the
     sign of d corrected) agree, for both schemes, time-varying delays, per-edge delays and
     pinning."""
-    base = setup_of(EXAMPLES / example)
+    net = delaystab.load(EXAMPLES / example)
+    base = net.setup
     t1 = round(14.0 / min(base.controller.lam), 1)
-    setup = with_(base, measurements=(), torques=(), saturations=(),
-                  settings=dataclasses.replace(base.settings, t_end=t1 + 2.0))
-    run = closed_loop.integrate(setup)
-    lin, nonlinear = linear_from(setup, run, t1)
+    setup = with_(base, disturbances=Disturbances(),
+                  simulation=dataclasses.replace(base.simulation, t_end=t1 + 2.0))
+    run = integrate(setup, net)
+    lin, nonlinear = linear_from(net, setup, run, t1)
     if example != "self_delayed_ring.yaml":                 # there the reference cancels
         assert np.abs(nonlinear).max() > 1e-2
     assert np.abs(lin.x[0] - nonlinear).max() < 2e-6
@@ -128,7 +135,7 @@ def test_linear_error_dde_matches_the_arms_in_the_sliding_phase(example):
 def consensus_setup(history):
     """The seed's network with q_d = 0 and no disturbance, history constant | reference."""
     s = setup_of(t_end=14.0, dt=2e-3)
-    return with_(s, measurements=(), reference=(0, 0, 0),
+    return with_(s, disturbances=Disturbances(), reference=Reference((0, 0, 0)),
                  initial=dataclasses.replace(s.initial, history=history))
 
 
@@ -141,7 +148,7 @@ def test_consensus_offset_depends_on_the_history():
     lam_tau = (3 - 1) * 2.0 * 0.4                          # (p - 1) Lambda tau
     offsets = np.array([0.1, -0.1, 0.05])
     for history, factor in (("constant", lam_tau / (1 + lam_tau)), ("reference", 0.0)):
-        run = closed_loop.integrate(consensus_setup(history))
+        run = integrate(consensus_setup(history))
         q = run.x[0, -1, :9].reshape(3, 3)
         assert np.ptp(q, axis=0).max() < 1e-6               # synchronised
         assert q.mean(axis=0) == pytest.approx(factor * offsets.mean() * np.ones(3), abs=1e-8)
@@ -150,8 +157,8 @@ def test_consensus_offset_depends_on_the_history():
 def test_measurement_error_reaches_the_other_robots_torques():
     """Seed section 6: R1's 20% position error shows in R2's and R3's torques too."""
     setup = setup_of(t_end=4.0)
-    with_error = closed_loop.integrate(setup)
-    without = closed_loop.integrate(with_(setup, measurements=()))
+    with_error = integrate(setup)
+    without = integrate(with_(setup, disturbances=Disturbances()))
     u1, u0 = with_error.aux[0][:, :9].reshape(-1, 3, 3), without.aux[0][:, :9].reshape(-1, 3, 3)
     late = with_error.t > 2.0
     diff = np.abs(u1 - u0)[late].max(axis=(0, 2))           # per robot
@@ -162,20 +169,21 @@ def test_measurement_error_reaches_the_other_robots_torques():
 def test_saturation_limits_the_torques():
     base = setup_of(t_end=1.0)
     limit = 30.0
-    setup = with_(base, saturations=tuple(sections.Saturation(a, (limit,) * 3)
-                                          for a in base.network.agents))
-    run = closed_loop.integrate(setup)
+    setup = with_(base, disturbances=dataclasses.replace(
+        base.disturbances, saturations=tuple(Saturation(a, (limit,) * 3)
+                                             for a in SEED_NET.agents)))
+    run = integrate(setup)
     u = run.aux[0][:, :9]
     assert np.abs(u).max() == pytest.approx(limit)
-    assert np.abs(closed_loop.integrate(base).aux[0][:, :9]).max() > limit
+    assert np.abs(integrate(base).aux[0][:, :9]).max() > limit
 
 
 def test_torque_disturbance_enters_the_plant():
     """A constant external torque on R2 is compensated (the sliding variable stays small
     once in the boundary layer) but changes the applied torque by about its own size."""
-    base = with_(setup_of(t_end=3.0), measurements=())
-    push = with_(base, torques=(sections.Torque("R2", (5, 0, 0)),))
-    a, b = closed_loop.integrate(base), closed_loop.integrate(push)
+    base = with_(setup_of(t_end=3.0), disturbances=Disturbances())
+    push = with_(base, disturbances=Disturbances(torques=(Torque("R2", (5, 0, 0)),)))
+    a, b = integrate(base), integrate(push)
     late = a.t > 2.0
     du = (b.aux[0][late, 3] - a.aux[0][late, 3])             # R2 joint 1 torque
     assert np.median(du) == pytest.approx(-5.0, abs=0.5)
