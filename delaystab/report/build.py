@@ -6,7 +6,7 @@ validate, proofs — and returns a `ReportData`; `render` turns it into HTML wit
 template ``templates/report.html.j2``; `write_pdf` converts that HTML with WeasyPrint when
 it is installed (the optional extra ``pdf``).
 
-Size: about 510 lines because it still re-runs and re-phrases the stages; issue 13 makes
+Size: about 470 lines because it still re-runs and re-phrases the stages; issue 13 makes
 it take the stages' typed results and compute each once.
 """
 
@@ -23,9 +23,9 @@ import sympy as sp
 from sympy.printing.mathml import mathml
 
 from .._version import __version__
-from ..delay import format_value
 from ..errors import DelaystabError, SpecError
 from ..network import Network
+from .setting import setting as _setting
 
 STAGES = ("derive", "exact", "certify", "simulate", "proofs")
 
@@ -87,69 +87,6 @@ def _matrices_mathml(dde) -> list[tuple[str, str]]:
         out.append((f"{name}, the factor of {where} in d(t)",
                     math_block(sp.Eq(sp.Symbol(name), f.F, evaluate=False))))
     return out
-
-
-def _setting(spec) -> dict:
-    out = {"kind": "network" if isinstance(spec, Network) else "system"}
-    if not isinstance(spec, Network):
-        out["states"] = spec.n_states
-        return out
-    out["agents"] = list(spec.agents)
-    out["dof"] = spec.dof
-    out["scheme"] = spec.scheme
-    out["edges"] = [{"between": " - ".join(e.between),
-                     "weight": _weight_text(e.weight), "delay": e.delay.label()} for e in spec.edges]
-    out["pinning"] = [{"agent": a, "gain": _weight_text(K)} for a, K in spec.pinning]
-    setup = spec.setup
-    if setup.robot is not None:
-        arm = setup.robot.common
-        out["robot"] = {"model": arm.model, "gravity": arm.gravity,
-                        "links": [{"mass": link.mass, "length": link.length}
-                                  for link in arm.links]}
-    c = setup.controller
-    if c is not None:
-        out["controller"] = {"lambda": _per_joint(c.lam), "K": _per_joint(c.K),
-                             "boundary_layer": c.boundary_layer, "law": c.law}
-    if setup.reference.q_d:
-        out["reference"] = [str(e) for e in setup.reference.q_d]
-    if setup.disturbances:
-        out["disturbances"] = _disturbance_rows(setup.disturbances)
-    return out
-
-
-def _per_joint(values):
-    """A per-joint tuple as the file may give it: one number when all joints share it."""
-    return values[0] if len(set(values)) == 1 else list(values)
-
-
-def _disturbance_rows(d) -> list[dict]:
-    """One row per agent and disturbance: agent, kind, what it does."""
-    rows = []
-    for m in d.measurements:
-        what = [f"on {m.on}"]
-        if m.gain != 0:
-            what.append(f"gain {m.gain}")
-        if m.noise_std:
-            what.append(f"noise std {m.noise_std:g} (seed {m.noise_seed})")
-        rows.append({"agent": m.agent, "kind": "measurement", "value": ", ".join(what)})
-    for t in d.torques:
-        rows.append({"agent": t.agent, "kind": "torque",
-                     "value": "[" + ", ".join(str(e) for e in t.expr) + "] N m"})
-    for s in d.saturations:
-        rows.append({"agent": s.agent, "kind": "saturation",
-                     "value": f"limit {_per_joint(s.limit)} N m"})
-    return rows
-
-
-def _weight_text(W) -> str:
-    n = W.shape[0]
-    off = [W[i, j] for i in range(n) for j in range(n) if i != j]
-    diag = [W[i, i] for i in range(n)]
-    if all(v == 0 for v in off):
-        if len(set(diag)) == 1:
-            return f"{format_value(diag[0])} I"
-        return "diag(" + ", ".join(format_value(v) for v in diag) + ")"
-    return "[" + "; ".join(", ".join(format_value(W[i, j]) for j in range(n)) for i in range(n)) + "]"
 
 
 def build(source, *, values: dict | None = None, quick: bool = False, progress=None,
