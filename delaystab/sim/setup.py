@@ -287,7 +287,7 @@ class Setup:
     def has_robots(self) -> bool:
         return self.robot is not None
 
-    def line_of(self, key: str) -> int | None:
+    def line(self, key: str) -> int | None:
         """The file's line of ``key`` (e.g. ``simulation.tau``), None if unknown."""
         return dict(self.lines).get(key)
 

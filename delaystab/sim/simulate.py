@@ -123,7 +123,7 @@ def _for_run(net: Network, setup: Setup, t_end, dt, record_dt, constant_tau: boo
     if problem:
         key = f"simulation.{problem[0]}"
         raise SpecError(problem[1], file=net.file, key=key,
-                        line=None if problem[0] in given else setup.line_of(key))
+                        line=None if problem[0] in given else setup.line(key))
     varying = [e for e in net.edges if e.delay.varying]
     if varying and not constant_tau:
         if st.tau is None:
@@ -131,11 +131,11 @@ def _for_run(net: Network, setup: Setup, t_end, dt, record_dt, constant_tau: boo
                             f"({varying[0].delay.label()}); give tau(t), an expression of t "
                             "within those bounds, e.g. simulation: {tau: \"0.2 + 0.1*sin(t)\"}",
                             file=net.file, key="simulation.tau",
-                            line=setup.line_of("simulation"))
+                            line=setup.line("simulation"))
         problem = st.tau_problem(varying)
         if problem:
             raise SpecError(problem, file=net.file, key="simulation.tau",
-                            line=setup.line_of("simulation.tau"))
+                            line=setup.line("simulation.tau"))
     return dataclasses.replace(setup, simulation=st)
 
 

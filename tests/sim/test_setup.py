@@ -45,7 +45,7 @@ def test_the_seed_file_values():
         S.Measurement("R1", "position", sp.Rational(1, 5)),))
     assert s.disturbances.kinds == ("measurement",)
     assert s.simulation == S.Settings(t_end=10.0, dt=0.001)
-    assert s.line_of("simulation") == 36 and s.line_of("disturbances") == 34
+    assert s.line("simulation") == 36 and s.line("disturbances") == 34
 
 
 def test_defaults_are_the_dataclass_defaults():
