@@ -6,7 +6,7 @@ validate, proofs — and returns a `ReportData`; `render` turns it into HTML wit
 template ``templates/report.html.j2``; `write_pdf` converts that HTML with WeasyPrint when
 it is installed (the optional extra ``pdf``).
 
-Size: about 470 lines because it still re-runs and re-phrases the stages; issue 13 makes
+Size: about 460 lines because it still re-runs and re-phrases the stages; issue 13 makes
 it take the stages' typed results and compute each once.
 """
 

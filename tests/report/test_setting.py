@@ -1,0 +1,31 @@
+"""The report's setting section (delaystab.report.setting) from the network's typed setup."""
+
+import delaystab
+from delaystab.report.setting import setting
+
+from conftest import EXAMPLES
+
+
+def test_setting_of_a_network_with_robots():
+    s = setting(delaystab.load(EXAMPLES / "cross_coupled_star.yaml"))
+    assert s["robot"] == {"model": "planar-rods", "gravity": 9.81,
+                          "links": [{"mass": 2.0, "length": 0.5}, {"mass": 1.0, "length": 0.4}]}
+    assert s["controller"] == {"lambda": 4.0, "K": 10.0, "boundary_layer": 0.05,
+                               "law": "corrected"}
+    assert s["reference"] == ["0.3*sin(t/2)", "0.2*cos(t/2)"]
+    assert s["disturbances"][0] == {"agent": "c", "kind": "torque",
+                                    "value": "[0.5*sin(3*t), 0] N m"}
+    assert [(d["agent"], d["kind"]) for d in s["disturbances"][1:]] == [
+        (a, "saturation") for a in ("hub", "a", "b", "c")]
+
+
+def test_per_joint_gains_and_measurements():
+    s = setting(delaystab.load(EXAMPLES / "mixed_weights_pinned.yaml"))
+    assert s["controller"]["lambda"] == [5.0, 5.0, 4.0] and s["controller"]["K"] == 20.0
+    assert s["disturbances"] == [{"agent": "R3", "kind": "measurement",
+                                  "value": "on velocity, noise std 0.002 (seed 7)"}]
+
+
+def test_setting_of_a_raw_system():
+    s = setting(delaystab.load(EXAMPLES / "benchmarks" / "gu_p192.yaml"))
+    assert s == {"kind": "system", "states": 2}
