@@ -421,6 +421,7 @@ def _print_simulation(result) -> None:
 
 def _cmd_simulate(args) -> int:
     from .sim import simulate
+    from .sim.setup import Setup
     from .spec import load
 
     spec = load(args.file)
@@ -447,10 +448,11 @@ def _cmd_simulate(args) -> int:
     else:
         _print_simulation(result)
     failed = [b for b in range(result.n_scenarios) if result.status[b] >= 0]
+    bound = getattr(spec, "setup", Setup()).simulation.blowup   # raw DDE: the default
     for b in failed:
         where = "" if result.tau is None else f"tau = {result.tau[b]:g} s: "
         print(f"delaystab: simulate: {where}the run blew up at t = {result.blowup_time(b):.6g} s "
-              f"(a state left |x| <= {args.blowup_bound:g} or became NaN); outputs after that "
+              f"(a state left |x| <= {bound:g} or became NaN); outputs after that "
               "are NaN. A smaller --dt helps if the integration, not the system, is unstable",
               file=sys.stderr)
     return EXIT_FAILURE if failed else EXIT_OK
@@ -874,7 +876,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="FILE", help="save the arrays (.npz) or a table (.csv)")
     p.add_argument("--plot", metavar="PNG", help="save a figure of the run(s)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    p.set_defaults(run=_cmd_simulate, blowup_bound=1e6)
+    p.set_defaults(run=_cmd_simulate)
 
     p = sub.add_parser(
         parents=[common], name="report", help="write one self-contained HTML report: derivation, exact analysis, "

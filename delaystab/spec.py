@@ -12,7 +12,6 @@ Numbers may be replaced by expressions of named parameters (``weight: a``, ``tau
 which the file declares in a top-level list ``parameters: [a, h]``; a name used but not
 declared is an error at load (most often a mistyped number, ``weight: "one"``). The values
 come from ``--set`` (`with_values` substitutes them and validates the result again).
-
 """
 
 from __future__ import annotations

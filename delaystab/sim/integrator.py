@@ -31,8 +31,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import prange
 
-#: Default bound on |x| beyond which a run counts as blown up.
-BLOWUP = 1e6
+from .setup import Settings
+
+#: Default bound on |x| beyond which a run counts as blown up (`Settings.blowup`'s default).
+BLOWUP = Settings.blowup
 
 
 @dataclass(frozen=True)
