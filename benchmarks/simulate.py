@@ -176,7 +176,8 @@ def main() -> int:
     batch_wall, batch_mem, _ = process(cmd_batch)
     ours_batch = np.load(work / "ours_batch.npz")
     our_batch_err = max(error(ours_batch["q"][k], batch_ref.q[i]) for i, k in enumerate(spot))
-    batch_rtf = setup.simulation.t_end * args.batch / ours(batch_dt, sweep=taus).seconds["integrate"]
+    batch_seconds = ours(batch_dt, sweep=taus).seconds["integrate"]
+    batch_rtf = setup.simulation.t_end * args.batch / batch_seconds
 
     print("delaystab simulate vs jitcdde 1.8.3, seed scenario (3 arms x 3 joints, 10 s, "
           "tau = 0.4 s, 20% position error on R1)")

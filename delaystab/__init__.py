@@ -146,8 +146,8 @@ def simulate(source, setup=None, *, tau=None, sweep=None, seeds=None, linear=Fal
     Raises `SpecError` for bad input.
     """
     from .sim import simulate as run
-    return run(source, setup, tau=tau, sweep=sweep, seeds=seeds, linear=linear, t_end=t_end, dt=dt,
-               record_dt=record_dt, values=values, progress=progress)
+    return run(source, setup, tau=tau, sweep=sweep, seeds=seeds, linear=linear, t_end=t_end,
+               dt=dt, record_dt=record_dt, values=values, progress=progress)
 
 
 __all__ = [
