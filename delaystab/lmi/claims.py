@@ -20,15 +20,17 @@ import numpy as np
 from ..errors import CertificationError
 from .certificate import Certificate, Piece, builder
 from .result import ClaimKind, Row, home_window, sound_intervals
-from .search import (Certifier, approach, check_sound, float_down, fmt_down, fmt_exact, fmt_up,
-                     largest, rational)
+from .covering import cover, widen
+from .search import (Attempt, Certifier, _round_up, approach, check_sound, float_down, fmt_down, fmt_exact,
+                     fmt_up, largest, rational)
 from .system import CertSystem, to_fraction
 
 __all__ = ["search_window", "time_varying_rows", "rate_bound", "l2_gain", "best_decay",
            "decay_delay", "delay_independent_row", "explicit_consensus", "exact_rate", "linear"]
 
-#: At most this many pieces cover a range; growth below 1% stops the covering.
-MAX_PIECES, MIN_GAIN = 12, 0.002
+#: A range's covering by pieces stops when a piece of this length relative to its end fails
+#: (`delaystab.lmi.covering.cover`).
+PIECE_STOP = 2.5e-4
 #: Relative tolerance of the decay-rate searches (each attempt compiles a new problem).
 DECAY_RTOL = 1e-3
 #: The note of a point row that proves the smallest point-certified delay of its window.
@@ -264,6 +266,27 @@ def delay_independent_row(system, solver) -> Row:
                cert.solves, "" if c else "not certified")
 
 
+def _last_piece(cert, end: Fraction, limit: float, rtol: float, up: bool) -> list:
+    """The largest piece from the covering's ``end`` towards ``limit`` of one two-point solve
+    each try (`largest`): near a criterion's limit a point solution has little slack to
+    widen, while a piece solved for at both its ends still gets further. [] if none."""
+    if end <= 0 or (float(end) >= limit if up else float(end) <= limit):
+        return []
+    if up:
+        best = largest(lambda r: cert.attempt([end, rational(r)]), limit, lo=float(end), rtol=rtol)
+    else:
+        span = float(end) - limit
+        best = largest(lambda d: cert.attempt([_round_up(float(end) - d), end]), span, rtol=rtol)
+    ok = best is not None and (best.points[-1] > end if up else best.points[0] < end)
+    return [best] if ok else []
+
+
+def _first_step(limit: float, start) -> float:
+    """The first try of a covering from ``start`` towards ``limit``: half the way, at most a
+    quarter of ``start`` (a criterion that cannot go further fails a few halvings only)."""
+    return min(abs(limit - float(start)) / 2, float(start) / 4)
+
+
 def _seed(attempt_at, lo: float, top: float):
     """A certified factor inside the window (lo, top): the nominal delay first when it is
     inside, then points spread over the window (a window away from 0 has no certified end
@@ -339,64 +362,44 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
         found = row(c, time.perf_counter() - t0, cert.solves, CAPPED_NOTE if capped else "",
                     capped=capped)
         return found if lowest is None else (found, lowest)
-    # range: pieces [r_0, r_1], [r_1, r_2], ... from the lower end of the exact interval
+    # range: pieces [r_0, r_1], [r_1, r_2], ... each proven at both ends; a window from 0
+    # starts with the largest piece [0, r_1], one away from 0 with a point certificate inside
+    # it (the nominal delay first) widened to a piece; point solutions widened to pieces
+    # (`delaystab.lmi.covering`) extend it to the window's ends
     cert = Certifier(system, build, 2, solver, params)
+    point = Certifier(system, build, 1, solver, params)
+    limit = top * (1 - 1e-9) if hi_bound is not None else top
+    low = lo_bound * (1 + 1e-9)
+    pieces: list[Attempt] = []
+    covered = None                           # the factors (a, b) covered so far
     if lo_bound == 0:
-        start = Fraction(0)
+        best = largest(lambda r: cert.attempt([Fraction(0), rational(r)]), limit, rtol=rtol,
+                       open_top=hi_bound is not None)
+        if best is not None:
+            pieces, covered = [best], best.points
     else:
-        # a window away from 0: start at a point certificate inside it (the nominal delay
-        # first), and extend the range both ways from there
-        point = Certifier(system, build, 1, solver, params)
         upper = top if hi_bound is not None else min(top, 2 * lo_bound + 1)
         seed = _seed(lambda r: point.attempt([rational(r)]), lo_bound, upper)
-        cert.solves += point.solves
-        if seed is None:
-            return row(None, time.perf_counter() - t0, cert.solves, "not certified")
-        start = rational(seed[0])
-    pieces: list[Piece] = []
-    lo_r = start
-    for _ in range(MAX_PIECES):
-        base = lo_r
-
-        def at(r, base=base):
-            return cert.attempt([base, rational(r)])
-        # from a base > 0 the search runs over (base, top]: its lower end is the base itself
-        # (the piece [base, base] is the point already proven), never below it
-        best = largest(at, top * (1 - 1e-9) if hi_bound is not None else top,
-                       lo=float(base) if base > 0 else None, rtol=rtol,
-                       open_top=hi_bound is not None and base == 0)
-        if best is None or best.points[-1] <= base:
-            break
-        pieces.append(Piece(best.points, best.values, best.margin, best.solver))
-        gain = float(best.points[-1] - base) / max(float(base), 1e-300)
-        lo_r = best.points[-1]
-        if (base > 0 and gain < MIN_GAIN) or float(lo_r) >= top * (1 - 1e-6):
-            break
-    if lo_bound > 0 and pieces:
-        # extend downwards from the start too
-        low_pieces: list[Piece] = []
-        hi_r = start
-        for _ in range(MAX_PIECES):
-            base = hi_r
-
-            def at_low(r, base=base):
-                return cert.attempt([rational(float(base) - r, down=False), base])
-            span = float(base) - lo_bound
-            best = largest(at_low, span * (1 - 1e-9), rtol=rtol)
-            if best is None:
-                break
-            low_pieces.insert(0, Piece(best.points, best.values, best.margin, best.solver))
-            gain = float(base - best.points[0]) / float(base)
-            hi_r = best.points[0]
-            if gain < MIN_GAIN:
-                break
-        pieces = low_pieces + pieces
+        if seed is not None:
+            grown = widen(point, seed[1], low, limit)
+            pieces = [] if grown is None else [grown]
+            covered = seed[1].points * 2 if grown is None else grown.points
+    if covered is not None:
+        a, b = covered
+        pieces += cover(point, b, limit, _first_step(limit, b), PIECE_STOP)
+        pieces += _last_piece(cert, pieces[-1].points[-1] if pieces else b, limit, rtol, True)
+        if lo_bound > 0:
+            down = cover(point, a, low, _first_step(low, a), PIECE_STOP)[::-1]
+            end = down[0].points[0] if down else (pieces[0].points[0] if pieces else a)
+            pieces = _last_piece(cert, end, low, rtol, False) + down + pieces
+    solves = cert.solves + point.solves
+    pieces = [Piece(p.points, p.values, p.margin, p.solver) for p in pieces]
     if not pieces:
-        return row(None, time.perf_counter() - t0, cert.solves, "not certified")
+        return row(None, time.perf_counter() - t0, solves, "not certified")
     factors = (pieces[0].points[0], pieces[-1].points[-1])
     check_sound(label, float(factors[0]), float(factors[1]), sound)
     c = Certificate(system, method, order, "range", factors, tuple(pieces), True, solver,
-                    time.perf_counter() - t0, cert.solves)
+                    time.perf_counter() - t0, solves)
     capped = hi_bound is None and float(factors[1]) >= top * (1 - 1e-6)
-    return row(c, time.perf_counter() - t0, cert.solves, CAPPED_NOTE if capped else "",
+    return row(c, time.perf_counter() - t0, solves, CAPPED_NOTE if capped else "",
                capped=capped)

@@ -24,7 +24,9 @@ import cvxpy as cp
 import numpy as np
 
 from ..errors import CertificationError
+from .certificate import builder
 from .criterion import build, compile_problem, evaluate_blocks
+from .ops import FloatOps
 from .verify import check_blocks
 
 SOLVERS = {"clarabel": "CLARABEL", "scs": "SCS"}
@@ -55,6 +57,16 @@ def rational(x: float, digits: int = 8, down: bool = True) -> Fraction:
     d = Decimal(repr(float(x)))
     q = Decimal(1).scaleb(d.adjusted() - digits + 1)
     return Fraction(d.quantize(q, rounding="ROUND_DOWN" if down else "ROUND_HALF_EVEN"))
+
+
+def _round_up(x: float, digits: int = 8) -> Fraction:
+    """The smallest ``digits``-digit decimal >= x > 0 (the lower end of a piece below a
+    certified factor stays inside the window)."""
+    q = rational(x, digits)
+    if q < Fraction(x):
+        d = Decimal(repr(float(x)))
+        q += Fraction(Decimal(1).scaleb(d.adjusted() - digits + 1))
+    return q
 
 
 def float_down(q) -> float:
@@ -202,6 +214,14 @@ class Certifier:
                        values if verified else None, failed, time.perf_counter() - t0, solver)
 
 
+    def prove(self, attempt: Attempt, points) -> Attempt:
+        """``attempt``'s decision matrices proven at other factors ``points`` (a piece they
+        were not solved for, `delaystab.lmi.covering`): a new `Attempt`, no solve."""
+        points = tuple(Fraction(p) for p in points)
+        values, failed = self._prove(attempt.values, points)
+        return Attempt(points, attempt.margin, attempt.status, not failed,
+                       values if not failed else None, failed, 0.0, attempt.solver)
+
     def _prove(self, values, points):
         """The values proven (for a gain: with g raised by a slack) and the failed blocks."""
         trials = [values]
@@ -214,6 +234,13 @@ class Certifier:
             if not failed:
                 break
         return trial, failed
+
+
+def program_rows(system, method: str, order=None) -> int:
+    """The rows of the largest matrix inequality of a criterion on ``system`` (what a
+    solve's cost grows with)."""
+    params = {} if order is None else {"order": order}
+    return max(b.size for b in builder(method)(system, FloatOps(), **params).blocks)
 
 
 def largest(attempt_at, hi: float, lo: float | None = None, rtol: float = RTOL,

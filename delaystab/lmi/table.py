@@ -34,7 +34,7 @@ from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exa
                      time_varying_rows)
 from .result import (ClaimKind, ConsensusMode, Report, Row, home_window, row_label,
                      sound_intervals)
-from .search import RTOL, fmt_down, fmt_exact, fmt_up, rational
+from .search import AUTO_SCS_ROWS, RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
 from . import multiple_delay
 from .system import CertSystem, cert_system, consensus_block
 
@@ -50,6 +50,11 @@ DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
 DEFAULT_SEVERAL = (("delay-independent", None), ("jensen", None),
                    ("coupled-bessel-legendre", 1), ("coupled-bessel-legendre", 2),
                    ("coupled-bessel-legendre", 3))
+#: The default table for several delays runs a (method, order) only while its largest matrix
+#: inequality has at most this many rows (`search.AUTO_SCS_ROWS`, Clarabel's range): one
+#: solve of the coupled criterion at 6 states, 3 pieces and order 1 (42 rows) takes about
+#: 3 s, at order 2 (60 rows) about 15 s, and a table needs dozens (benchmarks/several_delays.py).
+SEVERAL_MAX_ROWS = AUTO_SCS_ROWS
 #: The default table stops raising the order for a kind of claim once a certificate of that
 #: kind is within this (relative) of the exact margin.
 TIGHT = 1e-4
@@ -99,9 +104,13 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     kinds_asked = tuple(kinds)
     rate, rate_applies, rate_note = rate_bound(rate, file_tv)
     default = methods is None
+    too_large = []
     if methods is None:
         several = len(system.delays) > 1 and multiple_delay.pieces(system) is not None
         methods = DEFAULT_SEVERAL if several else DEFAULT
+        if several:
+            too_large = [(m, o) for m, o in methods if program_rows(system, m, o) > SEVERAL_MAX_ROWS]
+            methods = tuple(mo for mo in methods if mo not in too_large)
     skipped, tight = [], []
     rows = [] if explicit is None else [explicit]
     delay_dependent = [(m, o) for m, o in methods if m != "delay-independent"]
@@ -204,6 +213,10 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         notes.append(rate_note)
     if decay_note:
         notes.append(decay_note)
+    if too_large:
+        notes.append(f"{', '.join(row_label(m, o) for m, o in too_large)}: not run by default "
+                     f"(matrix inequalities over {SEVERAL_MAX_ROWS} rows: minutes per solve "
+                     "with several delays); ask for one with --method")
     if tight:
         notes.append(f"{', '.join(tight)}: not searched, since a lower order already "
                      f"certifies within {TIGHT:g} (relative) of the exact margin; ask for it "

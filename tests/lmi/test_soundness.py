@@ -1,13 +1,19 @@
-"""The soundness campaign: on 200 random stable systems (one and two delays, every criterion
-of the hierarchy up to order 2, range and point claims), no certificate ever exceeds the
-exact stability set; any violation is a bug in a criterion, not noise. (The search itself
-also refuses such a certificate with a CertificationError, which would fail this test.)"""
+"""Soundness on random stable systems (one and two delays, Jensen, Wirtinger,
+Bessel-Legendre N=2, the coupled criterion of several delays): a claim just beyond the exact
+margin is never proven (the table's searches stop at the exact end, so only an attempt past
+it can catch a criterion that proves too much), and the table's certificates stay inside the
+exact set (the search also refuses one outside with a CertificationError, which would fail
+the test). Any violation is a bug in a criterion, not noise. The larger campaign is
+benchmarks/soundness.py."""
 
 import numpy as np
 from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 from delaystab import LinearDDE
 from delaystab.crossings import stability_intervals
+from delaystab.lmi.certificate import builder
+from delaystab.lmi.search import Certifier, rational
+from delaystab.lmi.system import cert_system
 from delaystab.lmi.table import certify
 
 
@@ -26,7 +32,28 @@ def stable_systems(draw):
     return LinearDDE.from_matrices(np.round(A, 3), [(np.round(b, 3), t) for b, t in delays])
 
 
-@settings(max_examples=200, suppress_health_check=[HealthCheck.too_slow])
+CRITERIA = [("jensen", None), ("wirtinger", None), ("bessel-legendre", 2),
+            ("coupled-bessel-legendre", 2)]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(stable_systems(), st.sampled_from(CRITERIA), st.sampled_from([1.0001, 1.01]))
+def test_nothing_proven_beyond_the_exact_margin(dde, method, beyond):
+    assume(not dde.has_consensus_mode)
+    exact = stability_intervals(dde, check=False)
+    assume(exact.intervals and exact.intervals[0][0] == 0.0 and exact.margin_scale is not None)
+    system = cert_system(dde)
+    name, order = method
+    assume(name != "coupled-bessel-legendre" or len(system.delays) > 1)
+    params = {} if order is None else {"order": order}
+    past = rational(exact.intervals[0][1] * beyond, down=False)
+    point = Certifier(system, builder(name), 1, "clarabel", params)
+    assert not point.attempt([past]).verified
+    piece = Certifier(system, builder(name), 2, "clarabel", params)
+    assert not piece.attempt([rational(exact.intervals[0][1] * 0.5), past]).verified
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(stable_systems(), st.sampled_from([("jensen", None), ("wirtinger", None),
                                           ("bessel-legendre", 2)]))
 def test_certified_never_exceeds_exact(dde, method):
