@@ -106,8 +106,14 @@ def _constant_reference(setup):
 
 
 def validate(source, *, values: dict | None = None, certify_method=("wirtinger", None),
-             progress=None) -> Validation:
-    """Validate a network file or spec (see the module docstring)."""
+             progress=None, exact=None, certificate=None) -> Validation:
+    """Validate a network file or spec (see the module docstring).
+
+    ``exact``: the file's exact stability set (`DelayStability`, or the `ExactAnalysis` of
+    `delaystab.exact` holding it) when already computed; ``certificate``: a range
+    certificate (`delaystab.lmi.Certificate`) of the file's system already found, used
+    instead of certifying with ``certify_method`` (a point or a time-varying certificate
+    is not a range: then the method runs)."""
     import time
 
     from . import spec as specs
@@ -130,10 +136,15 @@ def validate(source, *, values: dict | None = None, certify_method=("wirtinger",
         raise SpecError("validate runs constant delays; the file's delay is time-varying",
                         file=source.file)
     nominal = num.taus[0]
-    exact = stability_intervals(num, check=False)
-    report = certify(dde, methods=[certify_method], kinds=("range",),
-                     tau_max=max(10.0, 10 * nominal), rtol=1e-3)
-    cert = next((r.certificate for r in report.rows if r.kind == "range" and r.certificate), None)
+    exact = getattr(exact, "stability", exact)
+    if exact is None or tuple(exact.ray) != tuple(num.taus):
+        exact = stability_intervals(num, check=False)
+    cert = certificate if certificate is not None and certificate.kind == "range" else None
+    if cert is None:
+        report = certify(dde, methods=[certify_method], kinds=("range",),
+                         tau_max=max(10.0, 10 * nominal), rtol=1e-3, exact=exact)
+        cert = next((r.certificate for r in report.rows
+                     if r.kind == "range" and r.certificate), None)
     certified = None if cert is None else cert.interval
     notes = []
     points: list[tuple[float, str]] = []

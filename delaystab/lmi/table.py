@@ -64,7 +64,7 @@ MAX_OTHER_WINDOWS = 3
 
 def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
-            rate="file", l2: bool = False, progress=None) -> Report:
+            rate="file", l2: bool = False, progress=None, exact=None) -> Report:
     """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
 
     Parameters
@@ -84,6 +84,10 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         delay (then the margin says nothing), with alpha half the exact rate at the nominal
         delay.
     progress: called with (the row just finished, fraction of the planned rows done).
+    exact: the exact stability set already computed for this system (a `DelayStability`,
+        or an `ExactAnalysis` holding one, e.g. from `delaystab.exact`): used instead of
+        computing it again when it is the set of the very system certified (same delays,
+        no reduction to the disagreement, examined at least up to the search cap).
     """
     t_start = time.perf_counter()
     explicit = explicit_consensus(source)
@@ -93,11 +97,11 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         if explicit is None:
             raise
         return _lasalle_only(source, explicit, t_start)
-    exact = stability_intervals(linear(system), check=False)
     c_max = float(system.tau_max)
     if tau_max is None:
         tau_max = max(10.0, 10.0 * c_max)
     cap = tau_max / c_max
+    exact = _reusable(exact, system, cap) or stability_intervals(linear(system), check=False)
     file_tv = next((tv for tv in system.time_varying if tv is not None), None)
     if kinds is None:
         kinds = ("range", "point") + (("time-varying",) if file_tv else ())
@@ -275,6 +279,16 @@ def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
     windows.sort(key=lambda w: abs(w[0] - home[0]))
     return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w)
             for w in windows[:MAX_OTHER_WINDOWS]]
+
+
+def _reusable(exact, system: CertSystem, cap: float):
+    """``exact`` (a `DelayStability`, or a result with one in ``.stability``) when it is the
+    stability set of ``system`` itself along the same ray up to ``cap`` at least; else None."""
+    exact = getattr(exact, "stability", exact)
+    if exact is None or system.reduction != "none":
+        return None
+    same_ray = tuple(float(c) for c in exact.ray) == tuple(float(c) for c in system.delays)
+    return exact if same_ray and exact.scale_max >= cap * (1 - 1e-12) else None
 
 
 def _covering(rows, file_tv, full: bool) -> str | None:

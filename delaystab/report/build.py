@@ -162,8 +162,10 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     # 4. certificates
     step("certify", 2)
     t0 = time.perf_counter()
+    best_range = None
     try:
-        report = certify(dde, l2=True)
+        report = certify(dde, l2=True, exact=analysis)
+        best_range = _widest_range(report)
         rows = []
         for r in report.table():
             c = r.pop("row").certificate
@@ -184,7 +186,8 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     # 5. simulations
     step("simulate", 3)
     t0 = time.perf_counter()
-    data.sections["simulate"] = _simulations(spec, dde, quick, data.figures, values)
+    data.sections["simulate"] = _simulations(spec, dde, quick, data.figures, values,
+                                             exact=analysis, certificate=best_range)
     seconds["simulate"] = time.perf_counter() - t0
 
     # 6. proofs
@@ -268,9 +271,24 @@ def per_robot_gain(num, p: int) -> tuple[float, float]:
     return best, best_w
 
 
-def _simulations(spec, dde, quick, figures, values) -> dict:
+def _widest_range(report):
+    """The widest applicable range certificate of certify's table that holds the nominal
+    delay (what validate tests inside), or None."""
+    best = None
+    for row in report.rows:
+        c = row.certificate
+        if c is None or c.kind != "range" or not row.applies:
+            continue
+        lo, hi = c.factors
+        if lo <= 1 <= hi and (best is None or hi - lo > best.factors[1] - best.factors[0]):
+            best = c
+    return best
+
+
+def _simulations(spec, dde, quick, figures, values, exact=None, certificate=None) -> dict:
     """The seed-style figures (with and without the file's measurement error) and the
-    validation table; the nonlinear runs are skipped with ``quick``."""
+    validation table (from the report's own exact analysis and range certificate, not
+    computed again); the nonlinear runs are skipped with ``quick``."""
     import dataclasses
 
     from ..sim import plots, simulate
@@ -309,7 +327,7 @@ def _simulations(spec, dde, quick, figures, values) -> dict:
         out["summary"] = with_error.summary(0)
         out["ran"] = True
         try:
-            v = validate(spec, values=values)
+            v = validate(spec, values=values, exact=exact, certificate=certificate)
             out["validation"] = v.to_json()
         except SpecError as err:
             out["validation_error"] = err.problem
