@@ -300,11 +300,14 @@ def _seed(attempt_at, lo: float, top: float):
     return None
 
 
-def search_window(system, method, order, kind, exact, cap, solver, rtol, window=None):
+def search_window(system, method, order, kind, exact, cap, solver, rtol, window=None,
+                  inside=None):
     """The best certificate of one criterion and kind inside one exact stability window of
     ray factors (default: the nominal delay's, `home_window`). ``kind``: ``range`` or
     ``point``. For a point in a window away from 0, returns (the point row, the row of the
-    lowest point certificate) when that lower point is proven too."""
+    lowest point certificate) when that lower point is proven too. ``inside``: the factors
+    (a, b) of a range this criterion already certified in the window: a point search starts
+    from them (every point of the range is certified), upwards from b and down from a."""
     claim = ClaimKind(kind)
     t0 = time.perf_counter()
     params = {} if order is None else {"order": order}
@@ -328,7 +331,10 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
         def at(r):
             return cert.attempt([rational(r)])
         top_r = top * (1 - 1e-9) if hi_bound is not None else top
-        if lo_bound == 0:
+        if inside is not None:
+            best = largest(at, top_r, lo=float(inside[1]), rtol=rtol,
+                           open_top=hi_bound is not None)
+        elif lo_bound == 0:
             best = largest(at, top_r, rtol=rtol, open_top=hi_bound is not None)
         else:
             # a window away from 0: search upwards from a certified point inside it (the
@@ -344,7 +350,8 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
         if lo_bound > 0:
             # unstable without delay: the smallest delay with a point certificate too, kept
             # as a certificate of its own (the note is backed by it, and --out writes it)
-            low = approach(lambda x: cert.attempt([rational(x, down=False)]), float(r),
+            from_r = float(r) if inside is None else min(float(r), float(inside[0]))
+            low = approach(lambda x: cert.attempt([rational(x, down=False)]), from_r,
                            lo_bound, rtol)
             if low is not None and low.points[0] < r:
                 p = low.points[0]

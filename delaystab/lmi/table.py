@@ -164,7 +164,11 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
                 finished.append(1)
                 tight.append(f"{row_label(method, order)} ({kind})")
                 continue
-            row = search_window(system, method, order, kind, exact, cap, solver, rtol)
+            rng = done.get("range")
+            inside = (rng.certificate.factors if kind == "point" and rng is not None
+                      and rng.certificate is not None else None)
+            row = search_window(system, method, order, kind, exact, cap, solver, rtol,
+                                inside=inside)
             if isinstance(row, tuple):
                 row, done["lowest"] = row
                 add([row, done["lowest"]])
