@@ -55,6 +55,7 @@ from threadpoolctl import threadpool_limits
 
 from .crossing_candidates import kronecker_candidates, kronecker_singular, sweep_candidates
 from .dde import LinearDDE
+from .errors import SpecError
 from .root_tendency import (Ray, directions, polish_crossing, ray_of, resolved_directions,
                             tangent_point)
 from .spectrum import ABSCISSA_TOL, ROOT_RESIDUAL_TOL, rightmost_roots
@@ -273,17 +274,17 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
             else "sweep"
     if method == "kronecker":
         if not complete:
-            raise ValueError("the Kronecker-sum method needs commensurate delays")
+            raise SpecError("the Kronecker-sum method needs commensurate delays", key="method")
         if kronecker_singular(dde, ray):
-            raise ValueError("the Kronecker-sum polynomial of this system is singular for every "
-                             "z (eigenvalues symmetric about the imaginary axis for every "
-                             "delay): use the sweep")
+            raise SpecError("the Kronecker-sum polynomial of this system is singular for every "
+                            "z (eigenvalues symmetric about the imaginary axis for every "
+                            "delay): use the sweep", key="method")
         raw = kronecker_candidates(dde, ray)
     elif method == "sweep":
         phi_end = 0.5 * ray.period if complete else rho * scale_max
         raw, _ = sweep_candidates(dde, ray, phi_end, dde.consensus_dimension)
     else:
-        raise ValueError(f"unknown method {method!r} (auto, sweep, kronecker)")
+        raise SpecError(f"unknown method {method!r} (auto, sweep, kronecker)", key="method")
 
     # polish and keep genuine crossings (omega away from 0), normalised to omega > 0
     found: list[tuple[float, float, float]] = []
@@ -379,10 +380,10 @@ def stability_intervals(dde: LinearDDE, scale_max: float | None = None, *, metho
     check: compare with the spectral abscissa (collocation) inside every piece of the ray.
     """
     if not dde.terms:
-        raise ValueError("the system has no delayed term: there is no delay margin to compute")
+        raise SpecError("the system has no delayed term: there is no delay margin to compute")
     tau_scale = max(dde.taus)
     if tau_scale <= 0:
-        raise ValueError("the delays are all zero: no ray to scale")
+        raise SpecError("the delays are all zero: no ray to scale", key="delays")
     if scale_max is None:
         scale_max = max(10.0, 10.0 * tau_scale) / tau_scale
     events, freqs, complete, used = crossings(dde, scale_max, method)

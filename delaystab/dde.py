@@ -221,10 +221,10 @@ class LinearDDE:
     # ------------------------------------------------------------------ transforms
     def reduced(self) -> "LinearDDE":
         """The disagreement dynamics y = U^T x: y' = U^T A U y + sum U^T B_k U y(t - tau_k)
-        + U^T d(t), exact when the system `decouples` (ValueError otherwise)."""
+        + U^T d(t), exact when the system `decouples` (`SpecError` otherwise)."""
         if not self.decouples:
-            raise ValueError("the disagreement subspace is not invariant under A and every "
-                             "B_k: the reduced system would be wrong; analyse the full system")
+            raise SpecError("the disagreement subspace is not invariant under A and every "
+                            "B_k: the reduced system would be wrong; analyse the full system")
         U = self.disagreement_basis
         return LinearDDE(
             A=U.T @ self.A @ U,

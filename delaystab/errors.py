@@ -3,7 +3,9 @@
 `SpecError` is bad input (a file, a ``--set`` value, arguments of a library call): the
 command line turns it into one line ``FILE: key.path: what is wrong`` and exit code 2.
 `CertificationError` is a solver or verification failure that prevents an answer: exit
-code 3, never a false certificate.
+code 3, never a false certificate. `AnalysisError` is an exact analysis that cannot stand
+by its verdict, `InternalError` a broken invariant of delaystab's own derivations (our
+bug): exit code 3 too.
 """
 
 from __future__ import annotations
@@ -50,6 +52,11 @@ class SpecError(DelaystabError, ValueError):
 
 class CertificationError(DelaystabError):
     """A solver or exact verification failed in a way that prevents any answer."""
+
+
+class InternalError(DelaystabError):
+    """An invariant of delaystab's own derivations failed: a bug in delaystab, not in the
+    input (exit code 3)."""
 
 
 class AnalysisError(DelaystabError):

@@ -11,6 +11,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from .errors import SpecError
 from .kernel.model import Model
 
 
@@ -22,21 +23,21 @@ def to_fraction(v) -> Fraction:
         return Fraction(int(v))
     if isinstance(v, (float, np.floating)):
         if not math.isfinite(v):
-            raise ValueError(f"non-finite matrix entry {v}")
+            raise SpecError(f"non-finite matrix entry {v}")
         return Fraction(float(v))
     if isinstance(v, str):
         try:
             return Fraction(v.strip())                       # a decimal or p/q, exactly
         except ValueError:
-            raise ValueError(f"the value {v!r} is not a rational number") from None
+            raise SpecError(f"the value {v!r} is not a rational number") from None
     if getattr(v, "is_Rational", False):                   # sympy, without importing it
         return Fraction(int(v.p), int(v.q))
     if getattr(v, "is_Float", False) and getattr(v, "is_finite", False):
         import sympy                                        # a sympy Float: its exact value
         q = sympy.Rational(v)                               # (never nsimplify, which rounds)
         return Fraction(int(q.p), int(q.q))
-    raise ValueError(f"the matrix entry {v} is irrational: exact certificates need rational "
-                     "data (give the weights as decimals or fractions)")
+    raise SpecError(f"the matrix entry {v} is irrational: exact certificates need rational "
+                    "data (give the weights as decimals or fractions)")
 
 
 def fractions_of(M) -> np.ndarray:

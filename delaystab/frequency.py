@@ -23,6 +23,7 @@ from scipy.optimize import minimize_scalar
 
 from .crossings import stability_intervals
 from .dde import LinearDDE
+from .errors import SpecError
 
 INPUTS = ("d", "reference")
 OUTPUTS = ("state", "disagreement", "position")
@@ -30,14 +31,14 @@ OUTPUTS = ("state", "disagreement", "position")
 
 def _io(dde: LinearDDE, input: str, output: str):
     if input not in INPUTS:
-        raise ValueError(f"input must be one of {INPUTS}, got {input!r}")
+        raise SpecError(f"input must be one of {INPUTS}, got {input!r}", key="input")
     if output not in OUTPUTS:
-        raise ValueError(f"output must be one of {OUTPUTS}, got {output!r}")
+        raise SpecError(f"output must be one of {OUTPUTS}, got {output!r}", key="output")
     if (input == "reference" or output == "position") and not dde.forcing:
-        raise ValueError("the system has no reference forcing (a raw system, or the "
-                         "self-delayed scheme where the reference cancels)")
+        raise SpecError("the system has no reference forcing (a raw system, or the "
+                        "self-delayed scheme where the reference cancels)")
     if output == "position" and input != "reference":
-        raise ValueError("the position output is defined for the reference input")
+        raise SpecError("the position output is defined for the reference input", key="output")
 
 
 def response(dde: LinearDDE, omega, *, input: str = "d", output: str = "state") -> np.ndarray:

@@ -34,6 +34,7 @@ import scipy.linalg
 from threadpoolctl import threadpool_limits
 
 from .dde import LinearDDE
+from .errors import SpecError
 
 #: Largest accepted relative residual of a polished root.
 ROOT_RESIDUAL_TOL = 1e-11
@@ -325,7 +326,7 @@ def rightmost_roots(dde: LinearDDE, k: int = 10, taus=None, nodes: int | None = 
 def _rightmost_roots(dde, k, taus, nodes, complete_to) -> Spectrum:
     taus = tuple(float(t) for t in (dde.taus if taus is None else taus))
     if len(taus) != len(dde.terms):
-        raise ValueError(f"expected {len(dde.terms)} delays, got {len(taus)}")
+        raise SpecError(f"expected {len(dde.terms)} delays, got {len(taus)}", key="taus")
     norms = _norms(dde)
     scale = max(1.0, norms[0] + sum(norms[1]))
     c = dde.consensus_dimension

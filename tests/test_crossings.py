@@ -138,7 +138,7 @@ def test_multiplicities_are_counted():
 
 
 def test_no_delay_term_is_refused():
-    with pytest.raises(ValueError):
+    with pytest.raises(delaystab.SpecError):
         stability_intervals(LinearDDE.from_matrices([[-1.0]]))
 
 

@@ -66,7 +66,7 @@ def test_reduced_system_carries_the_other_roots(name):
 def test_no_reduction_when_not_invariant():
     dde = derive(EXAMPLES / "cross_coupled_star.yaml").numeric()
     assert dde.has_consensus_mode and not dde.decouples
-    with pytest.raises(ValueError, match="not invariant"):
+    with pytest.raises(SpecError, match="not invariant"):
         dde.reduced()
 
 

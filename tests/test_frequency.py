@@ -72,7 +72,8 @@ def test_pade_misleads_on_an_interval():
 
 def test_bad_io():
     raw = delaystab.derive(EXAMPLES / "benchmarks" / "gu_p192.yaml").numeric()
-    with pytest.raises(ValueError, match="no reference forcing"):
+    with pytest.raises(delaystab.SpecError, match="no reference forcing"):
         response(raw, [1.0], input="reference")
-    with pytest.raises(ValueError):
+    with pytest.raises(delaystab.SpecError) as err:
         response(raw, [1.0], output="velocity")
+    assert err.value.key == "output"

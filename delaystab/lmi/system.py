@@ -23,7 +23,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..errors import CertificationError
+from ..errors import CertificationError, SpecError
 from ..exact_model import fractions_of, model_of
 from ..exact_model import to_fraction as _to_fraction
 from ..kernel import system as _kernel
@@ -78,12 +78,9 @@ class CertSystem(_kernel.CertSystem):
 
 
 def to_fraction(v):
-    """An exact rational (`delaystab.exact_model.to_fraction`), a `CertificationError` for
-    irrational or non-finite values."""
-    try:
-        return _to_fraction(v)
-    except ValueError as err:
-        raise CertificationError(str(err)) from None
+    """An exact rational (`delaystab.exact_model.to_fraction`; a `SpecError` for irrational
+    or non-finite values: the input's fault)."""
+    return _to_fraction(v)
 
 
 def cert_system(dde) -> CertSystem:
@@ -97,11 +94,8 @@ def cert_system(dde) -> CertSystem:
     wrong; see `delaystab.lmi.consensus` for what can be certified instead)."""
     missing = getattr(dde, "free_parameters", None)
     if missing:
-        raise CertificationError("parameters " + ", ".join(missing) + " need values")
-    try:
-        model = model_of(dde)
-    except ValueError as err:
-        raise CertificationError(str(err)) from None
+        raise SpecError("parameters " + ", ".join(missing) + " need values (--set)")
+    model = model_of(dde)            # a SpecError for irrational or non-finite entries
     Bs = [B for _, B, _ in model.delays]
     C = consensus_basis(model.A, Bs)
     if C.ncols() == 0:

@@ -44,7 +44,7 @@ from .. import network as graph
 from .. import spec as specs
 from ..dde import DelayTerm, ForcingTerm, LinearDDE
 from ..delay import Delay
-from ..errors import SpecError
+from ..errors import InternalError, SpecError
 from ..network import Network
 from ..raw_system import RawSystem
 
@@ -251,7 +251,8 @@ def _derive_network(net: Network) -> ErrorDDE:
     variables += [s for c in range(C) for s in qd[c]]
     M, b = sp.linear_eq_to_matrix(rhs, variables)
     if any(v != 0 for v in b):
-        raise AssertionError("the sliding-phase error dynamics have a constant term")
+        raise InternalError("the sliding-phase error dynamics have a constant term (a bug in "
+                            "the derivation: please report it)")
     M = sp.ImmutableMatrix(M)
     A = M[:, :N]
     terms = tuple(Term(d, M[:, (c + 1) * N:(c + 2) * N]) for c, d in enumerate(delays))
