@@ -1,6 +1,6 @@
 """Several commensurate delays: tightness and cost of the partitioned Bessel–Legendre
-criterion (`delaystab.lmi.bessel_legendre`, orders 1-3) against the coupled one
-(`delaystab.lmi.multiple_delay`, orders 1-2) (issue 12, item 3).
+criterion (`delaystab.kernel.bessel_legendre`, orders 1-3) against the coupled one
+(`delaystab.kernel.multiple_delay`, orders 1-2) (issue 12, item 3).
 
 Systems (2-3 commensurate delays, 1-6 states), the exact stability set from
 `delaystab.crossings.stability_intervals`:
@@ -57,7 +57,8 @@ sys.path.insert(0, str(ROOT))
 import delaystab  # noqa: E402
 from delaystab import LinearDDE  # noqa: E402
 from delaystab.crossings import stability_intervals  # noqa: E402
-from delaystab.lmi import certificate, claims, multiple_delay, result, search  # noqa: E402
+from delaystab.kernel import multiple_delay  # noqa: E402
+from delaystab.lmi import certificate, claims, result, search  # noqa: E402
 from delaystab.lmi.system import cert_system  # noqa: E402
 
 CRITERIA = {"BL1": ("bessel-legendre", 1), "BL2": ("bessel-legendre", 2),

@@ -34,7 +34,7 @@ from fractions import Fraction
 import numpy as np
 import sympy as sp
 
-from delaystab.lmi import bessel_legendre, delay_independent, time_varying
+from delaystab.kernel import bessel_legendre, delay_independent, time_varying
 from delaystab.lmi.system import CertSystem
 from delaystab.proofs import Proof, main, require
 from delaystab.proofs.integral_inequalities import legendre as shifted_legendre

@@ -62,7 +62,7 @@ def _wrong_cases():
                                   self_delayed_margin as sd, sliding_reduction as sr,
                                   switching_term as st, synchronised_tracking as sy,
                                   lmi_criteria as lc)
-    from delaystab.lmi import bessel_legendre as bl_mod, time_varying as tv_mod
+    from delaystab.kernel import bessel_legendre as bl_mod, time_varying as tv_mod
     from delaystab.lmi.criterion import Block, Program
 
     def drop_terms(build, power=None, var=None, block="Phi"):

@@ -2,13 +2,13 @@
 
 - `system`: the exact rational system (and its exact reduction to the disagreement);
 - `ops`, `criterion`: the shared program form, in floats for cvxpy and in balls for proofs;
-- the criteria: `delay_independent`, `bessel_legendre` (Jensen is its order 0, Wirtinger
-  its order 1), `time_varying` (their definitions live in the trusted kernel,
-  `delaystab.kernel`, which checks certificates without any of this package), and
-  `consensus` (the explicit certificate of a cross-coupled network);
-- `search`: solving and proving at chosen delays, the largest certified delay;
-- `verify`: the kernel's ball-arithmetic definiteness proofs; `certificate`: the JSON
-  certificate (docs/certificate-format.md);
+- the criteria are defined in the trusted kernel (`delaystab.kernel`: `delay_independent`,
+  `bessel_legendre` (Jensen is its order 0, Wirtinger its order 1), `multiple_delay`,
+  `time_varying`), which checks certificates without any of this package; `consensus` is
+  the explicit certificate of a cross-coupled network;
+- `search`: solving and proving at chosen delays (the proofs are the kernel's), the largest
+  certified delay; `covering`: a range's pieces from widened point solutions;
+- `certificate`: the JSON certificate (docs/certificate-format.md);
 - `table`: ``delaystab certify``'s table (`certify`: the plan of rows, escalation, windows,
   the verdict); `claims`: the search for each kind of claim; `result`: the `Row`,
   `ConsensusMode` and `Report` it returns (`ClaimKind`, the typed kind of a claim).

@@ -24,7 +24,7 @@ from ..kernel import FORMAT, Model, Result
 from ..kernel import check as _check
 from ..kernel import theorem as _theorem
 from ..kernel.checker import read as _read
-from . import bessel_legendre, delay_independent, multiple_delay, time_varying
+from ..kernel import bessel_legendre, delay_independent, multiple_delay, time_varying
 from .system import CertSystem
 
 #: The result of `verify` (the kernel's `Result`: ``proven``/``verified``, ``theorem``, ``checks``).

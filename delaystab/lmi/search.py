@@ -3,7 +3,7 @@ the result, and search.
 
 An attempt at the factors ``points`` solves the criterion's SDP (Clarabel by default) for
 the smallest margin t, and counts as certified only when t < 0 *and* the ball-arithmetic
-proof of `delaystab.lmi.verify` accepts the returned matrices (whatever status the solver
+proof of the kernel (`delaystab.kernel.program.check_blocks`) accepts the returned matrices (whatever status the solver
 reported: "optimal_inaccurate" matrices are often fine, and "optimal" ones sometimes are
 not). The margin t(r) is a continuous function of the factor that changes sign at the
 criterion's limit, so the search brackets that sign change and closes it by regula falsi
@@ -27,7 +27,7 @@ from ..errors import CertificationError
 from .certificate import builder
 from .criterion import build, compile_problem, evaluate_blocks
 from .ops import FloatOps
-from .verify import check_blocks
+from ..kernel.program import check_blocks
 
 SOLVERS = {"clarabel": "CLARABEL", "scs": "SCS"}
 #: ``auto``: Clarabel (interior point, accurate) for small programs; from this many rows in

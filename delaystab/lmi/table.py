@@ -35,7 +35,7 @@ from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exa
 from .result import (ClaimKind, ConsensusMode, Report, Row, home_window, row_label,
                      sound_intervals)
 from .search import AUTO_SCS_ROWS, RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
-from . import multiple_delay
+from ..kernel import multiple_delay
 from .system import CertSystem, cert_system, consensus_block
 
 __all__ = ["certify", "DEFAULT", "TIGHT", "ESCALATION", "MAX_OTHER_WINDOWS"]

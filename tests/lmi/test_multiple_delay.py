@@ -1,4 +1,4 @@
-"""The coupled (commensurate-delay) Bessel–Legendre criterion of delaystab.lmi.multiple_delay:
+"""The coupled (commensurate-delay) Bessel–Legendre criterion of delaystab.kernel.multiple_delay:
 its matrices are the functional's derivative (checked on trajectories, against the functional
 written out here independently), what it certifies is inside the exact stability set and
 proven in ball arithmetic, it is much tighter than the partitioned criterion on a system
@@ -12,13 +12,14 @@ import pytest
 
 from delaystab import LinearDDE
 from delaystab.crossings import stability_intervals
-from delaystab.lmi import bessel_legendre, certificate, multiple_delay
+from delaystab.kernel import bessel_legendre, multiple_delay
+from delaystab.lmi import certificate
 from delaystab.lmi.criterion import Block, Program, build, evaluate_blocks
 from delaystab.lmi.table import certify
 from delaystab.lmi.ops import FloatOps
 from delaystab.lmi.search import Certifier, largest, rational
 from delaystab.lmi.system import CertSystem, cert_system
-from delaystab.lmi.verify import check_blocks
+from delaystab.kernel.program import check_blocks
 
 RTOL = 1e-3
 
