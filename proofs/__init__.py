@@ -87,6 +87,50 @@ def load(name: str):
     return importlib.import_module(f"{__name__}.{name}")
 
 
+def select(ids=None) -> list:
+    """The proof modules named by ``ids`` (an id such as ``7b`` or ``3-lyapunov-reaching``,
+    or a module name), in the seed's order; all of them for None or an empty list. An
+    unknown id is a `delaystab.errors.SpecError` (key ``proofs``)."""
+    modules = [load(name) for name in MODULES]
+    if not ids:
+        return modules
+
+    def names(m):
+        return {m.ID, m.ID.split("-", 1)[0], m.__name__.rsplit(".", 1)[1]}
+    unknown = [k for k in ids if not any(k in names(m) for m in modules)]
+    if unknown:
+        from delaystab.errors import SpecError
+        raise SpecError(f"unknown proof {unknown[0]!r} (known: "
+                        f"{', '.join(m.ID for m in modules)})", key="proofs")
+    return [m for m in modules if names(m) & set(ids)]
+
+
+def run(ids=None) -> list[dict]:
+    """Run the proofs ``ids`` (`select`) and return one entry per proof: its `Proof`'s JSON
+    with the verdict as derived, or verdict ``failed`` (a step does not hold: details say
+    which) or ``error`` (the proof itself crashed: a bug, reported, never fatal to the
+    caller), plus ``seed_label`` (`equations`) and ``seconds`` (wall time). What ``delaystab
+    proofs`` prints and the report shows."""
+    import time
+    out = []
+    for module in select(ids):
+        start = time.perf_counter()
+        try:
+            entry = module.prove().to_json()
+        except ProofFailure as err:
+            entry = {"id": module.ID, "statement": module.STATEMENT,
+                     "seed_equations": list(module.SEED_EQUATIONS), "verdict": "failed",
+                     "details": str(err)}
+        except Exception as err:                      # a bug in a proof, not a failed step
+            entry = {"id": module.ID, "statement": module.STATEMENT,
+                     "seed_equations": list(module.SEED_EQUATIONS), "verdict": "error",
+                     "details": f"{type(err).__name__}: {err}"}
+        entry["seed_label"] = equations(entry["seed_equations"])
+        entry["seconds"] = time.perf_counter() - start
+        out.append(entry)
+    return out
+
+
 def main(prove, argv=None) -> int:
     """Run one proof as a script: print the result (``--json``: as JSON); exit code 0 when
     every step holds, 1 when one fails."""

@@ -9,6 +9,7 @@ import sys
 import pytest
 import sympy as sp
 
+import delaystab
 from delaystab import proofs
 from delaystab.cli import main
 from delaystab.proofs import ProofFailure
@@ -254,3 +255,33 @@ def test_cli_proofs_exit_codes(monkeypatch, capsys):
     monkeypatch.setattr(module, "prove", broken)
     assert main(["proofs", "1"]) == 3
     assert "[error] 1-equivalent-control" in capsys.readouterr().out
+
+
+def test_run_reports_failed_and_crashing_proofs(monkeypatch):
+    """`proofs.run` (what the CLI and the report use): a failed step and a crash in a proof
+    are entries saying so, never an exception to the caller."""
+    first, second = (proofs.load(n) for n in proofs.MODULES[:2])
+
+    def fails():
+        raise ProofFailure("step 3 does not hold")
+
+    def crashes():
+        raise ZeroDivisionError("a bug")
+    monkeypatch.setattr(first, "prove", fails)
+    monkeypatch.setattr(second, "prove", crashes)
+    entries = proofs.run([first.ID, second.ID, proofs.load(proofs.MODULES[2]).ID])
+    assert [e["verdict"] for e in entries[:2]] == ["failed", "error"]
+    assert entries[0]["details"] == "step 3 does not hold"
+    assert entries[1]["details"] == "ZeroDivisionError: a bug"
+    assert entries[2]["verdict"] in proofs.VERDICTS
+    assert all(e["seconds"] >= 0 and e["seed_label"] for e in entries)
+
+
+def test_select_by_id_number_or_module_name():
+    m = proofs.load(proofs.MODULES[3])
+    number = m.ID.split("-", 1)[0]
+    assert proofs.select([number]) == proofs.select([m.ID]) == proofs.select([proofs.MODULES[3]]) == [m]
+    assert len(proofs.select()) == len(proofs.MODULES)
+    with pytest.raises(delaystab.SpecError) as err:
+        proofs.select(["no-such-proof"])
+    assert err.value.key == "proofs"

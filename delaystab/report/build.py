@@ -335,19 +335,10 @@ def _simulations(spec, dde, quick, figures, values, exact=None, certificate=None
 
 
 def _proofs() -> list[dict]:
+    """Every proof's entry (`delaystab.proofs.run`: a failed or crashing proof is an entry
+    saying so, not the end of the report)."""
     from .. import proofs
-    results = []
-    for name in proofs.MODULES:
-        module = proofs.load(name)
-        try:
-            results.append(module.prove().to_json())
-            results[-1]["seed_label"] = proofs.equations(module.SEED_EQUATIONS)
-        except proofs.ProofFailure as err:
-            results.append({"id": module.ID, "statement": module.STATEMENT,
-                            "seed_equations": list(module.SEED_EQUATIONS), "verdict": "failed",
-                            "details": str(err),
-                            "seed_label": proofs.equations(module.SEED_EQUATIONS)})
-    return results
+    return proofs.run()
 
 
 def _version(name: str) -> str:
