@@ -35,10 +35,31 @@ ratio of the certified upper end to the exact one, cpu seconds [solves]:
   osc4     0.8822 1.2     0.9636 2.7     0.9661 10.6     0.8938 3.4     0.9947 23.8    > 120 s wall
   net6     0.8777 18.0    > 120 s wall   > 120 s wall    0.9019 36.5    0.9941 185.5 [12]  > 120 s wall
 
-  range    scalar C2 0.9845 (39 solves, 0.7 s) | BL2 0.4870 | C1 0.8384;
-           G4 C2 [0.20245, 1.3717] 0.9996 (44 solves, 4.1 s) | BL2 0.9991 | C1 0.9602;
-           osc4 C2 and net6 C1, C2, BL2: over a 300 s wall budget, net6 C2 over 1200 s wall
-           (756 s cpu) (the table's covering needs 40-80 two-point solves).
+Range claims, measured again after ranges came to be covered by widened point solutions
+(`delaystab.lmi.covering`; same day, rtol 1e-4, the machine loaded by other jobs: compare the
+solves more than the seconds), certified interval, ratio of its upper end to the exact one,
+solves / pieces, cpu seconds:
+
+  scalar  BL2 [0, 4.61371]            0.4895  44/15p   0.9   C1 [0, 7.90227] 0.8385 30/5p 0.5
+          C2  [0, 9.27859]            0.9845  16/1p    0.4
+  G4      BL2 [0.20245, 1.37103]      0.9991  78/18p   5.2   C1 [0.20326, 1.32488] 0.9655 77/25p 2.2
+          C2  [0.20245, 1.37171]      0.9996  70/19p   4.7   (before: C2 [0.20245, 1.3717], 44 two-point solves, 4.1 s)
+  chain3  BL2 [0, 3.52548]            0.9714  34/8p   44.2   C1 [0, 3.61129] 0.9951 19/3p 4.5
+          C2  [0, 3.62875]            0.9999   9/1p   18.4
+  osc4    BL2 [0.52717, 4.78799]      0.9636  88/47p  62.5   C1 [0.5344, 4.4412] 0.8938 102/50p 92.1
+          C2  over the 300 s budget (before: BL2, C1 and C2 all over 300 s)
+  net6    C1  [1.0065, 4.4198]        0.8989  73/42p   390   (before: over 1400 s wall, 756 s cpu)
+          point C1 4.43421 0.9019, 18 solves, 101 s cpu on the loaded machine (36.5 s above)
+
+What this says: at 6 states and 3 delays a point certificate reaches 0.90 of exact within a
+minute of solver time (coupled N=1), a range certificate reaches 0.90 too but needs 6-7
+minutes: one solve of the 42-row programme takes 3-5 s in Clarabel (its KKT system is
+effectively dense, about 2,300 square), and one set of decision matrices holds on only a few
+per cent of the delay (42 pieces; keeping less of a point solution's slack at the ends does
+not widen them: KEEP 0.1, 0.02, 0.005 gave 25, 30, 25 pieces on G4; a likely cause, not
+measured, is that the functional's best matrices change with the delay, its Legendre
+moments scaling with h). The order-2 programme (60 rows) costs about
+15 s a solve, so it is not in the default table at this size (`SEVERAL_MAX_ROWS`).
 """
 
 from __future__ import annotations

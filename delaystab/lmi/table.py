@@ -110,11 +110,7 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     default = methods is None
     too_large = []
     if methods is None:
-        several = len(system.delays) > 1 and multiple_delay.pieces(system) is not None
-        methods = DEFAULT_SEVERAL if several else DEFAULT
-        if several:
-            too_large = [(m, o) for m, o in methods if program_rows(system, m, o) > SEVERAL_MAX_ROWS]
-            methods = tuple(mo for mo in methods if mo not in too_large)
+        methods, too_large = default_methods(system)
     skipped, tight = [], []
     rows = [] if explicit is None else [explicit]
     delay_dependent = [(m, o) for m, o in methods if m != "delay-independent"]
@@ -283,6 +279,18 @@ def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
     windows.sort(key=lambda w: abs(w[0] - home[0]))
     return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w)
             for w in windows[:MAX_OTHER_WINDOWS]]
+
+
+def default_methods(system: CertSystem):
+    """(methods, left out): the default table for ``system`` (`DEFAULT`, or
+    `DEFAULT_SEVERAL` for several commensurate delays, whose (method, order) pairs with
+    programmes over `SEVERAL_MAX_ROWS` rows are left out)."""
+    several = len(system.delays) > 1 and multiple_delay.pieces(system) is not None
+    if not several:
+        return DEFAULT, []
+    too_large = [(m, o) for m, o in DEFAULT_SEVERAL
+                 if program_rows(system, m, o) > SEVERAL_MAX_ROWS]
+    return tuple(mo for mo in DEFAULT_SEVERAL if mo not in too_large), too_large
 
 
 def _reusable(exact, system: CertSystem, cap: float):
