@@ -1,7 +1,7 @@
 # G2: Gu, Kharitonov & Chen (2003), p. 193. Unstable at tau = 0; stable exactly on
 # (0.100168, 1.717858).
 # delaystab certify: certified, exit 0 (nominal 1 s): Bessel-Legendre N=3 certifies the
-# range [0.10016829, 1.7177918] around it (the system is unstable without delay, so a range
+# range [0.10016827, 1.7177915] around it (the system is unstable without delay, so a range
 # cannot start at 0).
 name: Gu, Kharitonov & Chen p. 193, stable only for 0.10017 < tau < 1.71786
 system:
