@@ -266,25 +266,26 @@ def delay_independent_row(system, solver) -> Row:
                cert.solves, "" if c else "not certified")
 
 
-def _last_piece(cert, end: Fraction, limit: float, rtol: float, up: bool) -> list:
-    """The largest piece from the covering's ``end`` towards ``limit`` of one two-point solve
-    each try (`largest`): near a criterion's limit a point solution has little slack to
-    widen, while a piece solved for at both its ends still gets further. [] if none."""
-    if end <= 0 or (float(end) >= limit if up else float(end) <= limit):
+def _last_piece(cert, end: Fraction, limit: float, failed, rtol: float) -> list:
+    """The largest piece from the covering's ``end`` towards ``limit`` (above or below it)
+    of one two-point solve each try (`largest`): near a criterion's limit a point solution
+    has little slack to widen, while a piece solved for at both its ends still gets
+    further. Not beyond ``failed`` (a factor where a point failed: a piece there would prove
+    that point too). [] if none."""
+    up = limit > float(end)
+    if failed is not None:
+        limit = float(failed)
+    if end <= 0 or abs(limit - float(end)) <= rtol * float(end):
         return []
     if up:
-        best = largest(lambda r: cert.attempt([end, rational(r)]), limit, lo=float(end), rtol=rtol)
+        best = largest(lambda r: cert.attempt([end, rational(r)]), limit, lo=float(end),
+                       rtol=rtol, open_top=failed is not None)
     else:
         span = float(end) - limit
-        best = largest(lambda d: cert.attempt([_round_up(float(end) - d), end]), span, rtol=rtol)
+        best = largest(lambda d: cert.attempt([_round_up(float(end) - d), end]), span,
+                       rtol=rtol, open_top=failed is not None)
     ok = best is not None and (best.points[-1] > end if up else best.points[0] < end)
     return [best] if ok else []
-
-
-def _first_step(limit: float, start) -> float:
-    """The first try of a covering from ``start`` towards ``limit``: half the way, at most a
-    quarter of ``start`` (a criterion that cannot go further fails a few halvings only)."""
-    return min(abs(limit - float(start)) / 2, float(start) / 4)
 
 
 def _seed(attempt_at, lo: float, top: float):
@@ -393,12 +394,14 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
             covered = seed[1].points * 2 if grown is None else grown.points
     if covered is not None:
         a, b = covered
-        pieces += cover(point, b, limit, _first_step(limit, b), PIECE_STOP)
-        pieces += _last_piece(cert, pieces[-1].points[-1] if pieces else b, limit, rtol, True)
+        up, failed = cover(point, b, limit, PIECE_STOP)
+        pieces += up
+        pieces += _last_piece(cert, pieces[-1].points[-1] if pieces else b, limit, failed, rtol)
         if lo_bound > 0:
-            down = cover(point, a, low, _first_step(low, a), PIECE_STOP)[::-1]
+            down, failed = cover(point, a, low, PIECE_STOP)
+            down = down[::-1]
             end = down[0].points[0] if down else (pieces[0].points[0] if pieces else a)
-            pieces = _last_piece(cert, end, low, rtol, False) + down + pieces
+            pieces = _last_piece(cert, end, low, failed, rtol) + down + pieces
     solves = cert.solves + point.solves
     pieces = [Piece(p.points, p.values, p.margin, p.solver) for p in pieces]
     if not pieces:

@@ -114,18 +114,26 @@ def widen(cert, attempt: Attempt, lo: float, hi: float) -> Attempt | None:
     return piece if piece.verified else None
 
 
-def cover(cert, start: Fraction, limit: float, step: float, stop: float,
-          max_solves: int = 40) -> list[Attempt]:
+def cover(cert, start: Fraction, limit: float, stop: float, max_solves: int = 40):
     """Pieces from the covered factor ``start`` towards ``limit`` (above or below it), each
     from one point solve of the `Certifier` ``cert`` whose matrices hold on an interval
     (`validity`) reaching back to the covered end r: the piece is [r, b] (or [a, r] below),
-    proven at both ends. The next point is aimed at 0.8 times the last interval's width on
-    the side of r (first at ``step``); a point that is not proven, or whose interval leaves
-    a gap, halves the aim. Stops at ``limit``, when the aim is below ``stop`` times r, or
-    after ``max_solves`` solves. Returns the pieces in order from ``start`` outwards."""
+    proven at both ends. The first point is half the way (at most r/4) beyond r; if it
+    fails, the next is 4 ``stop`` (relative) beyond r, and when even that fails the
+    criterion cannot go further (two solves spent; the covering stops whenever a point that
+    close fails). After a piece the next
+    point is aimed at 0.8 times its interval's width on the side of r; a point that is not
+    proven, or whose interval leaves a gap, halves the aim. Stops at ``limit``, when the aim
+    is below ``stop`` times r, or after ``max_solves`` solves.
+
+    Returns (pieces in order from ``start`` outwards, the nearest factor beyond the last
+    piece at which a point failed, or None): a piece is proven at its far end too, so no
+    piece can pass a failed point."""
     up = limit > float(start)
     bounds = (float(start), limit) if up else (limit, float(start))
-    r, out, d = Fraction(start), [], abs(step)
+    r, out = Fraction(start), []
+    d = min(abs(limit - float(start)) / 2, abs(float(start)) / 4)
+    failed = None
     for _ in range(max_solves):
         if d < stop * abs(float(r)) or (float(r) >= limit if up else float(r) <= limit):
             break
@@ -136,6 +144,14 @@ def cover(cert, start: Fraction, limit: float, step: float, stop: float,
         span = None if not a.verified else validity(cert.float_program, a.values, float(c),
                                                     *bounds)
         if span is None:
+            if not a.verified:
+                if failed is None or (c < failed if up else c > failed):
+                    failed = c
+                if d <= 4 * stop * abs(float(r)):
+                    break              # the point limit is within 4 stop: nothing to gain
+                if not out:
+                    d = 4 * stop * abs(float(r))   # none yet: try just beyond the start
+                    continue
             d /= 2
             continue
         reach = float(c) - span[0] if up else span[1] - float(c)
@@ -149,4 +165,6 @@ def cover(cert, start: Fraction, limit: float, step: float, stop: float,
             continue
         out.append(piece)
         r, d = (ends[1] if up else ends[0]), 0.8 * reach
-    return out
+        if failed is not None and (failed <= r if up else failed >= r):
+            failed = None
+    return out, failed

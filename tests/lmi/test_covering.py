@@ -16,7 +16,7 @@ from delaystab.lmi.system import cert_system
 
 
 def _scalar():
-    # x' = -2 x + x(t - h) - 2 x(t - 2h): exact margin 3 pi / 2 in h (factor 3 pi / 4)
+    # x' = -2 x + x(t - h) - 2 x(t - 2h): exact margin h = 3 pi / 2 (the delay factor r is h)
     return LinearDDE.from_matrices(np.array([[-2.0]]), [(np.array([[1.0]]), 1.0),
                                                          (np.array([[-2.0]]), 2.0)])
 
@@ -65,7 +65,7 @@ def test_widen_gives_a_piece_proven_at_both_ends():
 
 
 @pytest.mark.parametrize("dde, start, limit", [
-    (_scalar, Fraction(1, 2), 3 * np.pi / 4 * (1 - 1e-9)),     # upwards from a covered 0.5
+    (_scalar, Fraction(1, 2), 3 * np.pi / 4),                  # upwards, to half the margin
     (_g4, Fraction(1), 0.2024524 * (1 + 1e-9)),                # downwards to the window's end
 ])
 def test_cover_is_contiguous_inside_the_window_and_proven(dde, start, limit):
@@ -74,7 +74,7 @@ def test_cover_is_contiguous_inside_the_window_and_proven(dde, start, limit):
     exact = stability_intervals(d, check=False)
     window = exact.intervals[0] if exact.intervals[0][0] == 0 else exact.intervals[0]
     cert = _point(system)
-    pieces = cover(cert, start, limit, abs(limit - float(start)) / 4, 2.5e-4)
+    pieces, failed = cover(cert, start, limit, 2.5e-4)
     assert pieces and all(p.verified and len(p.points) == 2 for p in pieces)
     up = limit > start
     ordered = pieces if up else pieces[::-1]
@@ -87,8 +87,25 @@ def test_cover_is_contiguous_inside_the_window_and_proven(dde, start, limit):
     c = Certificate(system, "coupled-bessel-legendre", 1, "range", (lo, hi),
                     tuple(Piece(p.points, p.values, p.margin, p.solver) for p in ordered), True)
     assert check(c.to_json()).proven
-    # the covering gets well beyond its start
+    # the covering gets well beyond its start; a failed point lies beyond its end
     assert abs(float(hi if up else lo) - float(start)) > 0.3 * abs(limit - float(start))
+    if failed is not None:
+        assert failed > hi if up else failed < lo
+        assert not cert.attempt([failed]).verified
+
+
+def test_cover_stops_at_once_where_the_criterion_cannot_go_further():
+    """At a point certificate's own limit the first try and the one 4 stop beyond it fail,
+    and the covering stops after those two solves (not a series of halvings)."""
+    system = cert_system(_scalar())
+    cert = _point(system)
+    from delaystab.lmi.search import largest
+    top = 3 * np.pi / 2 * (1 - 1e-9)
+    best = largest(lambda r: cert.attempt([rational(r)]), top, rtol=1e-5, open_top=True)
+    assert best.points[0] < 0.9 * top                 # order 1 stops well short of exact
+    solves = cert.solves
+    pieces, failed = cover(cert, best.points[0], top, 2.5e-4)
+    assert pieces == [] and failed is not None and cert.solves - solves == 2
 
 
 def test_round_up_is_above_and_short():
