@@ -1,5 +1,13 @@
-"""Figures (matplotlib, headless Agg backend). Each function takes analysis results and a
-path, and writes one image (PNG or SVG by the path's suffix)."""
+"""Figures of the analyses (matplotlib, headless Agg backend).
+
+Axes-level functions draw one panel into ``ax`` (a new figure when None) and return that
+`matplotlib.axes.Axes`, as matplotlib's and python-control's plotting functions do:
+`abscissa_along_delay` (the spectral abscissa along the delay ray, the stability windows
+and crossings), `rightmost_roots` (the roots at the nominal delay), `abscissa_against_gain`
+and `coupling_graph`. Figure-level functions compose them: `stability_figure` (a Figure),
+`stability_chart` (writes it to a file), `network_graph` (the graph's Figure) and
+`png_data_uri` (a Figure or an Axes as an embedded PNG).
+"""
 
 from __future__ import annotations
 
@@ -13,11 +21,21 @@ def _pyplot():
     return plt
 
 
+def _axes(ax, figsize):
+    if ax is not None:
+        return ax
+    plt = _pyplot()
+    return plt.subplots(figsize=figsize, dpi=110)[1]
+
+
 def png_data_uri(fig, dpi: int = 110) -> str:
-    """A figure as an embedded PNG (base64 data URI) at twice ``dpi``, then closed."""
+    """A figure (or the figure of an Axes) as an embedded PNG (base64 data URI) at twice
+    ``dpi``, then closed."""
     import base64
     import io
     plt = _pyplot()
+    if not hasattr(fig, "savefig"):
+        fig = fig.figure                           # an Axes: its figure
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=2 * dpi, bbox_inches="tight")
     plt.close(fig)
@@ -25,13 +43,19 @@ def png_data_uri(fig, dpi: int = 110) -> str:
 
 
 def network_graph(spec):
-    """The coupling graph: agents on a circle, edges labelled with their weight and delay,
-    pinned agents ringed."""
+    """The coupling graph's figure (`coupling_graph`)."""
+    ax = coupling_graph(spec)
+    ax.figure.tight_layout()
+    return ax.figure
+
+
+def coupling_graph(spec, ax=None):
+    """The coupling graph of a `Network`: agents on a circle, edges labelled with their
+    weight and delay, pinned agents ringed. Returns ``ax``."""
     import math
-    plt = _pyplot()
     from ..delay import format_value
     p = len(spec.agents)
-    fig, ax = plt.subplots(figsize=(5.2, 4.6), dpi=110)
+    ax = _axes(ax, (5.2, 4.6))
     pos = {a: (math.cos(2 * math.pi * k / p + math.pi / 2), math.sin(2 * math.pi * k / p + math.pi / 2))
            for k, a in enumerate(spec.agents)}
     pinned = {a for a, _ in spec.pinning}
@@ -61,8 +85,7 @@ def network_graph(spec):
     if pinned:
         title += "; pinned (orange): " + ", ".join(sorted(pinned))
     ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    return fig
+    return ax
 
 
 def stability_chart(analysis, abscissa_tau, path, gain_curve=None, title=None) -> None:
@@ -74,18 +97,44 @@ def stability_chart(analysis, abscissa_tau, path, gain_curve=None, title=None) -
 
 
 def stability_figure(analysis, abscissa_tau, gain_curve=None, title=None):
-    """The stability chart of an `ExactAnalysis`, as a figure.
+    """The stability chart of an `ExactAnalysis`, as a figure: (a) `abscissa_along_delay`,
+    (b) `rightmost_roots`, and (c) `abscissa_against_gain` when ``gain_curve`` is given.
 
     Parameters
     ----------
     analysis: the `ExactAnalysis` (crossings, intervals, roots at the nominal delay).
-    abscissa_tau: (tau values [s], spectral abscissa [1/s]) along the ray.
+    abscissa_tau: (tau values [s], spectral abscissa [1/s]) along the ray
+        (`delaystab.exact_analysis.abscissa_curve`).
     gain_curve: optional (name, gain values, spectral abscissa) at the nominal delay.
     """
     plt = _pyplot()
     panels = 3 if gain_curve is not None else 2
     fig, axes = plt.subplots(1, panels, figsize=(5.2 * panels, 4.2), dpi=110)
-    ax = axes[0]
+    abscissa_along_delay(analysis, abscissa_tau, ax=axes[0])
+    rightmost_roots(analysis, ax=axes[1])
+    if gain_curve is not None:
+        abscissa_against_gain(analysis, *gain_curve, ax=axes[2])
+    fig.suptitle(title or analysis.name, fontsize=11)
+    fig.tight_layout()
+    return fig
+
+
+def _nominal(analysis) -> float:
+    return max(analysis.nominal_taus) if analysis.nominal_taus else 0.0
+
+
+def abscissa_along_delay(analysis, abscissa_tau=None, *, dde=None, ax=None):
+    """The spectral abscissa (the largest real part of the roots, 1/s) against the largest
+    delay tau [s] along the ray of an `ExactAnalysis`, its stable windows shaded, its
+    crossings marked, the nominal delay as a dot. ``abscissa_tau``: (taus, abscissae), or
+    None to compute it from ``dde`` (the analysed `LinearDDE`) with
+    `delaystab.exact_analysis.abscissa_curve`. Returns ``ax``."""
+    if abscissa_tau is None:
+        if dde is None:
+            raise TypeError("abscissa_along_delay needs abscissa_tau or the dde")
+        from ..exact_analysis import abscissa_curve
+        abscissa_tau = abscissa_curve(dde, analysis)
+    ax = _axes(ax, (5.2, 4.2))
     taus, absc = abscissa_tau
     st = analysis.stability
     for lo, hi in (st.intervals_tau() if st is not None else []):
@@ -100,25 +149,31 @@ def stability_figure(analysis, abscissa_tau, gain_curve=None, title=None):
                 ax.axvline(c.tau, color="tab:red" if c.direction > 0 else "tab:green", ls=":",
                            lw=1.0, label=None if kind in shown else kind)
                 shown.add(kind)
-    nominal = max(analysis.nominal_taus) if analysis.nominal_taus else 0.0
+    nominal = _nominal(analysis)
     ax.plot([nominal], [analysis.spectrum.spectral_abscissa], "o", color="black",
             label=f"nominal delay {nominal:.4g} s")
     ax.fill_between([], [], color="tab:green", alpha=0.12, label="stable")
     ax.set_xlabel("largest delay tau [s]")
     ax.set_ylabel("spectral abscissa [1/s]")
-    ax.set_title("(a) decay rate along the delay ray" if not analysis.consensus_dimension
-                 else "(a) decay rate to consensus along the delay ray", fontsize=10)
+    ax.set_title("(a) spectral abscissa along the delay ray" if not analysis.consensus_dimension
+                 else "(a) spectral abscissa (zero root excluded) along the delay ray",
+                 fontsize=10)
     finite = absc[np.isfinite(absc)]
     if finite.size:
         big = np.max(np.abs(finite))
         small = np.min(np.abs(finite[finite != 0])) if np.any(finite != 0) else big
         if np.all(finite < 0) and big > 100 * small:
-            # a decay rate approaching 0 (the seed's scheme at long delays) stays visible
+            # an abscissa approaching 0 (the seed's scheme at long delays) stays visible
             ax.set_yscale("symlog", linthresh=max(small, 1e-3 * big))
         ax.set_ylim(min(finite.min() * 1.15, -0.05 * big), max(finite.max() * 1.15, 0.05 * big))
     ax.legend(fontsize=7, loc="best")
+    return ax
 
-    ax = axes[1]
+
+def rightmost_roots(analysis, ax=None):
+    """The rightmost characteristic roots of an `ExactAnalysis` at its nominal delay in the
+    complex plane (multiplicities annotated, the consensus zero root ringed). Returns ``ax``."""
+    ax = _axes(ax, (5.2, 4.2))
     roots = analysis.spectrum.roots
     ax.axvline(0.0, color="0.3", lw=0.8)
     ax.axhline(0.0, color="0.8", lw=0.6)
@@ -132,17 +187,18 @@ def stability_figure(analysis, abscissa_tau, gain_curve=None, title=None):
                 label=f"zero root (x{analysis.spectrum.zero_roots}, consensus)")
     ax.set_xlabel("Re s [1/s]")
     ax.set_ylabel("Im s [rad/s]")
-    ax.set_title(f"(b) rightmost roots at tau = {nominal:.4g} s", fontsize=10)
+    ax.set_title(f"(b) rightmost roots at tau = {_nominal(analysis):.4g} s", fontsize=10)
     ax.legend(fontsize=8, loc="best")
+    return ax
 
-    if gain_curve is not None:
-        name, gains, values = gain_curve
-        ax = axes[2]
-        ax.axhline(0.0, color="0.3", lw=0.8)
-        ax.plot(gains, values, color="tab:purple", lw=1.6)
-        ax.set_xlabel(name)
-        ax.set_ylabel("spectral abscissa [1/s]")
-        ax.set_title(f"(c) against {name} at tau = {nominal:.4g} s", fontsize=10)
-    fig.suptitle(title or analysis.name, fontsize=11)
-    fig.tight_layout()
-    return fig
+
+def abscissa_against_gain(analysis, name, gains, values, ax=None):
+    """The spectral abscissa [1/s] at the nominal delay against a gain ``name`` (values
+    ``gains``, abscissae ``values``). Returns ``ax``."""
+    ax = _axes(ax, (5.2, 4.2))
+    ax.axhline(0.0, color="0.3", lw=0.8)
+    ax.plot(gains, values, color="tab:purple", lw=1.6)
+    ax.set_xlabel(name)
+    ax.set_ylabel("spectral abscissa [1/s]")
+    ax.set_title(f"(c) against {name} at tau = {_nominal(analysis):.4g} s", fontsize=10)
+    return ax

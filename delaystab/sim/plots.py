@@ -1,10 +1,14 @@
 """Figures of simulation results (matplotlib, no display needed).
 
-`overview` is what ``delaystab simulate --plot`` draws: per joint, the robots' positions
-against q_d, their velocities and their torques. `seed_joint` and `seed_torques` draw the
-seed's Figs. 1-3 and 4 (section 6) from a run with and one without the measurement error.
-Functions return a `matplotlib.figure.Figure`; the caller saves it. matplotlib is imported
-by the first figure (headless Agg backend), not with this module.
+Axes-level functions draw one panel into ``ax`` (a new figure when None) and return that
+`matplotlib.axes.Axes` (matplotlib's convention, as in python-control): `positions`,
+`velocities` and `torques` of one joint, `disagreement` over a sweep of delays.
+Figure-level functions compose them and return a `matplotlib.figure.Figure` for the caller
+to save: `overview` (what ``delaystab simulate --plot`` draws: per joint, the robots'
+positions against q_d, their velocities and their torques), `sweep`, and `seed_joint` and
+`seed_torques` (the seed's Figs. 1-3 and 4, section 6, from a run with and one without the
+measurement error). matplotlib is imported by the first figure (headless Agg backend), not
+with this module.
 """
 
 from __future__ import annotations
@@ -28,34 +32,61 @@ def _colour(k):
     return COLOURS[k % len(COLOURS)]
 
 
+def _axes(ax, figsize):
+    if ax is not None:
+        return ax
+    return _pyplot().subplots(figsize=figsize)[1]
+
+
+def positions(result: SimulationResult, joint: int, ax=None, scenario: int = 0):
+    """Joint ``joint`` (0-based): every robot's position [rad] against q_d over t [s]."""
+    ax = _axes(ax, (6, 3))
+    ax.plot(result.t, result.q_d[:, joint], color="black", lw=1.6, label="q_d")
+    for i, a in enumerate(result.agents):
+        ax.plot(result.t, result.q[scenario, :, i, joint], color=_colour(i), lw=1.0, label=a)
+    ax.set_ylabel(f"joint {joint + 1}\nq [rad]")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def velocities(result: SimulationResult, joint: int, ax=None, scenario: int = 0):
+    """Joint ``joint``: every robot's velocity [rad/s] against q_d' over t [s]."""
+    ax = _axes(ax, (6, 3))
+    ax.plot(result.t, result.dq_d[:, joint], color="black", lw=1.6, label="q_d'")
+    for i, a in enumerate(result.agents):
+        ax.plot(result.t, result.dq[scenario, :, i, joint], color=_colour(i), lw=1.0, label=a)
+    ax.set_ylabel("q' [rad/s]")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def torques(result: SimulationResult, joint: int, ax=None, scenario: int = 0):
+    """Joint ``joint``: every robot's torque [N m] (a closed-loop run) or tracking error
+    zeta = q - q_d [rad] (a linear run) over t [s]."""
+    ax = _axes(ax, (6, 3))
+    robots = result.kind == "closed-loop"
+    for i, a in enumerate(result.agents):
+        y = result.u[scenario, :, i, joint] if robots else result.zeta[scenario, :, i, joint]
+        ax.plot(result.t, y, color=_colour(i), lw=0.8 if robots else 1.0, label=a)
+    ax.set_ylabel("u [N m]" if robots else "zeta = q - q_d [rad]")
+    ax.grid(alpha=0.3)
+    return ax
+
+
 def overview(result: SimulationResult, scenario: int = 0):
-    """Rows: joints; columns: position vs q_d [rad], velocity [rad/s], torque [N m] (closed
-    loop) or tracking error (linear runs). A sweep draws the disagreement per delay."""
+    """Rows: joints; columns: `positions`, `velocities`, `torques` (a Figure). A sweep of
+    delays draws `sweep` instead."""
     if result.n_scenarios > 1:
         return sweep(result)
     n = result.dof
-    robots = result.kind == "closed-loop"
     plt = _pyplot()
     fig, axes = plt.subplots(n, 3, figsize=(13, 2.6 * n + 0.8), sharex=True, squeeze=False)
-    t = result.t
     for k in range(n):
-        ax = axes[k]
-        ax[0].plot(t, result.q_d[:, k], color="black", lw=1.6, label="q_d")
-        ax[1].plot(t, result.dq_d[:, k], color="black", lw=1.6, label="q_d'")
-        for i, a in enumerate(result.agents):
-            ax[0].plot(t, result.q[scenario, :, i, k], color=_colour(i), lw=1.0, label=a)
-            ax[1].plot(t, result.dq[scenario, :, i, k], color=_colour(i), lw=1.0, label=a)
-            if robots:
-                ax[2].plot(t, result.u[scenario, :, i, k], color=_colour(i), lw=0.8, label=a)
-            else:
-                ax[2].plot(t, result.zeta[scenario, :, i, k], color=_colour(i), lw=1.0, label=a)
-        ax[0].set_ylabel(f"joint {k + 1}\nq [rad]")
-        ax[1].set_ylabel("q' [rad/s]")
-        ax[2].set_ylabel("u [N m]" if robots else "zeta = q - q_d [rad]")
+        positions(result, k, axes[k, 0], scenario)
+        velocities(result, k, axes[k, 1], scenario)
+        torques(result, k, axes[k, 2], scenario)
     for col in axes[-1]:
         col.set_xlabel("t [s]")
-    for ax in axes.ravel():
-        ax.grid(alpha=0.3)
     axes[0, 0].legend(loc="upper right", fontsize=7, ncol=2)
     what = {"closed-loop": f"closed loop ({result.law} law)",
             "linear-error-dde": "linear error DDE", "linear-dde": "linear DDE"}[result.kind]
@@ -65,12 +96,12 @@ def overview(result: SimulationResult, scenario: int = 0):
     return fig
 
 
-def sweep(result: SimulationResult):
-    """The disagreement max_i |q_i - mean q| against time, one curve per delay."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+def disagreement(result: SimulationResult, ax=None):
+    """The disagreement max_i |q_i - mean q| [rad] against t [s], one curve per delay of a
+    sweep (log scale)."""
+    ax = _axes(ax, (8, 4.5))
     dis = result.disagreement()
-    cmap = plt.get_cmap("viridis")
+    cmap = _pyplot().get_cmap("viridis")
     S = result.n_scenarios
     for b in range(S):
         label = f"tau = {result.tau[b]:g} s" if S <= 12 or b in (0, S - 1) else None
@@ -81,6 +112,12 @@ def sweep(result: SimulationResult):
     ax.set_title(f"{result.name}: disagreement over a sweep of {S} delays")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
+    return ax
+
+
+def sweep(result: SimulationResult):
+    """`disagreement` as a Figure."""
+    fig = disagreement(result).figure
     fig.tight_layout()
     return fig
 
