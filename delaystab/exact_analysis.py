@@ -61,6 +61,34 @@ class ExactAnalysis:
     def nominal_stable(self) -> bool:
         return self.spectrum.stable
 
+    # the headline numbers as attributes (the JSON is flat too)
+    @property
+    def spectral_abscissa(self) -> float:
+        """The largest real part of the roots at the nominal delays [1/s] (the zero root of
+        a consensus mode excluded)."""
+        return float(self.spectrum.spectral_abscissa)
+
+    @property
+    def delay_margin(self) -> float | None:
+        """sup{h: stable for every largest delay in [0, h)} [s] along the ray; 0 when
+        unstable without delay, None when unbounded or not computed (no delay)."""
+        return None if self.stability is None else self.stability.delay_margin
+
+    @property
+    def intervals(self) -> list:
+        """The stability windows [lo, hi] in seconds of the largest delay (hi None:
+        unbounded); [] when not computed."""
+        if self.stability is None:
+            return []
+        return [[float(lo), None if hi is None else float(hi)]
+                for lo, hi in self.stability.intervals_tau()]
+
+    @property
+    def delay_independent(self) -> bool | None:
+        """Stable for every delay along the ray (None: incommensurate delays, only the
+        examined range known; False when not computed)."""
+        return False if self.stability is None else self.stability.delay_independent
+
     def summary(self) -> str:
         """One sentence: the verdict at the nominal delay and the margin, and the delays at
         which a root touches the imaginary axis (not asymptotically stable there)."""

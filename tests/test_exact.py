@@ -113,3 +113,12 @@ def test_exact_runs_with_one_blas_thread():
           progress=progress)
     assert [s for s, _ in seen] == ["roots", "crossings", "pade", "gains"]
     assert all(counts and set(counts) == {1} for _, counts in seen), seen
+
+
+def test_headline_numbers_are_attributes_equal_to_the_json():
+    ex = delaystab.exact(delaystab.derive(EXAMPLES / "benchmarks" / "gu_p193.yaml"))
+    j = ex.to_json()
+    assert ex.delay_margin == j["delay_margin"] == 0.0          # unstable without delay
+    assert ex.spectral_abscissa == j["spectral_abscissa"] < 0    # stable at the nominal 1 s
+    assert ex.intervals == [[pytest.approx(0.100168, abs=1e-6), pytest.approx(1.717858, abs=1e-6)]]
+    assert ex.delay_independent is False
