@@ -48,12 +48,14 @@ solves / pieces, cpu seconds:
           C2  [0, 3.62875]            0.9999   9/1p   18.4
   osc4    BL2 [0.52717, 4.78799]      0.9636  88/47p  62.5   C1 [0.5344, 4.4412] 0.8938 102/50p 92.1
           C2  over the 300 s budget (before: BL2, C1 and C2 all over 300 s)
-  net6    C1  [1.0065, 4.4198]        0.8989  73/42p   390   (before: over 1400 s wall, 756 s cpu)
+  net6    C1  [1.0035, 4.43342]       0.9017  93/44p   607   (524 s wall; before: over 1400 s
+              wall, 756 s cpu; point pieces only, without the last two-point piece at each
+              end: [1.0065, 4.4198] 0.8989, 73/42p, 390 s cpu)
           point C1 4.43421 0.9019, 18 solves, 101 s cpu on the loaded machine (36.5 s above)
 
 What this says: at 6 states and 3 delays a point certificate reaches 0.90 of exact within a
-minute of solver time (coupled N=1), a range certificate reaches 0.90 too but needs 6-7
-minutes: one solve of the 42-row programme takes 3-5 s in Clarabel (its KKT system is
+minute of solver time (coupled N=1), a range certificate reaches 0.90 too but needs about
+nine minutes: one solve of the 42-row programme takes 3-5 s in Clarabel (its KKT system is
 effectively dense, about 2,300 square), and one set of decision matrices holds on only a few
 per cent of the delay (42 pieces; keeping less of a point solution's slack at the ends does
 not widen them: KEEP 0.1, 0.02, 0.005 gave 25, 30, 25 pieces on G4; a likely cause, not
