@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import delaystab  # noqa: E402
-from delaystab.cli import _write_certificates  # noqa: E402
+from delaystab.certificate_bundle import write_bundle  # noqa: E402
 from delaystab.lmi import certify, verify  # noqa: E402
 
 VALUES = {"symbolic_ring.yaml": {"a": 2, "h": 0.4}}
@@ -35,7 +35,7 @@ def main():
         report = certify(dde)
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "cert.json"
-            _write_certificates(report, out)
+            write_bundle(report, out)
             results = verify(out)
         ok = sum(r.verified for r in results)
         total += len(results)

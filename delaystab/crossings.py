@@ -55,6 +55,7 @@ from threadpoolctl import threadpool_limits
 
 from .crossing_candidates import kronecker_candidates, kronecker_singular, sweep_candidates
 from .dde import LinearDDE
+from .jsonio import jsonable
 from .root_tendency import (Ray, directions, polish_crossing, ray_of, resolved_directions,
                             tangent_point)
 from .spectrum import ABSCISSA_TOL, ROOT_RESIDUAL_TOL, rightmost_roots
@@ -91,8 +92,8 @@ class Crossing:
     residual: float = 0.0
 
     def to_json(self) -> dict:
-        return {"tau": self.tau, "omega": self.omega, "direction": self.direction,
-                "scale": self.scale, "roots": self.roots}
+        return jsonable({"tau": self.tau, "omega": self.omega, "direction": self.direction,
+                         "scale": self.scale, "roots": self.roots})
 
 
 @dataclass(frozen=True)
@@ -105,8 +106,8 @@ class Check:
     agrees: bool | None      # None: the collocation was too coarse to decide
 
     def to_json(self) -> dict:
-        return {"scale": self.scale, "unstable_roots": self.unstable_roots,
-                "spectral_abscissa": self.spectral_abscissa, "agrees": self.agrees}
+        return jsonable({"scale": self.scale, "unstable_roots": self.unstable_roots,
+                         "spectral_abscissa": self.spectral_abscissa, "agrees": self.agrees})
 
 
 @dataclass(frozen=True, eq=False)
@@ -193,12 +194,12 @@ class DelayStability:
                 for lo, hi in self.intervals]
 
     def to_json(self) -> dict:
-        return {
+        return jsonable({
             "ray": list(self.ray),
             "scale_max": self.scale_max,
             "method": self.method,
             "complete": self.complete,
-            "stable_at_tau0": self.stable_at_zero,
+            "stable_at_zero": self.stable_at_zero,
             "delay_independent": self.delay_independent,
             "delay_margin": self.delay_margin,
             "ray_scale_margin": self.margin_scale,
@@ -207,10 +208,10 @@ class DelayStability:
             "crossing_frequencies": list(self.frequencies),
             "crossings": [c.to_json() for c in self.crossings],
             "touching_delays": self.touches_tau,
-            "unstable_roots_at_tau0": self.unstable_at_zero,
+            "unstable_roots_at_zero": self.unstable_at_zero,
             "checks": [c.to_json() for c in self.checks],
             "consistent": self.consistent,
-        }
+        })
 
 
 # --------------------------------------------------------------------------- the analysis

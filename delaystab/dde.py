@@ -22,6 +22,7 @@ import numpy as np
 
 from .delay import Delay
 from .errors import SpecError
+from .jsonio import jsonable
 
 #: Relative tolerance on singular values for the numeric kernel of A + sum B_k.
 KERNEL_RTOL = 1e-11
@@ -112,6 +113,12 @@ class LinearDDE:
     disagreement_invariant: bool | None = None
     state_labels: tuple[str, ...] = ()
     name: str = ""
+
+    def __repr__(self) -> str:
+        delays = ", ".join(t.delay.label() for t in self.terms) or "none"
+        cons = f", consensus dimension {self.consensus_dimension}" if self.consensus_dimension else ""
+        name = f"{self.name!r}, " if self.name else ""
+        return f"LinearDDE({name}{self.n_states} states, delays [s]: {delays}{cons})"
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -265,8 +272,9 @@ class LinearDDE:
 
     # ------------------------------------------------------------------ output
     def to_json(self) -> dict:
-        """Plain JSON data: the matrices, delays and structure (numbers as floats)."""
-        return {
+        """Plain JSON data: the matrices, delays and structure (numbers as floats), through
+        `delaystab.jsonio`."""
+        return jsonable({
             "name": self.name,
             "states": self.n_states,
             "state_labels": list(self.state_labels),
@@ -278,4 +286,4 @@ class LinearDDE:
             "disagreement_basis": self.disagreement_basis.tolist(),
             "consensus_invariant": self.consensus_invariant,
             "disagreement_invariant": self.disagreement_invariant,
-        }
+        })

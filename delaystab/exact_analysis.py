@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 from threadpoolctl import threadpool_limits
 
 from .crossings import DelayStability, stability_intervals
-from .errors import AnalysisError
+from .errors import AnalysisError, SpecError
+from .jsonio import jsonable
 from .dde import LinearDDE
 from .frequency import PadeMargin, PeakGain, pade_margins, peak_gain
 from .spectrum import Spectrum, rightmost_roots
@@ -110,7 +111,7 @@ class ExactAnalysis:
             "spectral_abscissa": sp.spectral_abscissa,
             "rightmost_roots": [[float(r.real), float(r.imag)] for r in sp.roots],
             "root_multiplicities": [int(m) for m in sp.multiplicities],
-            "roots_complete_above": sp.complete_above if math.isfinite(sp.complete_above) else None,
+            "roots_complete_above": sp.complete_above,
             "zero_roots": sp.zero_roots,
             "zero_root_semisimple": sp.zero_root_semisimple,
             "summary": self.summary(),
@@ -119,7 +120,7 @@ class ExactAnalysis:
         if st is not None:
             j = st.to_json()
             out.update({
-                "stable_at_tau0": j["stable_at_tau0"],
+                "stable_at_zero": j["stable_at_zero"],
                 "delay_independent": j["delay_independent"],
                 "delay_margin": j["delay_margin"],
                 "stable_intervals": j["stable_intervals"],
@@ -136,14 +137,104 @@ class ExactAnalysis:
                 out["ray_scale_margin"] = j["ray_scale_margin"]
                 out["ray_scale_intervals"] = j["ray_scale_intervals"]
         else:
-            out.update({"stable_at_tau0": sp.stable, "delay_independent": sp.stable,
+            out.update({"stable_at_zero": sp.stable, "delay_independent": sp.stable,
                         "delay_margin": None, "stable_intervals": [[0.0, None]] if sp.stable else [],
                         "crossings": []})
         if self.pade:
             out["pade"] = [p.to_json() for p in self.pade]
         if self.gains:
             out["peak_gains"] = [g.to_json() for g in self.gains]
-        return out
+        return jsonable(out)
+
+    def to_text(self) -> str:
+        """What ``delaystab exact`` prints: the verdict, the rightmost roots, the margin, the
+        crossings, the cross-check, and the Padé predictions and peak gains when computed."""
+        r = self
+        sp, st = r.spectrum, r.stability
+        taus = ", ".join(_fmt(t, 6) for t in r.nominal_taus)
+        lines = [r.name, f"  {r.states} states, delays [s]: {taus}"
+                 + ("  (time-varying delays analysed as constant, at their upper bound)"
+                    if r.time_varying else "")]
+        lines += ["", f"Verdict: {r.summary()}."]
+        lines += ["", f"At the delays {taus} s: {sp.verdict}"]
+        if sp.zero_roots:
+            lines.append(f"  zero root of multiplicity {sp.zero_roots} (the consensus mode, for every "
+                         f"delay), {'semisimple' if sp.zero_root_semisimple else 'NOT semisimple'}; "
+                         "stability means convergence to the consensus subspace")
+        lines.append(f"  spectral abscissa {sp.spectral_abscissa:.8g} 1/s"
+                     + (" (decay rate of the disagreement)" if sp.zero_roots else ""))
+        complete = "" if not math.isfinite(sp.complete_above) else \
+            f" (complete to the right of Re s = {sp.complete_above:.4g})"
+        lines.append(f"  rightmost roots{complete}:")
+        lines += _roots_text(sp)
+        if st is not None:
+            lines += [""]
+            several = len(r.nominal_taus) > 1
+            what = "the largest delay (all delays scaled together)" if several else "the delay"
+            if st.delay_independent:
+                lines.append(f"Stable for every value of {what}: no root crosses the imaginary "
+                             "axis (the crossing frequencies were searched over a whole period).")
+            else:
+                lines.append(f"Delay margin of {what}: {_fmt(st.delay_margin)} s"
+                             + (f" (ray factor {_fmt(st.margin_scale)})" if several else ""))
+                ints = ", ".join(f"[{_fmt(lo)}, {_fmt(hi)})" if lo == 0 else f"({_fmt(lo)}, {_fmt(hi)})"
+                                 for lo, hi in st.intervals_tau()) or "none"
+                lines.append(f"Stable for {'tau' if not several else 'largest delay'} in: {ints}")
+                if not st.complete:
+                    lines.append("  (incommensurate delays: examined up to tau_max only)")
+            shown = [c for c in st.crossings]
+            if shown:
+                lines.append(f"Crossings up to tau_max = {_fmt(st.scale_max * st.tau_scale, 6)} s "
+                             "(and the first beyond):")
+                lines.append("    tau [s]          omega [rad/s]    roots  direction")
+                for c in shown[:20]:
+                    d = {1: "into RHP", -1: "out of RHP", 0: "touches"}[c.direction]
+                    lines.append(f"    {c.tau:<16.10g} {c.omega:<16.10g} {c.roots:<6d} {d}")
+                if len(shown) > 20:
+                    lines.append(f"    ... {len(shown) - 20} more (see --json)")
+            if st.checks:
+                ok = "agree" if st.consistent else "DISAGREE"
+                vals = "; ".join(f"tau {c.scale * st.tau_scale:.4g}: {c.spectral_abscissa:+.3g}"
+                                 for c in st.checks)
+                lines.append(f"Cross-check (spectral abscissa by collocation, {ok}): {vals}")
+        if r.pade:
+            lines += ["", "Padé approximations of the delay (control.pade), predicted margin:"]
+            lines.append("    order  margin [s]       error")
+            for p in r.pade:
+                err = "" if p.relative_error is None else f"{100 * p.relative_error:+.3g} %"
+                if p.delay_margin == 0.0 and p.intervals:
+                    m = "unstable at 0; stable on " + ", ".join(
+                        f"({lo:.6g}, {'inf' if hi is None else f'{hi:.6g}'})" for lo, hi in p.intervals[:2])
+                elif p.delay_margin is None:
+                    m = f"none up to {_fmt(st.scale_max * st.tau_scale, 6)} s"
+                else:
+                    m = _fmt(p.delay_margin, 10)
+                lines.append(f"    {p.order:<6d} {m:<16} {err}")
+        if r.gains:
+            lines += ["", "Exact peak gains (L2 gains):"]
+            for g in r.gains:
+                lines.append(f"    {g.input} -> {g.output}: {_fmt(g.value, 8)} at omega = {_fmt(g.omega, 6)} rad/s")
+        return "\n".join(lines)
+
+
+
+def _fmt(x, digits=10) -> str:
+    """A number for the text (None: unbounded, ``inf``)."""
+    if x is None:
+        return "inf"
+    return f"{x:.{digits}g}"
+
+
+def _roots_text(sp) -> list[str]:
+    """The rightmost roots, one line per root or conjugate pair."""
+    out = []
+    for r, m in zip(sp.roots, sp.multiplicities):
+        if r.imag < 0:
+            continue
+        sign = f" +- {abs(r.imag):.8g}j" if r.imag else ""
+        mult = f"   (multiplicity {m})" if m > 1 else ""
+        out.append(f"    {r.real: .8g}{sign}{mult}")
+    return out
 
 
 def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
@@ -164,11 +255,30 @@ def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
     check: cross-check the intervals against the spectral abscissa.
     progress: called with (stage, fraction done) as the stages end.
 
-    Runs with one BLAS thread throughout (the roots, crossings, Padé and gains; see
+    Raises `SpecError` for a negative ``tau``, a ``tau_max`` not positive, ``roots`` below 1
+    or an unknown ``method``. Runs with one BLAS thread throughout (the roots, crossings, Padé and gains; see
     `spectrum.rightmost_roots` for the measurement behind it).
     """
+    _check_options(tau, roots, tau_max, method)
     with threadpool_limits(limits=1, user_api="blas"):
         return _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress)
+
+
+METHODS = ("auto", "sweep", "kronecker")
+
+
+def _check_options(tau, roots, tau_max, method) -> None:
+    """`SpecError` for options no analysis can run with (keyed by the command line's option
+    names, as the simulator's)."""
+    if tau is not None and not tau >= 0:
+        raise SpecError(f"a delay cannot be negative, got {tau}", key="--tau")
+    if tau_max is not None and not tau_max > 0:
+        raise SpecError(f"must be positive, got {tau_max}", key="--tau-max")
+    if isinstance(roots, bool) or not isinstance(roots, int) or roots < 1:
+        raise SpecError(f"must be at least 1, got {roots}", key="--roots")
+    if method not in METHODS:
+        raise SpecError(f"unknown method {method!r} (known: {', '.join(METHODS)})",
+                        key="--method")
 
 
 def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress) -> ExactAnalysis:

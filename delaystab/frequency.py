@@ -23,6 +23,7 @@ from scipy.optimize import minimize_scalar
 
 from .crossings import stability_intervals
 from .dde import LinearDDE
+from .jsonio import jsonable
 
 INPUTS = ("d", "reference")
 OUTPUTS = ("state", "disagreement", "position")
@@ -100,8 +101,8 @@ class PeakGain:
     output: str
 
     def to_json(self) -> dict:
-        return {"value": None if math.isinf(self.value) else self.value, "omega": self.omega,
-                "input": self.input, "output": self.output}
+        return jsonable({"value": self.value, "omega": self.omega, "input": self.input,
+                         "output": self.output})
 
 
 def peak_gain(dde: LinearDDE, *, input: str = "d", output: str = "state") -> PeakGain:
@@ -202,9 +203,9 @@ class PadeMargin:
         return (a - b) / b
 
     def to_json(self) -> dict:
-        return {"order": self.order, "delay_margin": self.delay_margin,
-                "stable_intervals": [list(i) for i in self.intervals],
-                "relative_error": self.relative_error}
+        return jsonable({"order": self.order, "delay_margin": self.delay_margin,
+                         "stable_intervals": [list(i) for i in self.intervals],
+                         "relative_error": self.relative_error})
 
 
 def pade_margins(dde: LinearDDE, orders=range(1, 9), tau_max: float | None = None,

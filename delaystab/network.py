@@ -69,6 +69,12 @@ class Network:
     file: str | None = None
     warnings: tuple[str, ...] = ()
 
+    def __repr__(self) -> str:
+        pinned = f", {len(self.pinning)} pinned" if self.pinning else ""
+        delay = "" if self.delay is None else f", delay {self.delay.label()} s"
+        return (f"Network({self.name!r}, {len(self.agents)} agents x {self.dof} joints, "
+                f"{len(self.edges)} edges, {self.scheme}{pinned}{delay})")
+
     @property
     def n_states(self) -> int:
         """p * n, the dimension of zeta = q - q_d."""

@@ -34,6 +34,7 @@ import scipy.linalg
 from threadpoolctl import threadpool_limits
 
 from .dde import LinearDDE
+from .jsonio import jsonable
 
 #: Largest accepted relative residual of a polished root.
 ROOT_RESIDUAL_TOL = 1e-11
@@ -291,7 +292,8 @@ class Spectrum:
         return "asymptotically stable"
 
     def to_json(self) -> dict:
-        return {
+        """Through `delaystab.jsonio` (``roots_complete_above`` null: -inf, no bound)."""
+        return jsonable({
             "taus": list(self.taus),
             "spectral_abscissa": self.spectral_abscissa,
             "stable": self.stable,
@@ -299,11 +301,11 @@ class Spectrum:
             "zero_roots": self.zero_roots,
             "zero_root_semisimple": self.zero_root_semisimple,
             "rightmost_roots": [[float(r.real), float(r.imag)] for r in self.roots],
-            "multiplicities": [int(m) for m in self.multiplicities],
+            "root_multiplicities": [int(m) for m in self.multiplicities],
             "residuals": [float(r) for r in self.residuals],
             "collocation_nodes": self.nodes,
-            "complete_above": self.complete_above if math.isfinite(self.complete_above) else None,
-        }
+            "roots_complete_above": self.complete_above,
+        })
 
 
 def rightmost_roots(dde: LinearDDE, k: int = 10, taus=None, nodes: int | None = None,

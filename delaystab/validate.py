@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import SpecError
+from .jsonio import jsonable
 from .network import Network
 from .raw_system import RawSystem
 
@@ -44,7 +45,7 @@ class Check:
     note: str = ""
 
     def to_json(self) -> dict:
-        return dataclasses.asdict(self)
+        return jsonable(dataclasses.asdict(self))
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,10 +63,36 @@ class Validation:
         return all(c.agrees for c in self.checks)
 
     def to_json(self) -> dict:
-        return {"name": self.name, "agrees": self.agrees, "certified_interval": self.certified,
-                "exact_delay_margin": self.margin, "measure": self.measure,
-                "checks": [c.to_json() for c in self.checks], "notes": list(self.notes),
-                "seconds": self.seconds}
+        """Through `delaystab.jsonio` (``exact_delay_margin`` null: unbounded)."""
+        return jsonable({"name": self.name, "agrees": self.agrees,
+                         "certified_interval": self.certified, "exact_delay_margin": self.margin,
+                         "measure": self.measure, "checks": [c.to_json() for c in self.checks],
+                         "notes": list(self.notes), "seconds": self.seconds})
+
+    def to_text(self) -> str:
+        """What ``delaystab validate`` prints: the claims, one line per delay [s] with the
+        abscissa and the measured rates [1/s], the notes and the verdict."""
+        v = self
+        cert = ("none" if v.certified is None else
+                f"[{v.certified[0]:.8g}, {v.certified[1]:.8g}] s")
+        margin = "inf" if v.margin is None else f"{v.margin:.8g} s"
+        lines = [v.name,
+                 f"  certified range (Wirtinger): {cert}; exact delay margin: {margin}",
+                 f"  measured: the exponential rate of {v.measure} in runs with a constant "
+                 "reference",
+                 f"\n  {'tau [s]':>10} {'claim':<17} {'abscissa':>10} {'linear DDE':>11} "
+                 f"{'full loop':>10} {'agrees':>7}"]
+        for c in v.checks:
+            lin = "-" if c.linear_rate is None else f"{c.linear_rate:.5g}"
+            non = "-" if c.nonlinear_rate is None else f"{c.nonlinear_rate:.5g}"
+            lines.append(f"  {c.tau:>10.5g} {c.claim:<17} {c.abscissa:>10.5g} {lin:>11} "
+                         f"{non:>10} {'yes' if c.agrees else 'NO':>7}"
+                         + (f"   {c.note}" if c.note else ""))
+        for note in v.notes:
+            lines.append(f"  note: {note}")
+        lines.append(f"Verdict: the simulations {'agree' if v.agrees else 'DO NOT agree'} with "
+                     "the certificate and the exact spectrum.")
+        return "\n".join(lines)
 
 
 def measured_rate(t: np.ndarray, y: np.ndarray, growing: bool) -> float | None:

@@ -29,11 +29,39 @@ __all__ = ["certify", "verify", "Certificate", "Verification", "Report", "Row", 
 
 
 def certify(source, **options) -> Report:
-    """Certify an `ErrorDDE`, a `LinearDDE` or a file path (see `table.certify`)."""
+    """Certify an `ErrorDDE`, a `LinearDDE` or a file path (see `table.certify`).
+
+    Raises `SpecError` (before any solve) for a system without a delayed term, an unknown
+    criterion or a negative order in ``methods``, a ``tau_max`` or ``decay`` not positive,
+    and a negative ``rate``; keys are the command line's option names."""
     if isinstance(source, (str, Path)):
         from ..symbolic.error_dde import derive
         source = derive(source)
+    _check_options(source, **options)
     return _certify(source, **options)
+
+
+def _check_options(source, methods=None, tau_max=None, rate="file", decay=None, **_) -> None:
+    from ..errors import SpecError
+    from .certificate import CRITERIA
+
+    terms = getattr(source, "terms", None)
+    if terms is not None and not terms:
+        spec = getattr(source, "spec", None)
+        raise SpecError("the system has no delayed term: nothing to certify",
+                        file=getattr(spec, "file", None))
+    for method, order in methods or ():
+        if method not in CRITERIA:
+            raise SpecError(f"unknown criterion {method!r} (known: {', '.join(CRITERIA)})",
+                            key="--method")
+        if order is not None and order < 0:
+            raise SpecError(f"must be >= 0, got {order}", key="--order")
+    if tau_max is not None and not tau_max > 0:
+        raise SpecError(f"must be positive, got {tau_max}", key="--tau-max")
+    if rate is not None and not isinstance(rate, str) and rate < 0:
+        raise SpecError(f"a rate bound cannot be negative, got {rate}", key="--rate")
+    if decay is not None and not decay > 0:
+        raise SpecError(f"must be positive, got {decay}", key="--decay")
 
 
 def verify(certificate) -> list[Verification]:

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from enum import Enum
 from fractions import Fraction
 
+from ..jsonio import jsonable
 from .certificate import Certificate
 from .search import float_down, float_up, fmt_down, fmt_exact, fmt_up
 from .system import CertSystem
@@ -135,7 +136,7 @@ class Row:
         a positive lower end up, so that no printed number claims more than is proven."""
         c = self.certificate
         iv = self.exact_interval
-        return {"method": self.method, "order": self.order, "kind": self.kind,
+        return jsonable({"method": self.method, "order": self.order, "kind": self.kind,
                 "claim": self.claim.value, "capped": self.capped, "lowest": self.lowest,
                 "tau_certified": None if iv is None else float_down(iv[1]),
                 "interval": None if c is None else (
@@ -145,7 +146,7 @@ class Row:
                 "applies_to_file": self.applies,
                 "window": None if self.window is None else list(self.window),
                 "decay": self.decay, "verified": c is not None and c.verified,
-                "seconds": self.seconds, "solves": self.solves, "note": self.note}
+                "seconds": self.seconds, "solves": self.solves, "note": self.note})
 
 
 @dataclass(frozen=True, eq=False)
@@ -223,11 +224,11 @@ class ConsensusMode:
         return out
 
     def to_json(self) -> dict:
-        return {"dimension": self.dimension, "network": self.network, "how": self.how,
+        return jsonable({"dimension": self.dimension, "network": self.network, "how": self.how,
                 "converges_at_nominal": self.converges, "zero_root_semisimple": self.semisimple,
                 "spectral_abscissa_without_zero": self.abscissa,
                 "stable_intervals": [list(iv) for iv in self.stable_intervals],
-                "text": self.text()}
+                "text": self.text()})
 
 
 def intervals_text(intervals) -> str:
@@ -301,7 +302,7 @@ class Report:
 
     def to_json(self) -> dict:
         ex = self.exact
-        return {
+        return jsonable({
             "name": self.name,
             "nominal_tau": self.nominal_tau,
             "nominal_certified": self.nominal_certified,
@@ -316,7 +317,12 @@ class Report:
             "certificates": [r.to_json() for r in self.rows],
             "seconds": self.seconds,
             "notes": list(self.notes),
-        }
+        })
+
+    def to_text(self) -> str:
+        """What ``delaystab certify`` prints (`delaystab.lmi.report_text`)."""
+        from .report_text import report_text
+        return report_text(self)
 
     def _repr_html_(self) -> str:
         from ..notebook import report_html

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..jsonio import jsonable
+
 KINDS = ("closed-loop", "linear-error-dde", "linear-dde")
 
 
@@ -53,6 +55,13 @@ class SimulationResult:
     dt: float
     law: str | None = None
     seconds: dict = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        runs = f"{self.n_scenarios} runs" if self.n_scenarios > 1 else "1 run"
+        blew = int(np.count_nonzero(self.blew_up))
+        return (f"SimulationResult({self.name!r}, {self.kind}, {len(self.agents)} agents x "
+                f"{self.dof} joints, {runs}, t = {self.t[0]:g} .. {self.t[-1]:g} s, "
+                f"{len(self.t)} records" + (f", {blew} blew up" if blew else "") + ")")
 
     @property
     def n_scenarios(self) -> int:
@@ -113,8 +122,9 @@ class SimulationResult:
         return out
 
     def to_json(self) -> dict:
-        """A summary as plain JSON data (not the arrays: `save` writes those)."""
-        return {
+        """A summary as plain JSON data (not the arrays: `save` writes those), through
+        `delaystab.jsonio` (a blown-up run's NaN numbers are null)."""
+        return jsonable({
             "name": self.name, "kind": self.kind, "law": self.law,
             "agents": list(self.agents), "dof": self.dof, "dt": self.dt,
             "records": len(self.t), "scenarios": self.n_scenarios,
@@ -122,7 +132,61 @@ class SimulationResult:
             "status": ["blew up" if k >= 0 else "ok" for k in self.status],
             "runs": [self.summary(k) for k in range(self.n_scenarios)],
             "seconds": dict(self.seconds),
-        }
+        })
+
+    def to_text(self) -> str:
+        """What ``delaystab simulate`` prints: the run, the errors per agent (one run) or one
+        line per delay (a sweep) [rad, N m, s], and the time taken."""
+        result = self
+        lines = []
+        what = {"closed-loop": f"closed loop of the arms, {result.law} law",
+                "linear-error-dde": "linear error DDE (sliding phase)",
+                "linear-dde": "raw linear DDE, history x = 1"}[result.kind]
+        lines.append(f"{result.name}: {what}")
+        lines.append(f"  {len(result.agents)} agents x {result.dof} joints, t = {result.t[0]:g} .. "
+                     f"{result.t[-1]:g} s, dt = {result.dt:g} s, {len(result.t)} records")
+        if result.n_scenarios == 1:
+            sm = result.summary(0)
+            if result.tau is not None:
+                lines.append(f"  every delay set to {result.tau[0]:g} s")
+            label = "x" if result.kind == "linear-dde" else "zeta = q - q_d"
+            lines.append(f"  {'agent':<8} {'max |' + label + '|':>22}  final |{label}| per joint")
+            z = result.q[0] - result.q_d[:, None, :]
+            for i, a in enumerate(result.agents):
+                final = " ".join(f"{v:.4g}" for v in sm["final_tracking_error"][a])
+                lines.append(f"  {a:<8} {np.nanmax(np.abs(z[:, i])):>22.4g}  {final}")
+            if "max_torque" in sm:
+                torques = ", ".join(f"{a} {v:.4g}" for a, v in sm["max_torque"].items())
+                lines.append(f"  max |u| [N m]: {torques}")
+                lines.append(f"  final max |s|: {sm['final_sliding_variable']:.3g}")
+            if len(result.agents) > 1:
+                lines.append("  final disagreement max_i |q_i - mean q|: "
+                             f"{sm['final_disagreement']:.4g} rad")
+                offset = " ".join(f"{v:.4g}" for v in sm["mean_error"])
+                lines.append(f"  mean zeta over agents at t_end: {offset}")
+        else:
+            lines.append(f"  sweep over {result.n_scenarios} delays, every edge delayed by tau")
+            lines.append(f"  {'tau [s]':>9} {'status':>10} {'tail max |zeta|':>16} "
+                         f"{'tail disagreement':>18}")
+            for b in range(result.n_scenarios):
+                sm = result.summary(b)
+                status = "ok" if result.status[b] < 0 else f"t={sm['blew_up_at']:.3g}"
+                tail_z = sm["tail_tracking_error"]
+                tail_d = sm["tail_disagreement"]
+                lines.append(f"  {result.tau[b]:>9.4g} {status:>10} "
+                             f"{tail_z if tail_z is None else format(tail_z, '.4g'):>16} "
+                             f"{tail_d if tail_d is None else format(tail_d, '.4g'):>18}")
+        sec = result.seconds
+        simulated = (result.t[-1] - result.t[0]) * result.n_scenarios
+        rtf = simulated / sec["integrate"] if sec.get("integrate") else float("inf")
+        if sec.get("compiled"):
+            lines.append(f"  integration {sec.get('integrate', 0):.3g} s, including numba's "
+                         "compilation of the kernel (its first run; later runs load it from the "
+                         "cache)")
+        else:
+            lines.append(f"  kernel {sec.get('kernel', 0):.3g} s, integration "
+                         f"{sec.get('integrate', 0):.3g} s (real-time factor {rtf:.3g})")
+        return "\n".join(lines)
 
     # ------------------------------------------------------------------ files
     def arrays(self) -> dict:

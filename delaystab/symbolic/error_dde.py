@@ -179,6 +179,26 @@ class ErrorDDE:
         from .display import notes
         return notes(self)
 
+    def to_json(self) -> dict:
+        """What ``delaystab derive --json`` prints: the numeric system (`LinearDDE.to_json`,
+        floats; every parameter needs a value), the symbols and their values, for a network
+        its scheme and connected components, the exact disagreement dynamics when the
+        system decouples (``reduced``, else null) and the derivation's notes."""
+        from ..jsonio import jsonable
+        num = self.numeric()
+        out = {"kind": self.kind, **num.to_json(), "symbols": list(self.parameters),
+               "values": {k: float(v) for k, v in self.values.items()}}
+        if self.kind == "network":
+            out["scheme"] = self.spec.scheme
+            out["components"] = [list(c) for c in self.spec.components()]
+        out["reduced"] = None
+        if num.has_consensus_mode and num.decouples:
+            red = num.reduced()
+            out["reduced"] = {"states": red.n_states, "A": red.A,
+                              "delays": [{**t.delay.to_json(), "B": t.B} for t in red.terms]}
+        out["notes"] = self.notes()
+        return jsonable(out)
+
     def to_text(self) -> str:
         from .display import text
         return text(self)

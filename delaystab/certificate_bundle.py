@@ -1,0 +1,142 @@
+"""The certificate file of ``delaystab certify --out`` and its re-check, ``delaystab verify``.
+
+The file (docs/certificate-format.md) is a *bundle*::
+
+    {"format": "delaystab-certificates/1", "name": "<the system's title>",
+     "certificates": [<one certificate per certified row>, ...]}
+
+`write_bundle` writes one from a certify `Report`; `read_bundle` reads it back (a single
+certificate or a list are accepted too, as the trusted kernel's `certificates` reads them);
+`verify_bundle` re-proves every certificate with the kernel alone (no solver, no cvxpy) and
+optionally binds each to a model file, returning a `BundleVerification` whose ``to_text()``
+and ``to_json()`` are what ``delaystab verify`` prints. Delays in the texts are in seconds.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+from .errors import SpecError
+from .jsonio import jsonable
+
+#: the format written (the kernel also reads its later versions)
+BUNDLE_FORMAT = "delaystab-certificates/1"
+
+
+def bundle(report) -> dict:
+    """The bundle of a certify `Report`: its verified certificates, in the table's order."""
+    certs = [r.certificate.to_json() for r in report.rows if r.certificate is not None]
+    return {"format": BUNDLE_FORMAT, "name": report.name, "certificates": certs}
+
+
+def write_bundle(report, path) -> None:
+    """Write `bundle` of ``report`` to ``path`` (JSON, one space of indentation)."""
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(jsonable(bundle(report)), f, indent=1)
+
+
+def read_bundle(path) -> list[dict]:
+    """The certificates (JSON data) of the file ``path``; `SpecError` located at the file
+    when it is missing, not JSON, or not a bundle, list or certificate."""
+    from .kernel import FormatError, certificates
+
+    try:
+        with open(path, encoding="utf-8") as f:
+            return certificates(json.load(f))
+    except FileNotFoundError:
+        raise SpecError("no such file", file=str(path)) from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise SpecError(f"not a JSON certificate file ({err})", file=str(path)) from None
+    except (FormatError, RecursionError) as err:
+        raise SpecError(f"malformed certificate: {err}", file=str(path)) from None
+
+
+@dataclass(frozen=True, eq=False)
+class BundleVerification:
+    """What `verify_bundle` found.
+
+    Attributes
+    ----------
+    file: the certificate file.
+    model: the model file the certificates must be about, or None.
+    results: one kernel `Result` per certificate (the theorem derived, proven, the checks).
+    mismatches: per certificate, None when it is about ``model`` (or no model was given),
+        else the first difference (text) between its model and the file's.
+    """
+
+    file: str
+    model: str | None
+    results: tuple
+    mismatches: tuple
+
+    @property
+    def proven(self) -> bool:
+        """At least one certificate, every one proven, and each about ``model`` if given."""
+        return (bool(self.results) and all(r.proven for r in self.results)
+                and not any(self.mismatches))
+
+    def to_json(self) -> dict:
+        return jsonable({"proven": self.proven, "model": self.model, "certificates": [
+            dict(r.to_json(), model_mismatch=d) for r, d in zip(self.results, self.mismatches)]})
+
+    def to_text(self, verbose: bool = False) -> str:
+        """One ``[VERIFIED]``/``[NOT VERIFIED]`` block per certificate: the theorem the kernel
+        derives (never a stored text), its model, and the failed checks (every check with
+        ``verbose``)."""
+        lines = []
+        if not self.results:
+            lines.append("[NOT VERIFIED] the file holds no certificate: nothing is proven")
+        for r, diff in zip(self.results, self.mismatches):
+            ok = "VERIFIED" if r.proven and not diff else "NOT VERIFIED"
+            lines.append(f"[{ok}] {r.theorem['statement']}")
+            m = r.theorem["model"]
+            lines.append(f"    model: {m['states']} states, delays ({', '.join(m['delays'])}) s, "
+                         f"sha256 {m['sha256']}")
+            if self.model:
+                lines.append(f"    the system of {self.model} exactly" if not diff else
+                             f"    NOT the system of {self.model}: in the certificate {diff} as "
+                             "in the file")
+            else:
+                lines.append("    (no MODEL given: not checked against a file; "
+                             "delaystab verify CERT MODEL binds it)")
+            for what, passed in r.checks:
+                if not passed or verbose:
+                    lines.append(f"    {'ok ' if passed else 'FAILED'} {what}")
+        return "\n".join(lines)
+
+
+def verify_bundle(path, model=None, values: dict | None = None) -> BundleVerification:
+    """Re-check every certificate of the file ``path`` with the trusted kernel; with
+    ``model`` (a network or raw-system file, ``values`` its parameters) require each to be
+    about exactly that file's system. `SpecError` for an unreadable or malformed file."""
+    from .kernel import FormatError, check, first_difference
+
+    certs = read_bundle(path)
+    try:
+        results = tuple(check(c) for c in certs)
+    except (FormatError, RecursionError) as err:
+        raise SpecError(f"malformed certificate: {err}", file=str(path)) from None
+    mismatches = (None,) * len(results)
+    if model:
+        exact = model_of_file(model, values or {})
+        mismatches = tuple(first_difference(r.model, exact) for r in results)
+    return BundleVerification(str(path), None if model is None else str(model), results,
+                              mismatches)
+
+
+def model_of_file(path, values: dict):
+    """The exact model of a network or raw-system file, as certify converts it."""
+    from .exact_model import model_of
+    from .spec import load
+    from .symbolic.error_dde import derive
+
+    dde = derive(load(path), values)
+    missing = getattr(dde, "free_parameters", None)
+    if missing:
+        raise SpecError("parameters " + ", ".join(missing) + " need values (--set)",
+                        file=str(path))
+    try:
+        return model_of(dde)
+    except ValueError as err:
+        raise SpecError(str(err), file=str(path)) from None

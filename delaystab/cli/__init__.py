@@ -1,0 +1,92 @@
+"""The command line: ``delaystab derive|exact|certify|verify|simulate|validate|proofs|report
+FILE``. Each command is a module of this package (`derive`, `exact`, ...) with its own
+arguments (``add_parser``) and ``run(args)``: parse, call the library, print the result's
+``to_text()`` or, with ``--json``, its ``to_json()`` through `delaystab.jsonio`. Nothing
+else: option checks, formats and texts live in the library.
+
+Exit codes (`common`): 0 success (or a positive verdict), 1 a negative verdict, 2 bad input
+(one line on standard error: ``FILE: key.path: what is wrong``), 3 an internal or solver
+failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .. import __version__
+from ..errors import DelaystabError, SpecError
+from . import certify, derive, exact, proofs, report, simulate, validate, verify
+from .common import EXIT_FAILURE, EXIT_INPUT, EXIT_NEGATIVE, EXIT_OK
+
+__all__ = ["main", "build_parser", "EXIT_OK", "EXIT_NEGATIVE", "EXIT_INPUT", "EXIT_FAILURE"]
+
+#: the commands, in the order of ``delaystab --help``
+COMMANDS = (derive, exact, proofs, certify, verify, validate, simulate, report)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors as one line and exit code 2."""
+
+    def error(self, message):
+        self.exit(EXIT_INPUT, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="delaystab",
+        description="Formal stability guarantees for networked robots over delayed links.",
+        epilog="examples:\n  delaystab certify examples/paper_three_arms.yaml\n"
+               "  delaystab report examples/paper_three_arms.yaml -o report.html\n"
+               "  delaystab COMMAND --help\n"
+               "Exit codes: 0 ok, 1 negative verdict, 2 bad input, 3 internal/solver failure.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"delaystab {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-q", "--quiet", action="store_true",
+                        help="no progress display (warnings are still printed)")
+    common.add_argument("-v", "--verbose", action="store_true",
+                        help="more detail: every check (verify), the time taken (all)")
+    for command in COMMANDS:
+        p = command.add_parser(sub, common)
+        p.set_defaults(run=command.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "run", None):
+        parser.print_help()
+        return EXIT_INPUT
+    import time
+    t0 = time.perf_counter()
+    try:
+        rc = args.run(args)
+        if getattr(args, "verbose", False):
+            print(f"delaystab {args.command}: {time.perf_counter() - t0:.2f} s, exit code {rc}",
+                  file=sys.stderr)
+        return rc
+    except SpecError as err:
+        if err.file is None and getattr(args, "file", None) and err.key != "--set":
+            err = err.located(file=args.file)
+        print(str(err), file=sys.stderr)
+        return EXIT_INPUT
+    except DelaystabError as err:
+        print(f"delaystab: {err}", file=sys.stderr)
+        return EXIT_FAILURE
+    except BrokenPipeError:               # the reader (e.g. head) closed the pipe: not an error
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
+    except KeyboardInterrupt:
+        print("delaystab: interrupted", file=sys.stderr)
+        return 130
+    except Exception as err:              # a bug: one line, exit 3 (DELAYSTAB_DEBUG=1: traceback)
+        import os
+        if os.environ.get("DELAYSTAB_DEBUG"):
+            raise
+        print(f"delaystab: internal error: {type(err).__name__}: {err} "
+              "(set DELAYSTAB_DEBUG=1 for the traceback)", file=sys.stderr)
+        return EXIT_FAILURE

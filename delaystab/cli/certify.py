@@ -1,0 +1,102 @@
+"""``delaystab certify``: verified Lyapunov-Krasovskii certificates (`delaystab.lmi.certify`), written with
+``--out`` as a bundle (`delaystab.certificate_bundle`)."""
+
+from __future__ import annotations
+
+import argparse
+
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, progress, load_numeric
+
+
+def add_parser(sub, common) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        parents=[common], name="certify", help="certify delay margins with verified Lyapunov-Krasovskii LMIs",
+        description="Search, for each Lyapunov-Krasovskii criterion, the largest delay it "
+                    "certifies (every returned matrix proven definite in ball arithmetic, "
+                    "no trust in the solver), beside the exact margin, and decide the "
+                    "file's nominal delay. Exit code 0 when the nominal delay is certified, "
+                    "1 when not, 2 on bad input, 3 on a solver or internal failure.",
+        epilog="examples:\n  delaystab certify examples/paper_three_arms.yaml\n"
+               "  delaystab certify examples/benchmarks/gu_p192.yaml --method bessel-legendre "
+               "--order 3 --kind point\n"
+               "  delaystab certify examples/benchmarks/gu_p193.yaml --out cert.json && "
+               "delaystab verify cert.json",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="a network file (YAML)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
+    p.add_argument("--method", choices=["delay-independent", "jensen", "wirtinger",
+                                        "bessel-legendre", "coupled-bessel-legendre"],
+                   help="one criterion (default: the hierarchy up to Bessel-Legendre N=3; "
+                        "coupled-bessel-legendre: several commensurate delays, one functional "
+                        "over the stacked history)")
+    p.add_argument("--order", type=int, metavar="N", help="Bessel-Legendre order (default 2)")
+    p.add_argument("--kind", choices=["point", "range", "time-varying"],
+                   help="the claim searched (default: range and point, and time-varying when "
+                        "the file's delay is)")
+    p.add_argument("--rate", type=_exact_number, metavar="MU",
+                   help="rate bound |tau'(t)| <= MU for time-varying claims, read exactly "
+                        "(default: the file's; none given: any rate). Below the file's bound, "
+                        "or for a delay whose rate the file does not bound, the certificates "
+                        "are shown as assumptions and do not certify the file's delay")
+    p.add_argument("--decay", type=float, metavar="ALPHA",
+                   help="also certify a decay rate e^(-ALPHA t): the largest delay with it, "
+                        "and the best rate at the nominal delay [1/s]")
+    p.add_argument("--l2", action="store_true",
+                   help="also certify a bound on the L2 gain from d(t) to zeta at the nominal "
+                        "delay, beside the exact peak gain")
+    p.add_argument("--solver", choices=["auto", "clarabel", "scs"], default="auto",
+                   help="SDP solver (auto: Clarabel for small problems; SCS, warm-started, with "
+                        "Clarabel as the fallback for large ones)")
+    p.add_argument("--tau-max", type=float, metavar="T",
+                   help="largest delay searched when the margin is infinite [s]")
+    p.add_argument("--out", metavar="CERT.json", help="write the certificates")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    return p
+
+
+def _exact_number(text: str):
+    """A --rate value: the decimal (or p/q) exactly, as a Fraction."""
+    from fractions import Fraction
+    try:
+        value = Fraction(text.strip())
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    return value
+
+
+#: the --method choices of one criterion without an order -> (method, order)
+_METHODS = {"delay-independent": ("delay-independent", None), "jensen": ("jensen", None),
+            "wirtinger": ("wirtinger", None)}
+
+
+def run(args) -> int:
+    from ..certificate_bundle import write_bundle
+    from ..errors import SpecError
+    from ..lmi import certify
+
+    spec, symbolic, dde = load_numeric(args)
+    if args.order is not None and args.method not in (None, "bessel-legendre",
+                                                      "coupled-bessel-legendre"):
+        raise SpecError("applies to --method bessel-legendre or coupled-bessel-legendre only",
+                        key="--order")
+    if args.method is None:
+        methods = None
+    elif args.method in ("bessel-legendre", "coupled-bessel-legendre"):
+        methods = [(args.method, 2 if args.order is None else args.order)]
+    else:
+        methods = [_METHODS[args.method]]
+    kinds = None if args.kind is None else (args.kind,)
+    rate = "file" if args.rate is None else args.rate
+    bar = progress(args, "certify")
+    try:
+        report = certify(symbolic, methods=methods, kinds=kinds, solver=args.solver,
+                         tau_max=args.tau_max, rate=rate, decay=args.decay, l2=args.l2,
+                         progress=bar)
+    finally:
+        closing(bar)
+    if args.out:
+        write_bundle(report, args.out)
+    emit(report, args)
+    if args.out and not args.json:
+        print(f"Certificates written to {args.out} (re-check: delaystab verify {args.out}).")
+    return EXIT_OK if report.nominal_certified else EXIT_NEGATIVE

@@ -1,0 +1,36 @@
+"""``delaystab derive``: the error DDE of a file, as text, LaTeX or JSON (`ErrorDDE`)."""
+
+from __future__ import annotations
+
+import argparse
+
+from .common import EXIT_OK, emit, load, values
+
+
+def add_parser(sub, common) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        parents=[common], name="derive", help="derive the error DDE zeta' = A zeta + sum B_k zeta(t - tau_k) + d(t)",
+        description="Derive the sliding-phase error dynamics of a network file (seed eqs. "
+                    "24-28) or read a raw linear DDE, and print them.",
+        epilog="examples:\n  delaystab derive examples/paper_three_arms.yaml\n"
+               "  delaystab derive examples/symbolic_ring.yaml --set a=2,h=0.4 --json\n"
+               "  delaystab derive examples/paper_three_arms.yaml --latex",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="a network file (YAML)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="value of a parameter of the file (repeat, or separate with commas)")
+    fmt = p.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true", help="print one JSON object (floats)")
+    fmt.add_argument("--latex", action="store_true", help="print the equations in LaTeX")
+    return p
+
+
+def run(args) -> int:
+    from ..symbolic.error_dde import derive
+
+    dde = derive(load(args), values(args.set))
+    if args.latex:
+        print(dde.to_latex())
+    else:
+        emit(dde, args)
+    return EXIT_OK

@@ -1,0 +1,116 @@
+"""``delaystab exact``: the exact analysis (`delaystab.exact_analysis.exact`) and its chart."""
+
+from __future__ import annotations
+
+import argparse
+
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, load_numeric, progress, values
+
+
+def add_parser(sub, common) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        parents=[common], name="exact", help="exact roots, delay margin and stability intervals",
+        description="Exact stability analysis of the file's linear DDE: the rightmost "
+                    "characteristic roots (spectral collocation, Newton-polished), every "
+                    "imaginary-axis crossing of the delay ray, the stability intervals and "
+                    "the delay margin, cross-checked; Padé predictions beside them. Exit code "
+                    "0 when stable at the nominal delay, 1 when not.",
+        epilog="examples:\n  delaystab exact examples/benchmarks/gu_p192.yaml\n"
+               "  delaystab exact examples/paper_three_arms.yaml --plot chart.png --gain-range 0.2:4\n"
+               "  delaystab exact examples/symbolic_ring.yaml --set a=2,h=0.4 --json",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="a network file (YAML)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
+    p.add_argument("--tau", type=float, help="compute the roots at this (largest) delay [s]")
+    p.add_argument("--roots", type=int, default=10, metavar="K", help="rightmost roots (10)")
+    p.add_argument("--tau-max", type=float, help="examine delays up to this [s] "
+                   "(default: max(10, 10 x nominal))")
+    p.add_argument("--plot", metavar="PATH", help="write a stability chart (PNG or SVG)")
+    p.add_argument("--gain-range", metavar="[NAME=]LO:HI[:N]",
+                   help="add to the chart the abscissa against a parameter of the file, or "
+                        "against a factor on all coupling weights (no NAME)")
+    p.add_argument("--method", choices=["auto", "sweep", "kronecker"], default="auto",
+                   help="how to find the crossings (default auto)")
+    p.add_argument("--pade", dest="pade", action="store_true", default=False,
+                   help="compare with Padé approximations of order 1-8 (default off, as in "
+                        "the library)")
+    p.add_argument("--no-pade", dest="pade", action="store_false", help=argparse.SUPPRESS)
+    p.add_argument("--gains", action="store_true", help="exact peak (L2) gains")
+    p.add_argument("--no-check", action="store_true", help="skip the cross-check")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    return p
+
+
+def run(args) -> int:
+    from ..errors import SpecError
+    from ..exact_analysis import exact
+
+    spec, symbolic, dde = load_numeric(args)
+    if not dde.terms:
+        raise SpecError("the system has no delayed term: nothing to analyse along the delay",
+                        file=args.file)
+    if args.gain_range:
+        if not args.plot:
+            raise SpecError("draws a chart: give --plot PATH too", key="--gain-range")
+        name = _gain_range(args.gain_range)[0]
+        if name != "gain" and name not in symbolic.parameters:
+            raise SpecError(f"the file has no parameter {name!r} (its parameters: "
+                            f"{', '.join(symbolic.parameters) or 'none'}; or give LO:HI to scale "
+                            "all coupling weights)", key="--gain-range")
+    bar = progress(args, "exact")
+    try:
+        result = exact(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max, pade=args.pade,
+                       gains=args.gains, method=args.method, check=not args.no_check,
+                       progress=bar)
+    finally:
+        closing(bar)
+    if args.plot:
+        from threadpoolctl import threadpool_limits
+        with threadpool_limits(limits=1, user_api="blas"):     # as the analysis itself
+            _plot(args, spec, symbolic, dde, result)
+    emit(result, args)
+    return EXIT_OK if result.nominal_stable else EXIT_NEGATIVE
+
+
+def _plot(args, spec, symbolic, dde, result):
+    import numpy as np
+
+    from ..exact_analysis import abscissa_curve
+    from ..report.figures import stability_chart
+    from ..spectrum import spectral_abscissa
+    from ..symbolic.error_dde import derive
+
+    curve = abscissa_curve(dde, result)
+    gain_curve = None
+    if args.gain_range:
+        name, lo, hi, n = _gain_range(args.gain_range)
+        gains = np.linspace(lo, hi, n)
+        taus = result.nominal_taus
+        points = []
+        for g in gains:
+            if name == "gain":
+                sys_g = dde.with_gain(g, undelayed=symbolic.kind == "network")
+            else:
+                sys_g = derive(spec, {**values(args.set), name: float(g)}).numeric()
+            points.append(spectral_abscissa(sys_g, taus=None if name != "gain" else taus))
+        gain_curve = ("coupling gain (factor on the weights)" if name == "gain" else name,
+                      gains, np.array(points))
+    stability_chart(result, curve, args.plot, gain_curve=gain_curve)
+
+
+def _gain_range(text: str):
+    """``[NAME=]LO:HI[:N]`` -> (name, lo, hi, n); the name ``gain`` without NAME."""
+    from ..errors import SpecError
+
+    name, sep, rng = text.partition("=")
+    if not sep:
+        name, rng = "gain", text
+    parts = rng.split(":")
+    try:
+        lo, hi = float(parts[0]), float(parts[1])
+        n = int(parts[2]) if len(parts) > 2 else 41
+    except (ValueError, IndexError):
+        raise SpecError(f"expected [NAME=]LO:HI[:N], got {text!r}", key="--gain-range") from None
+    if not (hi > lo) or n < 2:
+        raise SpecError(f"expected LO < HI and N >= 2, got {text!r}", key="--gain-range")
+    return name.strip(), lo, hi, n

@@ -1,0 +1,81 @@
+"""``delaystab report``: one self-contained HTML (and PDF) report (`delaystab.report`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, progress, print_json, values
+
+
+def add_parser(sub, common) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        parents=[common], name="report", help="write one self-contained HTML report: derivation, exact analysis, "
+                       "certificates, simulations, proofs",
+        description="Run every analysis on the file (derive, exact, certify, simulate and "
+                    "validate, proofs) and write one self-contained HTML document: figures "
+                    "embedded, styles inline, equations in MathML (no network access needed "
+                    "to view it). Exit code 0 when the nominal delay is certified, 1 when not.",
+        epilog="examples:\n  delaystab report examples/paper_three_arms.yaml -o report.html\n"
+               "  delaystab report examples/benchmarks/gu_p192.yaml -o gu.html --quick\n"
+               "  delaystab report examples/paper_three_arms.yaml -o r.html --pdf r.pdf  "
+               "(A4; needs Chromium, or pip install 'delaystab[pdf]')\n"
+               "  delaystab report examples/paper_three_arms.yaml -o r.html --pdf r.pdf "
+               "--paper letter",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="a network file (YAML)")
+    p.add_argument("-o", "--out", required=True, metavar="REPORT.html", help="the HTML file to write")
+    p.add_argument("--pdf", metavar="REPORT.pdf",
+                   help="also write a PDF (headless Chromium when installed, else WeasyPrint)")
+    p.add_argument("--paper", choices=("a4", "letter"), default="a4",
+                   help="the PDF's paper size (default: a4)")
+    p.add_argument("--quick", action="store_true",
+                   help="skip the long simulations (nonlinear arms and validation)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
+    p.add_argument("--json", action="store_true",
+                   help='print {"file", "out", "pdf", "verdict", "verdict_ok", "seconds", "bytes"}')
+    return p
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    from ..errors import SpecError
+    from ..report import build, render, write_pdf
+
+    if not args.out.lower().endswith((".html", ".htm")):
+        raise SpecError(f"the report is HTML: give a .html path, got {args.out!r}", key="-o")
+    if args.pdf and not args.pdf.lower().endswith(".pdf"):
+        raise SpecError(f"give a .pdf path, got {args.pdf!r}", key="--pdf")
+    set_values = values(args.set)
+    shown = " ".join(["delaystab report", args.file, "-o", args.out]
+                     + (["--quick"] if args.quick else [])
+                     + [f"--set {s}" for s in (args.set or [])]
+                     + (["--pdf", args.pdf] if args.pdf else [])
+                     + (["--paper", args.paper] if args.pdf and args.paper != "a4" else []))
+    bar = progress(args, "report")
+
+    def report_progress(stage, fraction):
+        if bar is not None:
+            bar(stage, fraction)
+        elif not args.quiet and stage != "done":
+            print(f"report: {stage} ...", file=sys.stderr, flush=True)
+
+    try:
+        data = build(args.file, values=set_values, quick=args.quick, progress=report_progress,
+                     command=shown)
+    finally:
+        closing(bar)
+    html_text = render(data)
+    Path(args.out).write_text(html_text, encoding="utf-8")
+    if args.pdf:
+        write_pdf(html_text, args.pdf, paper=args.paper)
+    if args.json:
+        print_json({"file": args.file, "out": args.out, "pdf": args.pdf,
+                    "verdict": data.verdict, "verdict_ok": data.verdict_ok,
+                    "seconds": data.seconds, "bytes": len(html_text.encode())})
+    else:
+        print(data.verdict)
+        print(f"wrote {args.out} ({len(html_text.encode()) / 1e3:.0f} kB)"
+              + (f" and {args.pdf}" if args.pdf else ""))
+    return EXIT_OK if data.verdict_ok else EXIT_NEGATIVE

@@ -1,0 +1,85 @@
+"""``delaystab simulate``: time-domain runs of the arms or the error DDE (`delaystab.sim.simulate`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .common import EXIT_FAILURE, EXIT_OK, closing, emit, progress, load, values
+
+
+def add_parser(sub, common) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        parents=[common], name="simulate", help="simulate the networked SMC arms (or the linear error DDE) in time",
+        description="Integrate the full nonlinear closed loop of the file's robots (seed eqs. "
+                    "6-13), or its linear sliding-phase error DDE (--linear, or a file without "
+                    "a robot section; a raw DDE starts from x = 1), and print a summary.",
+        epilog="examples:\n  delaystab simulate examples/paper_three_arms.yaml --plot run.png\n"
+               "  delaystab simulate examples/paper_three_arms.yaml --sweep-tau 0:1:200 "
+               "--record-dt 0.01 --out sweep.npz\n"
+               "  delaystab simulate examples/paper_three_arms.yaml --linear --out zeta.csv\n"
+               "exit codes: 0 ok, 2 bad input, 3 a run blew up (see the message)",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="a network file (YAML)")
+    p.add_argument("--tau", type=float, metavar="X", help="one constant delay [s] for every edge")
+    p.add_argument("--sweep-tau", metavar="A:B:N", help="a batch of N delays from A to B [s]")
+    p.add_argument("--t-end", type=float, metavar="T", help="end time [s] (file: simulation.t_end)")
+    p.add_argument("--dt", type=float, metavar="DT", help="step [s] (file: simulation.dt)")
+    p.add_argument("--record-dt", type=float, metavar="R",
+                   help="interval between recorded samples [s] (default: every step)")
+    p.add_argument("--linear", action="store_true", help="integrate the linear error DDE")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="value of a parameter of the file")
+    p.add_argument("--out", metavar="FILE", help="save the arrays (.npz) or a table (.csv)")
+    p.add_argument("--plot", metavar="PNG", help="save a figure of the run(s)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    return p
+
+
+def run(args) -> int:
+    from ..errors import SpecError
+    from ..sim import simulate
+    from ..sim.setup import Setup
+
+    spec = load(args)
+    if args.out and not args.out.endswith((".npz", ".csv")):
+        raise SpecError(f"the output must end in .npz or .csv, got {args.out!r}", key="--out")
+    sweep = _sweep(args.sweep_tau) if args.sweep_tau else None
+    bar = progress(args, "simulating")
+    try:
+        result = simulate(spec, tau=args.tau, sweep=sweep, linear=args.linear, t_end=args.t_end,
+                          dt=args.dt, record_dt=args.record_dt, values=values(args.set),
+                          progress=bar)
+    finally:
+        closing(bar)
+    if args.out:
+        result.save(args.out)
+    if args.plot:
+        from ..sim import plots
+        plots.overview(result).savefig(args.plot, dpi=110)
+    emit(result, args)
+    failed = [b for b in range(result.n_scenarios) if result.status[b] >= 0]
+    bound = getattr(spec, "setup", Setup()).simulation.blowup   # raw DDE: the default
+    for b in failed:
+        where = "" if result.tau is None else f"tau = {result.tau[b]:g} s: "
+        print(f"delaystab: simulate: {where}the run blew up at t = {result.blowup_time(b):.6g} s "
+              f"(a state left |x| <= {bound:g} or became NaN); outputs after that "
+              "are NaN. A smaller --dt helps if the integration, not the system, is unstable",
+              file=sys.stderr)
+    return EXIT_FAILURE if failed else EXIT_OK
+
+
+def _sweep(text: str):
+    """``a:b:n`` -> n delays from a to b [s] (inclusive)."""
+    from ..errors import SpecError
+
+    parts = text.split(":")
+    try:
+        a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3 or n < 1:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise SpecError(f"expected START:STOP:COUNT (e.g. 0:1:200), got {text!r}",
+                        key="--sweep-tau") from None
+    import numpy as np
+    return np.linspace(a, b, n)

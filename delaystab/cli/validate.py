@@ -1,0 +1,36 @@
+"""``delaystab validate``: simulations against the certificates and the spectrum (`delaystab.validate`)."""
+
+from __future__ import annotations
+
+import argparse
+
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, progress, values
+
+
+def add_parser(sub, common) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        parents=[common], name="validate", help="check simulations against the certificate and the exact spectrum",
+        description="Simulate the file's system at delays inside the certified range and beyond "
+                    "the exact margin (or at long delays when it is stable for every delay): the "
+                    "linear error DDE and, with robots, the full nonlinear arms, with a constant "
+                    "reference; compare the measured exponential rate of the distance to "
+                    "consensus (or of the state) with the spectral abscissa. Exit code 0 when "
+                    "everything agrees, 1 when not.",
+        epilog="example:\n  delaystab validate examples/self_delayed_ring.yaml",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="a network file (YAML), one delay")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
+    p.add_argument("--json", action="store_true")
+    return p
+
+
+def run(args) -> int:
+    from ..validate import validate
+
+    bar = progress(args, "validate: simulating")
+    try:
+        result = validate(args.file, values=values(args.set), progress=bar)
+    finally:
+        closing(bar)
+    emit(result, args)
+    return EXIT_OK if result.agrees else EXIT_NEGATIVE

@@ -1,0 +1,43 @@
+"""The text of ``delaystab certify``: `report_text` of a `Report` (`Report.to_text`).
+
+Delays in seconds, rounded as `Report.table` rounds them (certified upper ends down, lower
+ends up), so that no printed number claims more than is proven.
+"""
+
+from __future__ import annotations
+
+
+def report_text(report) -> str:
+    """What ``delaystab certify`` prints for `report` (a `Report`): the system, the exact
+    stability set, one table line per row (delays in s), the notes and the verdict."""
+    sysm = report.system
+    lines = [report.name]
+    consensus = sysm.reduction == "disagreement"
+    lines.append(f"  {sysm.full_states} states, nominal delay {report.nominal_text} s"
+                 + (f"; consensus mode: certifying the exact disagreement dynamics "
+                    f"({sysm.n} states); the consensus subspace "
+                    f"({sysm.consensus_dimension} states) is analysed on its own" if consensus else ""))
+    lines.append(f"  {report.exact_text()}")
+    lines += ["", f"  {'criterion':<22} {'kind':<18} {'certified h [s]':>16} {'exact [s]':>12} "
+              f"{'ratio':>8} {'verified':>9} {'solves':>7} {'seconds':>8}"]
+    for r in report.table():
+        lines.append(f"  {r['criterion']:<22} {r['kind']:<18} {r['h']:>16} {r['exact']:>12} "
+                     f"{r['ratio']:>8} {r['verified']:>9} {r['solves']:>7d} {r['seconds']:>8.2f}")
+        if r["from"] is not None:
+            lines.append(f"  {'':<22} {'':<18} {'from':>16} {r['from_text']:>12}")
+        if r["note"] and r["note"] != "not certified" and not r["capped"]:
+            lines.append(f"  {'':<22} {r['note']}")
+    lines.append("")
+    for note in report.notes:
+        lines.append(f"  note: {note}")
+    if any(r.capped for r in report.rows):
+        lines.append("  >= h: certified up to the search cap tau_max (--tau-max); the exact margin is infinite.")
+    lines.append("  kinds: range [0, h] = every constant delay up to h (the delay margin certificate); "
+                 "point h = that one delay (the literature's tables); all delays = delay-independent; "
+                 "tau(t) in [0, h] = every time-varying delay with the rate bound shown.")
+    if any(not r.applies for r in report.rows):
+        lines.append("  yes*: verified, but under an assumption the file does not make (see the "
+                     "note): not a certificate of the file's delay.")
+    lines.append("  Certified delays are printed rounded down, lower ends of [h1, h] rounded up.")
+    lines.append(f"Verdict: {report.verdict_text()}")
+    return "\n".join(lines)
