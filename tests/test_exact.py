@@ -15,7 +15,7 @@ ALL = sorted(EXAMPLES.rglob("*.yaml"))
 def test_exact_json_keys():
     r = exact(delaystab.derive(EXAMPLES / "benchmarks" / "gu_p192.yaml"))
     data = r.to_json()
-    for key in ["states", "consensus_dimension", "stable_at_tau0", "delay_independent",
+    for key in ["states", "consensus_dimension", "stable_at_zero", "delay_independent",
                 "delay_margin", "stable_intervals", "crossings", "spectral_abscissa",
                 "rightmost_roots"]:
         assert key in data
