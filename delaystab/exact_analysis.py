@@ -54,6 +54,11 @@ class ExactAnalysis:
     time_varying: bool = False
     seconds: dict = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        taus = ", ".join(_fmt(t, 6) for t in self.nominal_taus) or "none"
+        return (f"ExactAnalysis({self.name!r}, {self.states} states, delays [s]: {taus}: "
+                f"{self._summary()})")
+
     @property
     def several_delays(self) -> bool:
         return len(self.nominal_taus) > 1

@@ -140,3 +140,7 @@ def test_short_reprs():
     assert repr(num) == ("LinearDDE('Three cooperative 3-DOF arms (seed, section 6)', 9 states, "
                          "delays [s]: 0.4, consensus dimension 3)")
     assert "\n" not in repr(derive(GU).numeric())
+    from delaystab import exact
+    assert repr(exact(derive(GU).numeric())) == (
+        "ExactAnalysis('Gu, Kharitonov & Chen p. 192, stable for tau < 6.17258', 2 states, "
+        "delays [s]: 1: stable for delays below 6.172581371 s)")

@@ -256,6 +256,11 @@ class Report:
     #: verdict needs the consensus mode's convergence too)
     disagreement_by: str | None = None
 
+    def __repr__(self) -> str:
+        verdict = "certified" if self.nominal_certified else "NOT certified"
+        return (f"Report({self.name!r}, {len(self.rows)} rows, nominal delay {self.nominal_text} s "
+                f"{verdict})")
+
     @property
     def nominal_text(self) -> str:
         """The file's nominal (largest) delay [s] as given, exactly when it is a short decimal
