@@ -144,3 +144,17 @@ def test_short_reprs():
     assert repr(exact(derive(GU).numeric())) == (
         "ExactAnalysis('Gu, Kharitonov & Chen p. 192, stable for tau < 6.17258', 2 states, "
         "delays [s]: 1: stable for delays below 6.172581371 s)")
+
+
+def test_simulation_result_repr_and_json_of_a_blown_up_run():
+    from delaystab.sim.result import SimulationResult
+    t = np.linspace(0.0, 1.0, 3)
+    q = np.array([[[[0.1]], [[np.nan]], [[np.nan]]]])            # (S=1, R=3, p=1, n=1)
+    run = SimulationResult(name="x", kind="linear-dde", agents=("x",), dof=1, t=t, q=q, dq=q,
+                           u=q * np.nan, s=q * np.nan, q_d=np.zeros((3, 1)),
+                           dq_d=np.zeros((3, 1)), tau=None, status=np.array([1]), dt=0.5)
+    assert repr(run) == ("SimulationResult('x', linear-dde, 1 agents x 1 joints, 1 run, "
+                         "t = 0 .. 1 s, 3 records, 1 blew up)")
+    data = json.loads(dumps(run.to_json()))
+    assert data == run.to_json() and data["status"] == ["blew up"]
+    assert data["runs"][0]["blew_up_at"] == 0.5
