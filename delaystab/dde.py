@@ -116,7 +116,8 @@ class LinearDDE:
 
     def __repr__(self) -> str:
         delays = ", ".join(t.delay.label() for t in self.terms) or "none"
-        cons = f", consensus dimension {self.consensus_dimension}" if self.consensus_dimension else ""
+        c = self.consensus_dimension
+        cons = f", consensus dimension {c}" if c else ""
         name = f"{self.name!r}, " if self.name else ""
         return f"LinearDDE({name}{self.n_states} states, delays [s]: {delays}{cons})"
 

@@ -1,5 +1,6 @@
-"""``delaystab certify``: verified Lyapunov-Krasovskii certificates (`delaystab.lmi.certify`), written with
-``--out`` as a bundle (`delaystab.certificate_bundle`)."""
+"""``delaystab certify``: verified Lyapunov-Krasovskii certificates of delay margins [s]
+(`delaystab.lmi.certify`), written with ``--out`` as a bundle (`delaystab.certificate_bundle`).
+"""
 
 from __future__ import annotations
 

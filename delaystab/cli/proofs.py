@@ -1,4 +1,5 @@
-"""``delaystab proofs``: run the machine-checked derivations (`delaystab.proofs`) and print a checklist."""
+"""``delaystab proofs``: run the machine-checked derivations (`delaystab.proofs`) and print a
+checklist (or, with ``--json``, a list of their results)."""
 
 from __future__ import annotations
 

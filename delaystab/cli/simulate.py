@@ -1,4 +1,5 @@
-"""``delaystab simulate``: time-domain runs of the arms or the error DDE (`delaystab.sim.simulate`)."""
+"""``delaystab simulate``: time-domain runs of the arms or of the error DDE
+(`delaystab.sim.simulate`; times and delays in s)."""
 
 from __future__ import annotations
 

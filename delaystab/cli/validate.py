@@ -1,4 +1,5 @@
-"""``delaystab validate``: simulations against the certificates and the spectrum (`delaystab.validate`)."""
+"""``delaystab validate``: simulations against the certificates and the exact spectrum
+(`delaystab.validate`; delays in s, rates in 1/s)."""
 
 from __future__ import annotations
 
