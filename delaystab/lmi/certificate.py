@@ -20,6 +20,7 @@ import numpy as np
 
 from .._version import __version__
 from ..errors import CertificationError
+from ..jsonio import jsonable
 from ..kernel import FORMAT, Model, Result
 from ..kernel import check as _check
 from ..kernel import theorem as _theorem
@@ -154,8 +155,10 @@ class Certificate:
         return certificate_html(self)
 
     def save(self, path) -> None:
+        """Write this certificate alone (strict JSON through `delaystab.jsonio`; a bundle of
+        several: `delaystab.certificate_bundle.write_bundle`)."""
         with open(path, "w", encoding="utf-8") as f:
-            json.dump(self.to_json(), f, indent=1)
+            json.dump(jsonable(self.to_json()), f, indent=1)
 
 
 def _round_up(x: float, digits: int = 10) -> Fraction:
