@@ -10,7 +10,8 @@ then ``stderr_last_line`` says why). ``run --text DIR``: the same commands witho
 
 ``compare BEFORE AFTER``: print, per file, the keys only in one side, and the values that
 differ (numbers compared with a relative tolerance, 1e-9 by default; ``inf`` written as null
-in one side and as a string in the other is shown as a value difference).
+in one side and as a string in the other is shown as a value difference); for ``--text``
+recordings the lines that differ.
 
 Run:  python benchmarks/json_outputs.py run /work/logs/json_after [--timeout 600]
       python benchmarks/json_outputs.py compare /work/logs/json_before /work/logs/json_after
@@ -96,6 +97,12 @@ def _differences(a, b, path: str, rtol: float, out: list[str]) -> None:
             return
         for i, (x, y) in enumerate(zip(a, b)):
             _differences(x, y, f"{path}[{i}]", rtol, out)
+        return
+    if isinstance(a, str) and isinstance(b, str) and "\n" in a + b:      # a --text recording
+        import difflib
+        diff = [line for line in difflib.unified_diff(a.splitlines(), b.splitlines(), lineterm="",
+                                                      n=0) if not line.startswith(("---", "+++", "@@"))]
+        out.extend(f"  {path} {line}" for line in diff)
         return
     num = (int, float)
     if isinstance(a, num) and isinstance(b, num) and not isinstance(a, bool) \
