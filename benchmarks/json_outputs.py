@@ -84,11 +84,11 @@ def run(out: Path, timeout: float, only: list[str] | None, text: bool = False) -
 
 def _differences(a, b, path: str, rtol: float, out: list[str]) -> None:
     if isinstance(a, dict) and isinstance(b, dict):
-        for k in a.keys() - b.keys():
+        for k in sorted(a.keys() - b.keys()):
             out.append(f"  {path}.{k}: only before")
-        for k in b.keys() - a.keys():
+        for k in sorted(b.keys() - a.keys()):
             out.append(f"  {path}.{k}: only after")
-        for k in a.keys() & b.keys():
+        for k in sorted(a.keys() & b.keys()):
             _differences(a[k], b[k], f"{path}.{k}", rtol, out)
         return
     if isinstance(a, list) and isinstance(b, list):
@@ -146,7 +146,7 @@ def compare(before: Path, after: Path, rtol: float) -> int:
         if out:
             changed += 1
             print(f"{name}:")
-            print("\n".join(sorted(out)))
+            print("\n".join(out))
     print(f"{len(names)} files, {changed} with differences (timings ignored)")
     return 0
 
