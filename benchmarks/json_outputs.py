@@ -24,6 +24,7 @@ import argparse
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import time
@@ -118,7 +119,17 @@ def _differences(a, b, path: str, rtol: float, out: list[str]) -> None:
 TIMINGS = {"seconds", "integrate", "kernel", "compiled"}
 
 
+#: in texts: certify's seconds column (the last, %.2f) and simulate's timing line
+TEXT_TIMINGS = [(re.compile(r"\s+\d+\.\d\d$", re.M), " <s>"),
+                (re.compile(r"(kernel|integration) [0-9.e+-]+ s"), r"\1 <s>"),
+                (re.compile(r"real-time factor [0-9.e+-]+"), "real-time factor <x>")]
+
+
 def _drop_timings(x):
+    if isinstance(x, str):
+        for pattern, repl in TEXT_TIMINGS:
+            x = pattern.sub(repl, x)
+        return x
     if isinstance(x, dict):
         return {k: _drop_timings(v) for k, v in x.items() if k not in TIMINGS}
     if isinstance(x, list):
@@ -147,7 +158,9 @@ def compare(before: Path, after: Path, rtol: float) -> int:
             changed += 1
             print(f"{name}:")
             print("\n".join(out))
-    print(f"{len(names)} files, {changed} with differences (timings ignored)")
+    print(f"{len(names)} files, {changed} with differences (timings ignored: the keys "
+          f"{', '.join(sorted(TIMINGS))}; in texts certify's seconds column and simulate's "
+          "timing line)")
     return 0
 
 
