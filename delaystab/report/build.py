@@ -146,16 +146,13 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     analysis = exact(num, pade=num.n_states <= 30, gains=True)
     curve = abscissa_curve(num, analysis)
     data.figures["chart"] = png_data_uri(stability_figure(analysis, curve))
-    ex = analysis.to_json()
-    for c in ex.get("crossings", []):
-        c["direction_text"] = {1: "into the right half-plane", -1: "back to the left half-plane",
-                               0: "touching (no change)"}.get(c["direction"], str(c["direction"]))
-    for g in ex.get("peak_gains", []):
-        g["peak"] = g["value"]
+    ex = analysis.to_json()                 # as `delaystab exact --json` prints it, unchanged
+    words = {1: "into the right half-plane", -1: "back to the left half-plane",
+             0: "touching (no change)"}
+    crossings = [dict(c, direction_text=words.get(c["direction"], str(c["direction"])))
+                 for c in ex.get("crossings", [])]
     data.sections["gains"] = _gains(num, spec, ex.get("peak_gains", []))
-    for p in ex.get("pade", []):
-        p["margin"] = p["delay_margin"]
-    data.sections["exact"] = {"summary": analysis.summary(), "json": ex,
+    data.sections["exact"] = {"summary": analysis.summary(), "json": ex, "crossings": crossings,
                               "spectrum_verdict": analysis.spectrum.verdict}
     seconds["exact"] = time.perf_counter() - t0
 

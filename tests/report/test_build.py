@@ -71,6 +71,10 @@ def test_verdict_and_numbers_agree_with_the_analyses(gu):
     assert "Certified" in data.verdict
     exact = data.sections["exact"]["json"]
     assert exact["delay_margin"] == pytest.approx(6.1725814, abs=1e-6)
+    # the JSON shown is `delaystab exact --json`'s: no key added by the report
+    assert all("direction_text" not in c for c in exact["crossings"])
+    assert all("margin" not in p for p in exact.get("pade", []))
+    assert all("peak" not in g for g in exact.get("peak_gains", []))
     rows = data.sections["certify"]["rows"]
     certified = [float(r["h"]) for r in rows if r["verified"] == "yes"]
     assert len(certified) >= 6
