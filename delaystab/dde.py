@@ -115,7 +115,7 @@ class LinearDDE:
     name: str = ""
 
     def __repr__(self) -> str:
-        delays = ", ".join(t.delay.label() for t in self.terms) or "none"
+        delays = "; ".join(t.delay.label() for t in self.terms) or "none"
         c = self.consensus_dimension
         cons = f", consensus dimension {c}" if c else ""
         name = f"{self.name!r}, " if self.name else ""

@@ -140,6 +140,9 @@ def test_short_reprs():
     assert repr(num) == ("LinearDDE('Three cooperative 3-DOF arms (seed, section 6)', 9 states, "
                          "delays [s]: 0.4, consensus dimension 3)")
     assert "\n" not in repr(derive(GU).numeric())
+    assert repr(derive(EXAMPLES / "symbolic_ring.yaml")) == (
+        "ErrorDDE('Cross-coupled ring of four 1-DOF agents, weight a, delay h', network, "
+        "4 states, delays [s]: h, free parameters a, h)")
     from delaystab import exact
     assert repr(exact(derive(GU).numeric())) == (
         "ExactAnalysis('Gu, Kharitonov & Chen p. 192, stable for tau < 6.17258', 2 states, "

@@ -94,6 +94,12 @@ class ErrorDDE:
     values: dict = field(default_factory=dict)
     parameters: tuple[str, ...] = ()
 
+    def __repr__(self) -> str:
+        delays = "; ".join(t.delay.label() for t in self.terms) or "none"
+        free = self.free_parameters
+        return (f"ErrorDDE({self.name!r}, {self.kind}, {self.n_states} states, delays [s]: "
+                f"{delays}" + (f", free parameters {', '.join(free)}" if free else "") + ")")
+
     @property
     def kind(self) -> str:
         return "network" if isinstance(self.spec, Network) else "system"
