@@ -34,7 +34,7 @@ from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exa
                      time_varying_rows)
 from .result import (ClaimKind, ConsensusMode, Report, Row, home_window, row_label,
                      sound_intervals)
-from .search import RTOL, fmt_down, fmt_exact, fmt_up, rational
+from .search import AUTO_SCS_ROWS, RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
 from . import multiple_delay
 from .system import CertSystem, cert_system, consensus_block
 
@@ -50,6 +50,11 @@ DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
 DEFAULT_SEVERAL = (("delay-independent", None), ("jensen", None),
                    ("coupled-bessel-legendre", 1), ("coupled-bessel-legendre", 2),
                    ("coupled-bessel-legendre", 3))
+#: The default table for several delays runs a (method, order) only while its largest matrix
+#: inequality has at most this many rows (`search.AUTO_SCS_ROWS`, Clarabel's range): one
+#: solve of the coupled criterion at 6 states, 3 pieces and order 1 (42 rows) takes about
+#: 3 s, at order 2 (60 rows) about 15 s, and a table needs dozens (benchmarks/several_delays.py).
+SEVERAL_MAX_ROWS = AUTO_SCS_ROWS
 #: The default table stops raising the order for a kind of claim once a certificate of that
 #: kind is within this (relative) of the exact margin.
 TIGHT = 1e-4
@@ -59,7 +64,7 @@ MAX_OTHER_WINDOWS = 3
 
 def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
-            rate="file", l2: bool = False, progress=None) -> Report:
+            rate="file", l2: bool = False, progress=None, exact=None) -> Report:
     """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
 
     Parameters
@@ -79,6 +84,10 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         delay (then the margin says nothing), with alpha half the exact rate at the nominal
         delay.
     progress: called with (the row just finished, fraction of the planned rows done).
+    exact: the exact stability set already computed for this system (a `DelayStability`,
+        or an `ExactAnalysis` holding one, e.g. from `delaystab.exact`): used instead of
+        computing it again when it is the set of the very system certified (same delays,
+        no reduction to the disagreement, examined at least up to the search cap).
     """
     t_start = time.perf_counter()
     explicit = explicit_consensus(source)
@@ -88,20 +97,24 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         if explicit is None:
             raise
         return _lasalle_only(source, explicit, t_start)
-    exact = stability_intervals(linear(system), check=False)
     c_max = float(system.tau_max)
     if tau_max is None:
         tau_max = max(10.0, 10.0 * c_max)
     cap = tau_max / c_max
+    exact = _reusable(exact, system, cap) or stability_intervals(linear(system), check=False)
     file_tv = next((tv for tv in system.time_varying if tv is not None), None)
     if kinds is None:
         kinds = ("range", "point") + (("time-varying",) if file_tv else ())
     kinds_asked = tuple(kinds)
     rate, rate_applies, rate_note = rate_bound(rate, file_tv)
     default = methods is None
+    too_large = []
     if methods is None:
         several = len(system.delays) > 1 and multiple_delay.pieces(system) is not None
         methods = DEFAULT_SEVERAL if several else DEFAULT
+        if several:
+            too_large = [(m, o) for m, o in methods if program_rows(system, m, o) > SEVERAL_MAX_ROWS]
+            methods = tuple(mo for mo in methods if mo not in too_large)
     skipped, tight = [], []
     rows = [] if explicit is None else [explicit]
     delay_dependent = [(m, o) for m, o in methods if m != "delay-independent"]
@@ -151,7 +164,11 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
                 finished.append(1)
                 tight.append(f"{row_label(method, order)} ({kind})")
                 continue
-            row = search_window(system, method, order, kind, exact, cap, solver, rtol)
+            rng = done.get("range")
+            inside = (rng.certificate.factors if kind == "point" and rng is not None
+                      and rng.certificate is not None else None)
+            row = search_window(system, method, order, kind, exact, cap, solver, rtol,
+                                inside=inside)
             if isinstance(row, tuple):
                 row, done["lowest"] = row
                 add([row, done["lowest"]])
@@ -204,6 +221,10 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         notes.append(rate_note)
     if decay_note:
         notes.append(decay_note)
+    if too_large:
+        notes.append(f"{', '.join(row_label(m, o) for m, o in too_large)}: not run by default "
+                     f"(matrix inequalities over {SEVERAL_MAX_ROWS} rows: minutes per solve "
+                     "with several delays); ask for one with --method")
     if tight:
         notes.append(f"{', '.join(tight)}: not searched, since a lower order already "
                      f"certifies within {TIGHT:g} (relative) of the exact margin; ask for it "
@@ -262,6 +283,16 @@ def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
     windows.sort(key=lambda w: abs(w[0] - home[0]))
     return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w)
             for w in windows[:MAX_OTHER_WINDOWS]]
+
+
+def _reusable(exact, system: CertSystem, cap: float):
+    """``exact`` (a `DelayStability`, or a result with one in ``.stability``) when it is the
+    stability set of ``system`` itself along the same ray up to ``cap`` at least; else None."""
+    exact = getattr(exact, "stability", exact)
+    if exact is None or system.reduction != "none":
+        return None
+    same_ray = tuple(float(c) for c in exact.ray) == tuple(float(c) for c in system.delays)
+    return exact if same_ray and exact.scale_max >= cap * (1 - 1e-12) else None
 
 
 def _covering(rows, file_tv, full: bool) -> str | None:
