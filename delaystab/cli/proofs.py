@@ -32,20 +32,8 @@ def run(args) -> int:
     import time
 
     from .. import proofs
-    from ..errors import SpecError
 
-    modules = [proofs.load(name) for name in proofs.MODULES]
-    if args.ids:
-        def names(m):
-            return m.ID, m.ID.split("-", 1)[0], m.__name__.rsplit(".", 1)[1]
-
-        chosen = [m for m in modules if any(k in names(m) for k in args.ids)]
-        known = {k for m in chosen for k in names(m)}
-        unknown = [k for k in args.ids if k not in known]
-        if unknown:
-            raise SpecError(f"unknown proof {unknown[0]!r} (known: "
-                            f"{', '.join(m.ID for m in modules)})", key="proofs")
-        modules = chosen
+    modules = proofs.select(args.ids)               # SpecError for an unknown id
     results, failed, broken = [], 0, 0
     for module in modules:
         start = time.perf_counter()
