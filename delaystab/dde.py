@@ -23,6 +23,7 @@ import numpy as np
 from .delay import Delay
 from .errors import SpecError
 from .jsonio import jsonable
+from .wording import count
 
 #: Relative tolerance on singular values for the numeric kernel of A + sum B_k.
 KERNEL_RTOL = 1e-11
@@ -119,7 +120,7 @@ class LinearDDE:
         c = self.consensus_dimension
         cons = f", consensus dimension {c}" if c else ""
         name = f"{self.name!r}, " if self.name else ""
-        return f"LinearDDE({name}{self.n_states} states, delays [s]: {delays}{cons})"
+        return f"LinearDDE({name}{count(self.n_states, 'state')}, delays [s]: {delays}{cons})"
 
     def __post_init__(self):
         set_ = object.__setattr__

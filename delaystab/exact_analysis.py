@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from threadpoolctl import threadpool_limits
 
 from .crossings import DelayStability, stability_intervals
+from .wording import count
 from .errors import AnalysisError, SpecError
 from .jsonio import jsonable
 from .dde import LinearDDE
@@ -185,11 +186,12 @@ class ExactAnalysis:
         r = self
         sp, st = r.spectrum, r.stability
         taus = ", ".join(_fmt(t, 6) for t in r.nominal_taus)
-        lines = [r.name, f"  {r.states} states, delays [s]: {taus}"
+        lines = [r.name, f"  {count(r.states, 'state')}, "
+                 f"{'delays' if len(r.nominal_taus) > 1 else 'delay'} [s]: {taus}"
                  + ("  (time-varying delays analysed as constant, at their upper bound)"
                     if r.time_varying else "")]
         lines += ["", f"Verdict: {r.summary()}."]
-        lines += ["", f"At the delays {taus} s: {sp.verdict}"]
+        lines += ["", f"At the delay{'s' if len(r.nominal_taus) > 1 else ''} {taus} s: {sp.verdict}"]
         if sp.zero_roots:
             lines.append(f"  zero root of multiplicity {sp.zero_roots} (the consensus mode, for every "
                          f"delay), {'semisimple' if sp.zero_root_semisimple else 'NOT semisimple'}; "
@@ -208,7 +210,9 @@ class ExactAnalysis:
                 lines.append(f"Stable for every value of {what}: no root crosses the imaginary "
                              "axis (the crossing frequencies were searched over a whole period).")
             else:
-                lines.append(f"Delay margin of {what}: {_fmt(st.delay_margin)} s"
+                of = " of the largest delay (all delays scaled together)" if several else ""
+                zero = " (unstable without delay)" if st.delay_margin == 0 else ""
+                lines.append(f"Delay margin{of}: {_fmt(st.delay_margin)} s{zero}"
                              + (f" (ray factor {_fmt(st.margin_scale)})" if several else ""))
                 ints = ", ".join(f"[{_fmt(lo)}, {_fmt(hi)})" if lo == 0 else f"({_fmt(lo)}, {_fmt(hi)})"
                                  for lo, hi in st.intervals_tau()) or "none"

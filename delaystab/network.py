@@ -19,6 +19,7 @@ import sympy as sp
 
 from .delay import Delay
 from .sim.setup import Setup
+from .wording import count
 
 #: Coupling schemes (seed eq. 8 is the first):
 #: cross-coupled  zeta2_i = sum_j Lambda_ij (q_i(t) - q_j(t - tau_ij))
@@ -72,8 +73,9 @@ class Network:
     def __repr__(self) -> str:
         pinned = f", {len(self.pinning)} pinned" if self.pinning else ""
         delay = "" if self.delay is None else f", delay {self.delay.label()} s"
-        return (f"Network({self.name!r}, {len(self.agents)} agents x {self.dof} joints, "
-                f"{len(self.edges)} edges, {self.scheme}{pinned}{delay})")
+        return (f"Network({self.name!r}, {count(len(self.agents), 'agent')} x "
+                f"{count(self.dof, 'joint')}, {count(len(self.edges), 'edge')}, "
+                f"{self.scheme}{pinned}{delay})")
 
     @property
     def n_states(self) -> int:

@@ -156,7 +156,7 @@ def test_simulation_result_repr_and_json_of_a_blown_up_run():
     run = SimulationResult(name="x", kind="linear-dde", agents=("x",), dof=1, t=t, q=q, dq=q,
                            u=q * np.nan, s=q * np.nan, q_d=np.zeros((3, 1)),
                            dq_d=np.zeros((3, 1)), tau=None, status=np.array([1]), dt=0.5)
-    assert repr(run) == ("SimulationResult('x', linear-dde, 1 agents x 1 joints, 1 run, "
+    assert repr(run) == ("SimulationResult('x', linear-dde, 1 agent x 1 joint, 1 run, "
                          "t = 0 .. 1 s, 3 records, 1 blew up)")
     data = json.loads(dumps(run.to_json()))
     assert data == run.to_json() and data["status"] == ["blew up"]

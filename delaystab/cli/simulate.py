@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .common import EXIT_FAILURE, EXIT_OK, closing, emit, progress, load, values
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, progress, load, values
 
 
 def add_parser(sub, common) -> argparse.ArgumentParser:
@@ -19,7 +19,8 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                "  delaystab simulate examples/paper_three_arms.yaml --sweep-tau 0:1:200 "
                "--record-dt 0.01 --out sweep.npz\n"
                "  delaystab simulate examples/paper_three_arms.yaml --linear --out zeta.csv\n"
-               "exit codes: 0 ok, 2 bad input, 3 a run blew up (see the message)",
+               "exit codes: 0 every run reached t_end, 1 a run blew up (see the message), "
+               "2 bad input",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("file", help="a network file (YAML)")
     p.add_argument("--tau", type=float, metavar="X", help="one constant delay [s] for every edge")
@@ -67,7 +68,7 @@ def run(args) -> int:
               f"(a state left |x| <= {bound:g} or became NaN); outputs after that "
               "are NaN. A smaller --dt helps if the integration, not the system, is unstable",
               file=sys.stderr)
-    return EXIT_FAILURE if failed else EXIT_OK
+    return EXIT_NEGATIVE if failed else EXIT_OK      # a diverging run is an answer
 
 
 def _sweep(text: str):

@@ -6,6 +6,8 @@ ends up), so that no printed number claims more than is proven.
 
 from __future__ import annotations
 
+from ..wording import count
+
 
 def report_text(report) -> str:
     """What ``delaystab certify`` prints for `report` (a `Report`): the system, the exact
@@ -13,10 +15,10 @@ def report_text(report) -> str:
     sysm = report.system
     lines = [report.name]
     consensus = sysm.reduction == "disagreement"
-    lines.append(f"  {sysm.full_states} states, nominal delay {report.nominal_text} s"
+    lines.append(f"  {count(sysm.full_states, 'state')}, nominal delay {report.nominal_text} s"
                  + (f"; consensus mode: certifying the exact disagreement dynamics "
-                    f"({sysm.n} states); the consensus subspace "
-                    f"({sysm.consensus_dimension} states) is analysed on its own" if consensus else ""))
+                    f"({count(sysm.n, 'state')}); the consensus subspace "
+                    f"({count(sysm.consensus_dimension, 'state')}) is analysed on its own" if consensus else ""))
     lines.append(f"  {report.exact_text()}")
     lines += ["", f"  {'criterion':<22} {'kind':<18} {'certified h [s]':>16} {'exact [s]':>12} "
               f"{'ratio':>8} {'verified':>9} {'solves':>7} {'seconds':>8}"]

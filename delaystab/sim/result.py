@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..jsonio import jsonable
+from ..wording import count
 
 KINDS = ("closed-loop", "linear-error-dde", "linear-dde")
 
@@ -57,10 +58,10 @@ class SimulationResult:
     seconds: dict = field(default_factory=dict)
 
     def __repr__(self) -> str:
-        runs = f"{self.n_scenarios} runs" if self.n_scenarios > 1 else "1 run"
+        runs = count(self.n_scenarios, "run")
         blew = int(np.count_nonzero(self.blew_up))
-        return (f"SimulationResult({self.name!r}, {self.kind}, {len(self.agents)} agents x "
-                f"{self.dof} joints, {runs}, t = {self.t[0]:g} .. {self.t[-1]:g} s, "
+        return (f"SimulationResult({self.name!r}, {self.kind}, {count(len(self.agents), 'agent')} x "
+                f"{count(self.dof, 'joint')}, {runs}, t = {self.t[0]:g} .. {self.t[-1]:g} s, "
                 f"{len(self.t)} records" + (f", {blew} blew up" if blew else "") + ")")
 
     @property
@@ -129,7 +130,7 @@ class SimulationResult:
             "agents": list(self.agents), "dof": self.dof, "dt": self.dt,
             "records": len(self.t), "scenarios": self.n_scenarios,
             "tau": None if self.tau is None else self.tau.tolist(),
-            "status": ["blew up" if k >= 0 else "ok" for k in self.status],
+            "status": ["blew up" if k >= 0 else "reached t_end" for k in self.status],
             "runs": [self.summary(k) for k in range(self.n_scenarios)],
             "seconds": dict(self.seconds),
         })
@@ -143,7 +144,7 @@ class SimulationResult:
                 "linear-error-dde": "linear error DDE (sliding phase)",
                 "linear-dde": "raw linear DDE, history x = 1"}[result.kind]
         lines.append(f"{result.name}: {what}")
-        lines.append(f"  {len(result.agents)} agents x {result.dof} joints, t = {result.t[0]:g} .. "
+        lines.append(f"  {count(len(result.agents), 'agent')} x {count(result.dof, 'joint')}, t = {result.t[0]:g} .. "
                      f"{result.t[-1]:g} s, dt = {result.dt:g} s, {len(result.t)} records")
         if result.n_scenarios == 1:
             sm = result.summary(0)
@@ -170,7 +171,7 @@ class SimulationResult:
                          f"{'tail disagreement':>18}")
             for b in range(result.n_scenarios):
                 sm = result.summary(b)
-                status = "ok" if result.status[b] < 0 else f"t={sm['blew_up_at']:.3g}"
+                status = "to t_end" if result.status[b] < 0 else f"t={sm['blew_up_at']:.3g}"
                 tail_z = sm["tail_tracking_error"]
                 tail_d = sm["tail_disagreement"]
                 lines.append(f"  {result.tau[b]:>9.4g} {status:>10} "

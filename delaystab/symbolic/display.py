@@ -7,6 +7,7 @@ import sympy as sp
 
 from ..delay import Delay, format_value
 from ..network import Network
+from ..wording import count
 
 FULL_MATRIX_LIMIT = 12   # print whole matrices in text up to this many states
 
@@ -82,11 +83,11 @@ def text(dde) -> str:
     if dde.values:
         lines.append("  values: " + ", ".join(f"{k}={format_value(v)}" for k, v in dde.values.items()))
     if isinstance(spec, Network):
-        joints = "joint" if spec.dof == 1 else "joints"
-        lines.append(f"  network: {len(spec.agents)} agents x {spec.dof} {joints} = {dde.n_states} "
-                     f"states (zeta = q - q_d), scheme {spec.scheme}, {len(spec.edges)} edges")
+        lines.append(f"  network: {count(len(spec.agents), 'agent')} x {count(spec.dof, 'joint')} "
+                     f"= {count(dde.n_states, 'state')} (zeta = q - q_d), scheme {spec.scheme}, "
+                     f"{count(len(spec.edges), 'edge')}")
     else:
-        lines.append(f"  raw linear DDE: {dde.n_states} states")
+        lines.append(f"  raw linear DDE: {count(dde.n_states, 'state')}")
     eq = "x'(t) = A x(t)" if dde.kind == "system" else "zeta'(t) = A zeta(t)"
     var = "x" if dde.kind == "system" else "zeta"
     for k, t in enumerate(dde.terms):
@@ -165,7 +166,8 @@ def text(dde) -> str:
         for k, t in enumerate(dde.terms):
             lines += [f"  B{k + 1} (delay {t.delay.label()}) ="] + _matrix_text(t.B, "    ")
     else:
-        lines += ["", f"({dde.n_states} states: use --json or --latex for the full matrices)"]
+        lines += ["", f"({count(dde.n_states, 'state')}: use --json or --latex for the full "
+                  "matrices)"]
 
     notes_ = notes(dde)
     if notes_:

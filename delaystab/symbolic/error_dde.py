@@ -47,6 +47,7 @@ from ..delay import Delay
 from ..errors import InternalError, SpecError
 from ..network import Network
 from ..raw_system import RawSystem
+from ..wording import count
 
 
 @dataclass(frozen=True)
@@ -97,7 +98,7 @@ class ErrorDDE:
     def __repr__(self) -> str:
         delays = "; ".join(t.delay.label() for t in self.terms) or "none"
         free = self.free_parameters
-        return (f"ErrorDDE({self.name!r}, {self.kind}, {self.n_states} states, delays [s]: "
+        return (f"ErrorDDE({self.name!r}, {self.kind}, {count(self.n_states, 'state')}, delays [s]: "
                 f"{delays}" + (f", free parameters {', '.join(free)}" if free else "") + ")")
 
     @property

@@ -88,11 +88,11 @@ def test_linear_option(capsys):
     assert data["kind"] == "linear-error-dde"
 
 
-def test_blow_up_exits_3(tmp_path, capsys):
+def test_blow_up_exits_1(tmp_path, capsys):
     """An unstable raw DDE (x' = 0.5 x - x(t - tau) with a long delay grows)."""
     f = tmp_path / "unstable.yaml"
     f.write_text("system:\n  A: [[0.5]]\n  delays: [{B: [[-1]], tau: 3.0}]\n")
-    assert main(["simulate", str(f), "--t-end", "100", "--dt", "0.01", "--quiet"]) == 3
+    assert main(["simulate", str(f), "--t-end", "100", "--dt", "0.01", "--quiet"]) == 1
     err = capsys.readouterr().err
     assert "the run blew up at t =" in err and "Traceback" not in err
 
