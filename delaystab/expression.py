@@ -80,11 +80,11 @@ def parse(value, *, allow_time: bool = False, declared=None) -> sp.Expr:
         with a message naming the problem (the caller adds file and key).
     """
     if isinstance(value, bool) or value is None:
-        raise SpecError(f"expected a number or an expression, got {_show(value)}")
+        raise SpecError(f"expected a number or an expression, got {show(value)}")
     if isinstance(value, (int, float)):
         return number(value)
     if not isinstance(value, str):
-        raise SpecError(f"expected a number or an expression, got {_show(value)}")
+        raise SpecError(f"expected a number or an expression, got {show(value)}")
     text = value.strip()
     if not text:
         raise SpecError("empty expression")
@@ -167,7 +167,7 @@ def undeclared(name: str, text: str, declared) -> str:
 def name_problem(name) -> str | None:
     """Why ``name`` cannot be declared as a parameter (None when it can)."""
     if isinstance(name, bool) or not isinstance(name, str):
-        return f"a parameter's name must be a string, got {_show(name)}"
+        return f"a parameter's name must be a string, got {show(name)}"
     if name in _FUNCTIONS:
         return f"{name!r} is a function (sqrt, sin, ...) and cannot name a parameter"
     if name in _CONSTANTS:
@@ -200,7 +200,9 @@ def parse_assignment(text: str) -> tuple[str, sp.Rational | sp.Expr]:
     return name, value
 
 
-def _show(value) -> str:
+def show(value) -> str:
+    """A YAML value as an error message names it ("nothing (null)", "a mapping", "a list",
+    the value itself)."""
     if value is None:
         return "nothing (null)"
     if isinstance(value, bool):
@@ -209,4 +211,6 @@ def _show(value) -> str:
         return "a mapping"
     if isinstance(value, list):
         return "a list"
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
     return repr(value)

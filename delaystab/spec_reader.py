@@ -17,6 +17,7 @@ import sympy as sp
 
 from . import expression
 from .delay import Delay, format_value
+from .expression import show
 from .errors import SpecError
 
 
@@ -195,15 +196,3 @@ def describe_rows(value) -> str:
     return f"{len(value)} rows of lengths " + "/".join(str(n) for n in lengths)
 
 
-def show(value) -> str:
-    if value is None:
-        return "nothing (null)"
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    return repr(value)
