@@ -13,8 +13,8 @@ differ (numbers compared with a relative tolerance, 1e-9 by default; ``inf`` wri
 in one side and as a string in the other is shown as a value difference); for ``--text``
 recordings the lines that differ.
 
-Run:  python benchmarks/json_outputs.py run /work/logs/json_after [--timeout 600]
-      python benchmarks/json_outputs.py compare /work/logs/json_before /work/logs/json_after
+Run:  python benchmarks/json_outputs.py run /tmp/json_after [--timeout 600]
+      python benchmarks/json_outputs.py compare /tmp/json_before /tmp/json_after
 The command line is run as ``python -m delaystab`` with this checkout first on PYTHONPATH.
 """
 

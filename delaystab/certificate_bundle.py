@@ -76,8 +76,14 @@ class BundleVerification:
         return (bool(self.results) and all(r.proven for r in self.results)
                 and not any(self.mismatches))
 
+    @property
+    def ok(self) -> bool:
+        """The verdict every command's result has under this name (and its JSON as ``ok``):
+        true exactly when the command exits 0. Here: every certificate proven (`proven`)."""
+        return self.proven
+
     def to_json(self) -> dict:
-        return jsonable({"proven": self.proven, "model": self.model, "certificates": [
+        return jsonable({"ok": self.ok, "proven": self.proven, "model": self.model, "certificates": [
             dict(r.to_json(), model_mismatch=d) for r, d in zip(self.results, self.mismatches)]})
 
     def to_text(self, verbose: bool = False) -> str:

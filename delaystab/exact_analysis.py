@@ -68,6 +68,12 @@ class ExactAnalysis:
     def nominal_stable(self) -> bool:
         return self.spectrum.stable
 
+    @property
+    def ok(self) -> bool:
+        """The verdict every command's result has under this name (and its JSON as ``ok``):
+        true exactly when the command exits 0. Here: asymptotically stable at the nominal delays."""
+        return bool(self.spectrum.stable)
+
     # the headline numbers as attributes (the JSON is flat too)
     @property
     def spectral_abscissa(self) -> float:
@@ -135,6 +141,7 @@ class ExactAnalysis:
     def to_json(self) -> dict:
         sp, st = self.spectrum, self.stability
         out = {
+            "ok": self.ok,
             "name": self.name,
             "states": self.states,
             "consensus_dimension": self.consensus_dimension,

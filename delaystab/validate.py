@@ -62,9 +62,15 @@ class Validation:
     def agrees(self) -> bool:
         return all(c.agrees for c in self.checks)
 
+    @property
+    def ok(self) -> bool:
+        """The verdict every command's result has under this name (and its JSON as ``ok``):
+        true exactly when the command exits 0. Here: every simulation agrees with the analyses' claims."""
+        return self.agrees
+
     def to_json(self) -> dict:
         """Through `delaystab.jsonio` (``exact_delay_margin`` null: unbounded)."""
-        return jsonable({"name": self.name, "agrees": self.agrees,
+        return jsonable({"ok": self.ok, "name": self.name, "agrees": self.agrees,
                          "certified_interval": self.certified, "exact_delay_margin": self.margin,
                          "measure": self.measure, "checks": [c.to_json() for c in self.checks],
                          "notes": list(self.notes), "seconds": self.seconds})

@@ -161,3 +161,24 @@ def test_simulation_result_repr_and_json_of_a_blown_up_run():
     data = json.loads(dumps(run.to_json()))
     assert data == run.to_json() and data["status"] == ["blew up"]
     assert data["runs"][0]["blew_up_at"] == 0.5
+
+
+@pytest.mark.parametrize("args, code", [
+    (["exact", "benchmarks/gu_p192.yaml"], 0),
+    (["exact", "benchmarks/gu_p193.yaml", "--tau", "0.05"], 1),        # unstable there
+    (["certify", "benchmarks/gu_p192.yaml", "--method", "jensen"], 0),
+    (["certify", "benchmarks/gu_p193.yaml", "--method", "delay-independent"], 1),
+])
+def test_every_verdict_is_ok_and_it_is_the_exit_code(args, capsys, code):
+    """One verdict key across commands: ``ok`` in the JSON, true exactly when the command
+    exits 0 (the result objects have it as an attribute too)."""
+    data = _cli_json([args[0], str(EXAMPLES / args[1]), *args[2:], "--json"], capsys, code)
+    assert data["ok"] is (code == 0)
+
+
+def test_simulate_ok_is_false_when_a_run_blows_up(tmp_path, capsys):
+    f = tmp_path / "unstable.yaml"
+    f.write_text("system:\n  A: [[0.5]]\n  delays: [{B: [[-1]], tau: 3.0}]\n")
+    data = _cli_json(["simulate", str(f), "--t-end", "100", "--dt", "0.01", "--json", "--quiet"],
+                     capsys, 1)
+    assert data["ok"] is False and data["status"] == ["blew up"]

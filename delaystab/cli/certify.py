@@ -100,4 +100,4 @@ def run(args) -> int:
     emit(report, args)
     if args.out and not args.json:
         print(f"Certificates written to {args.out} (re-check: delaystab verify {args.out}).")
-    return EXIT_OK if report.nominal_certified else EXIT_NEGATIVE
+    return EXIT_OK if report.ok else EXIT_NEGATIVE

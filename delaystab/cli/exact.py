@@ -69,7 +69,7 @@ def run(args) -> int:
         with threadpool_limits(limits=1, user_api="blas"):     # as the analysis itself
             _plot(args, spec, symbolic, dde, result)
     emit(result, args)
-    return EXIT_OK if result.nominal_stable else EXIT_NEGATIVE
+    return EXIT_OK if result.ok else EXIT_NEGATIVE
 
 
 def _plot(args, spec, symbolic, dde, result):

@@ -33,7 +33,7 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                    help="skip the long simulations (nonlinear arms and validation)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
     p.add_argument("--json", action="store_true",
-                   help='print {"file", "out", "pdf", "verdict", "verdict_ok", "seconds", "bytes"}')
+                   help='print {"ok", "file", "out", "pdf", "verdict", "verdict_ok", "seconds", "bytes"}')
     return p
 
 
@@ -71,7 +71,7 @@ def run(args) -> int:
     if args.pdf:
         write_pdf(html_text, args.pdf, paper=args.paper)
     if args.json:
-        print_json({"file": args.file, "out": args.out, "pdf": args.pdf,
+        print_json({"ok": data.verdict_ok, "file": args.file, "out": args.out, "pdf": args.pdf,
                     "verdict": data.verdict, "verdict_ok": data.verdict_ok,
                     "seconds": data.seconds, "bytes": len(html_text.encode())})
     else:

@@ -68,7 +68,7 @@ def run(args) -> int:
               f"(a state left |x| <= {bound:g} or became NaN); outputs after that "
               "are NaN. A smaller --dt helps if the integration, not the system, is unstable",
               file=sys.stderr)
-    return EXIT_NEGATIVE if failed else EXIT_OK      # a diverging run is an answer
+    return EXIT_OK if result.ok else EXIT_NEGATIVE   # a diverging run is an answer
 
 
 def _sweep(text: str):

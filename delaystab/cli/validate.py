@@ -34,4 +34,4 @@ def run(args) -> int:
     finally:
         closing(bar)
     emit(result, args)
-    return EXIT_OK if result.agrees else EXIT_NEGATIVE
+    return EXIT_OK if result.ok else EXIT_NEGATIVE

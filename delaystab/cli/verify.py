@@ -36,4 +36,4 @@ def run(args) -> int:
 
     result = verify_bundle(args.file, args.model, values(args.set) if args.model else None)
     emit(result, args, verbose=args.verbose)
-    return EXIT_OK if result.proven else EXIT_NEGATIVE
+    return EXIT_OK if result.ok else EXIT_NEGATIVE

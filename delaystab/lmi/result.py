@@ -305,9 +305,16 @@ class Report:
             return f"the nominal delay {tau} is certified: {dis}; {cm.text()}."
         return f"the nominal delay {tau} is NOT certified: {dis}, but {cm.text()}."
 
+    @property
+    def ok(self) -> bool:
+        """The verdict every command's result has under this name (and its JSON as ``ok``):
+        true exactly when the command exits 0. Here: the nominal delay is certified."""
+        return bool(self.nominal_certified)
+
     def to_json(self) -> dict:
         ex = self.exact
         return jsonable({
+            "ok": self.ok,
             "name": self.name,
             "nominal_tau": self.nominal_tau,
             "nominal_certified": self.nominal_certified,

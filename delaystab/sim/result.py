@@ -78,6 +78,12 @@ class SimulationResult:
         """(S,) whether each run was stopped by a blow-up."""
         return self.status >= 0
 
+    @property
+    def ok(self) -> bool:
+        """The verdict every command's result has under this name (and its JSON as ``ok``):
+        true exactly when the command exits 0. Here: every run reached t_end (none blew up)."""
+        return not bool(self.blew_up.any())
+
     def blowup_time(self, scenario: int = 0) -> float | None:
         """The time [s] at which scenario's state left the bound, or None."""
         k = int(self.status[scenario])
@@ -126,7 +132,7 @@ class SimulationResult:
         """A summary as plain JSON data (not the arrays: `save` writes those), through
         `delaystab.jsonio` (a blown-up run's NaN numbers are null)."""
         return jsonable({
-            "name": self.name, "kind": self.kind, "law": self.law,
+            "ok": self.ok, "name": self.name, "kind": self.kind, "law": self.law,
             "agents": list(self.agents), "dof": self.dof, "dt": self.dt,
             "records": len(self.t), "scenarios": self.n_scenarios,
             "tau": None if self.tau is None else self.tau.tolist(),
