@@ -144,3 +144,14 @@ def test_top_level_help_lists_commands_and_exit_codes(capsys):
         main(["--help"])
     out = capsys.readouterr().out
     assert all(c in out for c in COMMANDS) and "Exit codes" in out
+
+
+def test_options_are_not_abbreviated(capsys):
+    """``certify --tau 6`` is not ``--tau-max 6`` (certify has no --tau): argparse's prefix
+    matching would silently change what is searched."""
+    path = str(EXAMPLES / "benchmarks" / "gu_p192.yaml")
+    with pytest.raises(SystemExit) as stop:
+        main(["certify", path, "--method", "jensen", "--tau", "6"])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--tau" in err[0]

@@ -26,7 +26,12 @@ COMMANDS = (derive, exact, proofs, certify, verify, validate, simulate, report)
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse that reports usage errors as one line and exit code 2."""
+    """argparse that reports usage errors as one line and exit code 2, and takes options
+    only as spelled (no abbreviations: ``certify --tau 6`` must not mean ``--tau-max 6``)."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def error(self, message):
         self.exit(EXIT_INPUT, f"{self.prog}: {message} (see {self.prog} --help)\n")
