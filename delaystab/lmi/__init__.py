@@ -21,7 +21,7 @@ from pathlib import Path
 
 from ..errors import CertificationError
 from .certificate import Certificate, Verification
-from .certificate import verify as _verify_data
+from .certificate import check_data
 from .result import ClaimKind, Report, Row
 from .table import certify as _certify
 
@@ -81,4 +81,4 @@ def verify(certificate) -> list[Verification]:
             raise CertificationError(str(err)) from None
     else:
         data = list(certificate)
-    return [_verify_data(d) for d in data]
+    return [check_data(d) for d in data]

@@ -168,8 +168,8 @@ def _round_up(x: float, digits: int = 10) -> Fraction:
     return Fraction(d.quantize(Decimal(1).scaleb(d.adjusted() - digits + 1), rounding=ROUND_UP))
 
 
-def verify(data: dict) -> Result:
-    """Re-check a certificate (its JSON data) with the trusted kernel: the derived theorem
+def check_data(data: dict) -> Result:
+    """Re-check one certificate (its JSON data) with the trusted kernel: the derived theorem
     and whether every part of it is proven. Raises `CertificationError` for data that is not
     a well-formed certificate."""
     from ..kernel import FormatError

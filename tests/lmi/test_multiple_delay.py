@@ -241,7 +241,7 @@ def test_range_claims_through_certify(monkeypatch):
             c = row.certificate
             assert c is not None and c.verified
             assert exact.margin_scale is None or float(c.factors[1]) < exact.margin_scale
-            assert certificate.verify(c.to_json()).verified
+            assert certificate.check_data(c.to_json()).verified
 
 
 # --------------------------------------------------------------------------- tightness
