@@ -78,7 +78,7 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
     """Lyapunov–Krasovskii certificates of the delay margin beside the exact margin: what
     ``delaystab certify`` prints (cvxpy is imported on first use).
 
-    Returns a `delaystab.lmi.Report` (rows of certified delays [s], each with its
+    Returns a `delaystab.lmi.CertifyResult` (rows of certified delays [s], each with its
     `Certificate` proven in ball arithmetic, and the verdict at the nominal delay); see
     `delaystab.lmi.table.certify`.
 

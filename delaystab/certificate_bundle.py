@@ -5,7 +5,7 @@ The file (docs/certificate-format.md) is a *bundle*::
     {"format": "delaystab-certificates/1", "name": "<the system's title>",
      "certificates": [<one certificate per certified row>, ...]}
 
-`write_bundle` writes one from a certify `Report`; `read_bundle` reads it back (a single
+`write_bundle` writes one from a `CertifyResult`; `read_bundle` reads it back (a single
 certificate or a list are accepted too, as the trusted kernel's `certificates` reads them);
 `verify_bundle` re-proves every certificate with the kernel alone (no solver, no cvxpy) and
 optionally binds each to a model file, returning a `BundleVerification` whose ``to_text()``
@@ -25,7 +25,7 @@ BUNDLE_FORMAT = "delaystab-certificates/1"
 
 
 def bundle(report) -> dict:
-    """The bundle of a certify `Report`: its verified certificates, in the table's order."""
+    """The bundle of a `CertifyResult`: its verified certificates, in the table's order."""
     certs = [r.certificate.to_json() for r in report.rows if r.certificate is not None]
     return {"format": BUNDLE_FORMAT, "name": report.name, "certificates": certs}
 

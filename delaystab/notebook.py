@@ -46,7 +46,7 @@ def exact_html(analysis) -> str:
 
 
 def report_html(report) -> str:
-    """The certify `Report`: the criterion table and the nominal verdict."""
+    """The `CertifyResult` of certify: the criterion table and the nominal verdict."""
     head = ["criterion", "kind", "certified h [s]", "exact [s]", "ratio", "verified", "solves",
             "seconds"]
     rows = [[r["criterion"], r["kind"], r["h"], r["exact"], r["ratio"], r["verified"],

@@ -105,12 +105,13 @@ def select(ids=None) -> list:
     return [m for m in modules if names(m) & set(ids)]
 
 
-def run(ids=None) -> list[dict]:
+def run(ids=None, on_result=None) -> list[dict]:
     """Run the proofs ``ids`` (`select`) and return one entry per proof: its `Proof`'s JSON
     with the verdict as derived, or verdict ``failed`` (a step does not hold: details say
     which) or ``error`` (the proof itself crashed: a bug, reported, never fatal to the
     caller), plus ``seed_label`` (`equations`) and ``seconds`` (wall time). What ``delaystab
-    proofs`` prints and the report shows."""
+    proofs`` prints and the report shows. ``on_result(entry)`` is called as each proof
+    finishes (the command prints its checklist that way)."""
     import time
     out = []
     for module in select(ids):
@@ -128,6 +129,8 @@ def run(ids=None) -> list[dict]:
         entry["seed_label"] = equations(entry["seed_equations"])
         entry["seconds"] = time.perf_counter() - start
         out.append(entry)
+        if on_result is not None:
+            on_result(entry)
     return out
 
 

@@ -29,37 +29,25 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 
 def run(args) -> int:
     import textwrap
-    import time
 
     from .. import proofs
 
-    modules = proofs.select(args.ids)               # SpecError for an unknown id
-    results, failed, broken = [], 0, 0
-    for module in modules:
-        start = time.perf_counter()
-        try:
-            entry = module.prove().to_json()
-        except proofs.ProofFailure as err:
-            failed += 1
-            entry = {"id": module.ID, "statement": module.STATEMENT,
-                     "seed_equations": list(module.SEED_EQUATIONS), "verdict": "failed",
-                     "details": str(err)}
-        except Exception as err:                      # a bug in a proof, not a failed step
-            broken += 1
-            entry = {"id": module.ID, "statement": module.STATEMENT,
-                     "seed_equations": list(module.SEED_EQUATIONS), "verdict": "error",
-                     "details": f"{type(err).__name__}: {err}"}
-        seconds = time.perf_counter() - start
-        results.append(entry)
-        if not args.json:
-            eqs = proofs.equations(entry["seed_equations"])
-            print(f"[{entry['verdict']}] {entry['id']} ({eqs}, {seconds:.1f} s)")
-            for text in (entry["statement"], entry["details"]):
-                print(textwrap.fill(text, width=100, initial_indent="    ",
-                                    subsequent_indent="    "))
-            print()
+    def show(entry):
+        print(f"[{entry['verdict']}] {entry['id']} ({entry['seed_label']}, "
+              f"{entry['seconds']:.1f} s)")
+        for text in (entry["statement"], entry["details"]):
+            print(textwrap.fill(text, width=100, initial_indent="    ",
+                                subsequent_indent="    "))
+        print()
+
+    # proofs.run: one runner for the command and the report (a failed step is an entry with
+    # verdict "failed", a crashing proof one with "error"); SpecError for an unknown id
+    results = proofs.run(args.ids, on_result=None if args.json else show)
+    failed = sum(r["verdict"] == "failed" for r in results)
+    broken = sum(r["verdict"] == "error" for r in results)
     if args.json:
-        print_json(results)
+        print_json([{k: r[k] for k in ("id", "statement", "seed_equations", "verdict",
+                                        "details")} for r in results])
     else:
         counts = {v: sum(r["verdict"] == v for r in results) for v in proofs.VERDICTS}
         print(f"{len(results)} statements: " + ", ".join(f"{n} {v}" for v, n in counts.items())

@@ -11,7 +11,7 @@
 - `certificate`: the JSON certificate (docs/certificate-format.md);
 - `table`: ``delaystab certify``'s table (`certify`: the plan of rows, escalation, windows,
   the verdict); `claims`: the search for each kind of claim; `result`: the `Row`,
-  `ConsensusMode` and `Report` it returns (`ClaimKind`, the typed kind of a claim).
+  `ConsensusMode` and `CertifyResult` it returns (`ClaimKind`, the typed kind of a claim).
 """
 
 from __future__ import annotations
@@ -22,13 +22,13 @@ from pathlib import Path
 from ..errors import CertificationError
 from .certificate import Certificate, Verification
 from .certificate import check_data
-from .result import ClaimKind, Report, Row
+from .result import ClaimKind, CertifyResult, Row
 from .table import certify as _certify
 
-__all__ = ["certify", "verify", "Certificate", "Verification", "Report", "Row", "ClaimKind"]
+__all__ = ["certify", "verify", "Certificate", "Verification", "CertifyResult", "Row", "ClaimKind"]
 
 
-def certify(source, **options) -> Report:
+def certify(source, **options) -> CertifyResult:
     """Certify an `ErrorDDE`, a `LinearDDE` or a file path (see `table.certify`).
 
     Raises `SpecError` (before any solve) for a system without a delayed term, an unknown

@@ -1,6 +1,6 @@
-"""The text of ``delaystab certify``: `report_text` of a `Report` (`Report.to_text`).
+"""The text of ``delaystab certify``: `report_text` of a `CertifyResult` (`CertifyResult.to_text`).
 
-Delays in seconds, rounded as `Report.table` rounds them (certified upper ends down, lower
+Delays in seconds, rounded as `CertifyResult.table` rounds them (certified upper ends down, lower
 ends up), so that no printed number claims more than is proven.
 """
 
@@ -10,7 +10,7 @@ from ..wording import count
 
 
 def report_text(report) -> str:
-    """What ``delaystab certify`` prints for `report` (a `Report`): the system, the exact
+    """What ``delaystab certify`` prints for `report` (a `CertifyResult`): the system, the exact
     stability set, one table line per row (delays in s), the notes and the verdict."""
     sysm = report.system
     lines = [report.name]

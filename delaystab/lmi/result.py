@@ -1,6 +1,6 @@
 """The results of ``delaystab certify`` (`delaystab.lmi.table.certify`): one `Row` per
 criterion and claim, the `ConsensusMode` (what is proven inside a consensus subspace), and
-the `Report` with its table, its verdict text and its JSON.
+the `CertifyResult` with its table, its verdict text and its JSON.
 
 The kind of a claim is typed (`ClaimKind`), and so is what a row's note only describes: a
 search stopped by the cap tau_max (`Row.capped`) and the smallest delay with a point
@@ -21,7 +21,7 @@ from .certificate import Certificate
 from .search import float_down, float_up, fmt_down, fmt_exact, fmt_up
 from .system import CertSystem
 
-__all__ = ["ClaimKind", "Row", "ConsensusMode", "Report", "row_label", "home_window",
+__all__ = ["ClaimKind", "Row", "ConsensusMode", "CertifyResult", "row_label", "home_window",
            "sound_intervals"]
 
 
@@ -238,7 +238,7 @@ def intervals_text(intervals) -> str:
 
 
 @dataclass(frozen=True, eq=False)
-class Report:
+class CertifyResult:
     """What `certify` found: the rows, the exact analysis, the nominal verdict."""
 
     name: str
@@ -258,8 +258,8 @@ class Report:
 
     def __repr__(self) -> str:
         verdict = "certified" if self.nominal_certified else "NOT certified"
-        return (f"Report({self.name!r}, {len(self.rows)} rows, nominal delay {self.nominal_text} s "
-                f"{verdict})")
+        return (f"CertifyResult({self.name!r}, {len(self.rows)} rows, nominal delay "
+                f"{self.nominal_text} s {verdict})")
 
     @property
     def nominal_text(self) -> str:

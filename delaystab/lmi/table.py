@@ -35,7 +35,7 @@ from ..errors import CertificationError
 from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
                      explicit_consensus, l2_gain, linear, rate_bound, search_window,
                      time_varying_rows)
-from .result import (ClaimKind, ConsensusMode, Report, Row, home_window, row_label,
+from .result import (ClaimKind, ConsensusMode, CertifyResult, Row, home_window, row_label,
                      sound_intervals)
 from .search import AUTO_SCS_ROWS, RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
 from ..kernel import multiple_delay
@@ -67,7 +67,7 @@ MAX_OTHER_WINDOWS = 3
 
 def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
-            rate="file", l2: bool = False, progress=None, exact=None) -> Report:
+            rate="file", l2: bool = False, progress=None, exact=None) -> CertifyResult:
     """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
 
     Parameters
@@ -232,9 +232,9 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         what = " for the disagreement" if system.reduction == "disagreement" else ""
         notes.append(f"{', '.join(skipped)}: not searched, since every constant delay is "
                      f"already certified{what} (delay-independent); ask for one with --method")
-    return Report(system.name, system, c_max, exact, tuple(rows), nominal_by is not None,
-                  nominal_by, time.perf_counter() - t_start, tuple(notes), consensus,
-                  disagreement_by)
+    return CertifyResult(system.name, system, c_max, exact, tuple(rows), nominal_by is not None,
+                         nominal_by, time.perf_counter() - t_start, tuple(notes), consensus,
+                         disagreement_by)
 
 
 #: Bessel-Legendre orders tried, in turn, when the default table leaves a nominal delay
@@ -422,7 +422,7 @@ def _merge_lowest(done: dict, rows: list) -> None:
                                         f"[{shown}, {fmt_down(b)}] s)")
 
 
-def _lasalle_only(source, explicit: Row, t_start) -> Report:
+def _lasalle_only(source, explicit: Row, t_start) -> CertifyResult:
     """The report for a network whose disagreement does not decouple: only the explicit
     certificate applies (a strict LMI on a reduced system would be wrong)."""
     num = source.numeric()
@@ -440,6 +440,6 @@ def _lasalle_only(source, explicit: Row, t_start) -> Report:
     dim = source.consensus_dimension
     consensus = (ConsensusMode(dim, _is_network(source), "time-varying", False) if varying else
                  ConsensusMode(dim, _is_network(source), "explicit", True))
-    return Report(source.name, system, float(max(num.taus)), exact, tuple(rows), by is not None,
-                  by, time.perf_counter() - t_start, (), consensus)
+    return CertifyResult(source.name, system, float(max(num.taus)), exact, tuple(rows),
+                         by is not None, by, time.perf_counter() - t_start, (), consensus)
 
