@@ -139,7 +139,8 @@ class ExactAnalysis:
         return exact_html(self)
 
     def to_json(self) -> dict:
-        sp, st = self.spectrum, self.stability
+        st = self.stability
+        sp = self.spectrum.to_json()           # the spectrum's own keys, read flat as below
         out = {
             "ok": self.ok,
             "name": self.name,
@@ -147,14 +148,10 @@ class ExactAnalysis:
             "consensus_dimension": self.consensus_dimension,
             "nominal_taus": list(self.nominal_taus),
             "time_varying_delays_as_constant": self.time_varying,
-            "stable_at_nominal": sp.stable,
-            "verdict_at_nominal": sp.verdict,
-            "spectral_abscissa": sp.spectral_abscissa,
-            "rightmost_roots": [[float(r.real), float(r.imag)] for r in sp.roots],
-            "root_multiplicities": [int(m) for m in sp.multiplicities],
-            "roots_complete_above": sp.complete_above,
-            "zero_roots": sp.zero_roots,
-            "zero_root_semisimple": sp.zero_root_semisimple,
+            "stable_at_nominal": sp["stable"],
+            "verdict_at_nominal": sp["verdict"],
+            **{k: sp[k] for k in ("spectral_abscissa", "rightmost_roots", "root_multiplicities",
+                                  "roots_complete_above", "zero_roots", "zero_root_semisimple")},
             "summary": self.summary(),
             "seconds": self.seconds,
         }

@@ -140,7 +140,7 @@ class Certificate:
         if s.decay is not None:
             out["decay"] = {"alpha": str(s.decay[0])}
         if self.extra.get("l2"):
-            out["l2"] = {"gamma": str(_round_up(self.extra["gamma"]))}
+            out["l2"] = {"gamma": str(rational_up(self.extra["gamma"]))}
         if self.method == "consensus-explicit":
             out["explicit"] = self.extra["explicit"]
         out["pieces"] = [p.to_json() for p in self.pieces]
@@ -161,7 +161,7 @@ class Certificate:
             json.dump(jsonable(self.to_json()), f, indent=1)
 
 
-def _round_up(x: float, digits: int = 10) -> Fraction:
+def rational_up(x: float, digits: int = 10) -> Fraction:
     """x rounded up to ``digits`` significant decimals, exactly (a larger gain bound is
     still proven)."""
     d = Decimal(repr(float(x)))

@@ -21,7 +21,7 @@ from ..errors import CertificationError
 from .certificate import Certificate, Piece, builder
 from .result import ClaimKind, Row, home_window, sound_intervals
 from .covering import cover, widen
-from .search import (Attempt, Certifier, _round_up, approach, check_sound, float_down, fmt_down, fmt_exact,
+from .search import (Attempt, Certifier, rational_up, approach, check_sound, float_down, fmt_down, fmt_exact,
                      fmt_up, largest, rational)
 from .system import CertSystem, to_fraction
 
@@ -282,7 +282,7 @@ def _last_piece(cert, end: Fraction, limit: float, failed, rtol: float) -> list:
                        rtol=rtol, open_top=failed is not None)
     else:
         span = float(end) - limit
-        best = largest(lambda d: cert.attempt([_round_up(float(end) - d), end]), span,
+        best = largest(lambda d: cert.attempt([rational_up(float(end) - d), end]), span,
                        rtol=rtol, open_top=failed is not None)
     ok = best is not None and (best.points[-1] > end if up else best.points[0] < end)
     return [best] if ok else []

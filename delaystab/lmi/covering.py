@@ -25,7 +25,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .search import Attempt, _round_up, rational
+from .search import Attempt, rational_up, rational
 
 __all__ = ["KEEP", "validity", "widen", "cover"]
 
@@ -107,7 +107,7 @@ def widen(cert, attempt: Attempt, lo: float, hi: float) -> Attempt | None:
     span = validity(cert.float_program, attempt.values, float(c), lo, hi)
     if span is None:
         return None
-    ends = (min(_round_up(span[0]), c), max(rational(span[1]), c))
+    ends = (min(rational_up(span[0]), c), max(rational(span[1]), c))
     if ends[0] == ends[1]:
         return None
     piece = cert.prove(attempt, ends)
@@ -137,7 +137,7 @@ def cover(cert, start: Fraction, limit: float, stop: float, max_solves: int = 40
     for _ in range(max_solves):
         if d < stop * abs(float(r)) or (float(r) >= limit if up else float(r) <= limit):
             break
-        c = rational(min(float(r) + d, limit)) if up else _round_up(max(float(r) - d, limit))
+        c = rational(min(float(r) + d, limit)) if up else rational_up(max(float(r) - d, limit))
         if c == r or (c > r) != up:
             break
         a = cert.attempt([c])
@@ -158,7 +158,7 @@ def cover(cert, start: Fraction, limit: float, stop: float, max_solves: int = 40
         if (span[0] > float(r)) if up else (span[1] < float(r)):
             d = min(d / 2, 0.8 * reach)                     # a gap: aim closer
             continue
-        ends = (r, max(rational(span[1]), c)) if up else (min(_round_up(span[0]), c), r)
+        ends = (r, max(rational(span[1]), c)) if up else (min(rational_up(span[0]), c), r)
         piece = cert.prove(a, ends)
         if not piece.verified:
             d /= 2

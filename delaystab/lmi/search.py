@@ -59,7 +59,7 @@ def rational(x: float, digits: int = 8, down: bool = True) -> Fraction:
     return Fraction(d.quantize(q, rounding="ROUND_DOWN" if down else "ROUND_HALF_EVEN"))
 
 
-def _round_up(x: float, digits: int = 8) -> Fraction:
+def rational_up(x: float, digits: int = 8) -> Fraction:
     """The smallest ``digits``-digit decimal >= x > 0 (the lower end of a piece below a
     certified factor stays inside the window)."""
     q = rational(x, digits)

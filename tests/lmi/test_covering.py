@@ -11,7 +11,7 @@ from delaystab.crossings import stability_intervals
 from delaystab.kernel import check
 from delaystab.lmi.certificate import Certificate, Piece, builder
 from delaystab.lmi.covering import _coefficients, _worst, cover, validity, widen
-from delaystab.lmi.search import Certifier, _round_up, rational
+from delaystab.lmi.search import Certifier, rational_up, rational
 from delaystab.lmi.system import cert_system
 
 
@@ -110,6 +110,6 @@ def test_cover_stops_at_once_where_the_criterion_cannot_go_further():
 
 def test_round_up_is_above_and_short():
     for x in (0.123456789123, 2.5e-3, 0.99999999999, 7.0, 3.3333333333333335):
-        q = _round_up(x)
+        q = rational_up(x)
         assert q >= Fraction(x) and q - Fraction(x) <= Fraction(x) * Fraction(1, 10 ** 7)
         assert rational(x) <= Fraction(x)
