@@ -7,7 +7,7 @@
   `time_varying`), which checks certificates without any of this package; `consensus` is
   the explicit certificate of a cross-coupled network;
 - `search`: solving and proving at chosen delays (the proofs are the kernel's), the largest
-  certified delay; `covering`: a range's pieces from widened point solutions;
+  certified delay; `covering`: a range's pieces, two-point solves laid from its ends inwards;
 - `certificate`: the JSON certificate (docs/certificate-format.md);
 - `table`: ``delaystab certify``'s table (`certify`: the plan of rows, escalation, windows,
   the verdict); `claims`: the search for each kind of claim; `result`: the `Row`,

@@ -20,17 +20,14 @@ import numpy as np
 from ..errors import CertificationError
 from .certificate import Certificate, Piece, builder
 from .result import ClaimKind, Row, home_window, sound_intervals
-from .covering import cover, widen
-from .search import (Attempt, Certifier, rational_up, approach, check_sound, float_down, fmt_down, fmt_exact,
+from .covering import cover
+from .search import (Certifier, rational_up, check_sound, float_down, fmt_down, fmt_exact,
                      fmt_up, largest, rational)
 from .system import CertSystem, to_fraction
 
 __all__ = ["search_window", "time_varying_rows", "rate_bound", "l2_gain", "best_decay",
            "decay_delay", "delay_independent_row", "explicit_consensus", "exact_rate", "linear"]
 
-#: A range's covering by pieces stops when a piece of this length relative to its end fails
-#: (`delaystab.lmi.covering.cover`).
-PIECE_STOP = 2.5e-4
 #: Relative tolerance of the decay-rate searches (each attempt compiles a new problem).
 DECAY_RTOL = 1e-3
 #: The note of a point row that proves the smallest point-certified delay of its window.
@@ -266,28 +263,6 @@ def delay_independent_row(system, solver) -> Row:
                cert.solves, "" if c else "not certified")
 
 
-def _last_piece(cert, end: Fraction, limit: float, failed, rtol: float) -> list:
-    """The largest piece from the covering's ``end`` towards ``limit`` (above or below it)
-    of one two-point solve each try (`largest`): near a criterion's limit a point solution
-    has little slack to widen, while a piece solved for at both its ends still gets
-    further. Not beyond ``failed`` (a factor where a point failed: a piece there would prove
-    that point too). [] if none."""
-    up = limit > float(end)
-    if failed is not None:
-        limit = float(failed)
-    if end <= 0 or abs(limit - float(end)) <= rtol * float(end):
-        return []
-    if up:
-        best = largest(lambda r: cert.attempt([end, rational(r)]), limit, lo=float(end),
-                       rtol=rtol, open_top=failed is not None)
-    else:
-        span = float(end) - limit
-        best = largest(lambda d: cert.attempt([rational_up(float(end) - d), end]), span,
-                       rtol=rtol, open_top=failed is not None)
-    ok = best is not None and (best.points[-1] > end if up else best.points[0] < end)
-    return [best] if ok else []
-
-
 def _seed(attempt_at, lo: float, top: float):
     """A certified factor inside the window (lo, top): the nominal delay first when it is
     inside, then points spread over the window (a window away from 0 has no certified end
@@ -301,14 +276,47 @@ def _seed(attempt_at, lo: float, top: float):
     return None
 
 
+def _point_search(cert, lo_bound: float, top: float, open_top: bool, rtol: float):
+    """(the largest certified factor's attempt, the smallest's or None) of the one-point
+    `Certifier` ``cert`` in the window (lo_bound, top): from 0 upwards when the window starts
+    at 0, else upwards and downwards from a certified point inside it (`_seed`), both by
+    `largest`. (None, None) when nothing is certified."""
+    def at(r):
+        return cert.attempt([rational(r)])
+    top_r = top * (1 - 1e-9) if open_top else top
+    if lo_bound == 0:
+        return largest(at, top_r, rtol=rtol, open_top=open_top), None
+    # a window away from 0: search upwards from a certified point inside it (the search
+    # from the top down would leave the window)
+    seed = _seed(at, lo_bound, top)
+    if seed is None:
+        return None, None
+    best = largest(at, top_r, lo=seed[0], rtol=rtol, open_top=open_top, lo_attempt=seed[1])
+    if best is None:
+        best = seed[1]
+    # downwards from the seed: the largest distance d below it still certified, the same
+    # search in the mirrored variable (its tolerance relative to the factor, not to d)
+    start = float(seed[1].points[0])
+    span = start - lo_bound
+    low = largest(lambda d: cert.attempt([rational_up(start - d)]), span * (1 - 1e-9), lo=0.0,
+                  rtol=rtol * lo_bound / span, open_top=True, lo_attempt=seed[1])
+    if low is None or low.points[0] >= best.points[0]:
+        low = None
+    return best, low
+
+
 def search_window(system, method, order, kind, exact, cap, solver, rtol, window=None,
-                  inside=None):
+                  ends=None):
     """The best certificate of one criterion and kind inside one exact stability window of
     ray factors (default: the nominal delay's, `home_window`). ``kind``: ``range`` or
     ``point``. For a point in a window away from 0, returns (the point row, the row of the
-    lowest point certificate) when that lower point is proven too. ``inside``: the factors
-    (a, b) of a range this criterion already certified in the window: a point search starts
-    from them (every point of the range is certified), upwards from b and down from a."""
+    lowest point certificate) when that lower point is proven too. ``ends``: for a range,
+    the factors (lowest, largest) of this criterion's point certificates in the window when
+    the point search already ran (lowest None for a window from 0); otherwise it runs here.
+
+    A range is covered from 0 (or the lowest point raised by the relative tolerance rtol)
+    to the largest point lowered by rtol (a piece ending at a criterion's limit has no
+    width), by two-point pieces (`delaystab.lmi.covering.cover`)."""
     claim = ClaimKind(kind)
     t0 = time.perf_counter()
     params = {} if order is None else {"order": order}
@@ -326,83 +334,49 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
         return Row(method, order, claim, *args, window=shown, **kw)
     top = cap if hi_bound is None else hi_bound
     label = f"{method}{'' if order is None else f' N={order}'}"
+    point = Certifier(system, build, 1, solver, params)
     if kind == "point":
-        cert = Certifier(system, build, 1, solver, params)
-
-        def at(r):
-            return cert.attempt([rational(r)])
-        top_r = top * (1 - 1e-9) if hi_bound is not None else top
-        if inside is not None:
-            best = largest(at, top_r, lo=float(inside[1]), rtol=rtol,
-                           open_top=hi_bound is not None)
-        elif lo_bound == 0:
-            best = largest(at, top_r, rtol=rtol, open_top=hi_bound is not None)
-        else:
-            # a window away from 0: search upwards from a certified point inside it (the
-            # search from the top down would leave the window)
-            seed = _seed(at, lo_bound, top)
-            best = None if seed is None else largest(at, top_r, lo=seed[0], rtol=rtol,
-                                                     open_top=hi_bound is not None)
+        best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol)
         if best is None:
-            return row(None, time.perf_counter() - t0, cert.solves, "not certified")
+            return row(None, time.perf_counter() - t0, point.solves, "not certified")
         r = best.points[0]
         check_sound(label, float(r), float(r), sound)
         lowest = None
-        if lo_bound > 0:
+        if low is not None:
             # unstable without delay: the smallest delay with a point certificate too, kept
             # as a certificate of its own (the note is backed by it, and --out writes it)
-            from_r = float(r) if inside is None else min(float(r), float(inside[0]))
-            low = approach(lambda x: cert.attempt([rational(x, down=False)]), from_r,
-                           lo_bound, rtol)
-            if low is not None and low.points[0] < r:
-                p = low.points[0]
-                check_sound(label, float(p), float(p), sound)
-                lc = Certificate(system, method, order, "point", (p, p),
-                                 (Piece(low.points, low.values, low.margin, low.solver),), True,
-                                 solver, 0.0, 0)
-                low_s = fmt_exact(p * system.tau_max)
-                lowest = row(lc, 0.0, 0, f"{LOWEST}{low_s} s (its own point certificate)",
-                             claim=ClaimKind.LOWEST_POINT, lowest=low_s)
+            p = low.points[0]
+            check_sound(label, float(p), float(p), sound)
+            lc = Certificate(system, method, order, "point", (p, p),
+                             (Piece(low.points, low.values, low.margin, low.solver),), True,
+                             solver, 0.0, 0)
+            low_s = fmt_exact(p * system.tau_max)
+            lowest = row(lc, 0.0, 0, f"{LOWEST}{low_s} s (its own point certificate)",
+                         claim=ClaimKind.LOWEST_POINT, lowest=low_s)
         c = Certificate(system, method, order, "point", (r, r),
                         (Piece(best.points, best.values, best.margin, best.solver),), True, solver,
-                        time.perf_counter() - t0, cert.solves)
+                        time.perf_counter() - t0, point.solves)
         capped = hi_bound is None and float(r) >= top * (1 - 1e-6)
-        found = row(c, time.perf_counter() - t0, cert.solves, CAPPED_NOTE if capped else "",
+        found = row(c, time.perf_counter() - t0, point.solves, CAPPED_NOTE if capped else "",
                     capped=capped)
         return found if lowest is None else (found, lowest)
-    # range: pieces [r_0, r_1], [r_1, r_2], ... each proven at both ends; a window from 0
-    # starts with the largest piece [0, r_1], one away from 0 with a point certificate inside
-    # it (the nominal delay first) widened to a piece; point solutions widened to pieces
-    # (`delaystab.lmi.covering`) extend it to the window's ends
-    cert = Certifier(system, build, 2, solver, params)
-    point = Certifier(system, build, 1, solver, params)
-    limit = top * (1 - 1e-9) if hi_bound is not None else top
-    low = lo_bound * (1 + 1e-9)
-    pieces: list[Attempt] = []
-    covered = None                           # the factors (a, b) covered so far
-    if lo_bound == 0:
-        best = largest(lambda r: cert.attempt([Fraction(0), rational(r)]), limit, rtol=rtol,
-                       open_top=hi_bound is not None)
-        if best is not None:
-            pieces, covered = [best], best.points
-    else:
-        upper = top if hi_bound is not None else min(top, 2 * lo_bound + 1)
-        seed = _seed(lambda r: point.attempt([rational(r)]), lo_bound, upper)
-        if seed is not None:
-            grown = widen(point, seed[1], low, limit)
-            pieces = [] if grown is None else [grown]
-            covered = seed[1].points * 2 if grown is None else grown.points
-    if covered is not None:
-        a, b = covered
-        up, failed = cover(point, b, limit, PIECE_STOP)
-        pieces += up
-        pieces += _last_piece(cert, pieces[-1].points[-1] if pieces else b, limit, failed, rtol)
-        if lo_bound > 0:
-            down, failed = cover(point, a, low, PIECE_STOP)
-            down = down[::-1]
-            end = down[0].points[0] if down else (pieces[0].points[0] if pieces else a)
-            pieces = _last_piece(cert, end, low, failed, rtol) + down + pieces
-    solves = cert.solves + point.solves
+    # range: the point limits first (cheap one-point solves), then pieces between them
+    if ends is None:
+        best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol)
+        ends = (None if low is None else low.points[0],
+                None if best is None else best.points[0])
+    lowest, largest_r = ends
+    if lo_bound > 0 and lowest is None:
+        lowest = largest_r
+    if largest_r is None:
+        return row(None, time.perf_counter() - t0, point.solves, "not certified")
+    backoff = rtol
+    capped = hi_bound is None and float(largest_r) >= top * (1 - 1e-6)
+    hi = Fraction(largest_r) if capped else rational(float(largest_r) * (1 - backoff))
+    lo = Fraction(0) if lo_bound == 0 else rational_up(float(lowest) * (1 + backoff))
+    two = Certifier(system, build, 2, solver, params)
+    pieces = cover(two, lo, hi, (lo_bound > 0, not capped), backoff)[0] if lo < hi else []
+    solves = two.solves + point.solves
     pieces = [Piece(p.points, p.values, p.margin, p.solver) for p in pieces]
     if not pieces:
         return row(None, time.perf_counter() - t0, solves, "not certified")

@@ -1,22 +1,25 @@
-"""A range claim's covering: pieces [a, b] of delay factors, each proven at both of its ends
-with one set of decision matrices, found from point solutions widened to where their
-matrices still hold.
+"""A range claim's covering: pieces [a, b] of delay factors, each solved for and proven at
+both of its ends with one set of decision matrices, laid from the ends of the range inwards
+with widths that grow.
 
 Why this works. Every criterion that makes range claims is convex in the delay factor r
 along every vector (`delaystab.lmi.criterion`; the kernel's range theorem rests on it, e.g.
-`delaystab.kernel.multiple_delay`, "The range argument"): the factors at which fixed decision
-matrices satisfy the ``delay`` blocks form an interval, and the ``upper`` blocks (positivity,
-weaker as r grows) hold below any factor where they hold. So the matrices of a point
-solution at c hold on an interval around c. `validity` finds it from the blocks' eigenvalues
-in floating point (keeping a fraction `KEEP` of the slack the matrices have at c), and the
-piece is then proven like every other one, at its two ends in ball arithmetic
-(`delaystab.lmi.search.Certifier.prove`): the floating-point step only proposes.
+`delaystab.kernel.multiple_delay`, "The range argument"): matrices that satisfy the
+``delay`` blocks at a and at b satisfy them on all of [a, b], and the ``upper`` blocks
+(positivity, weaker as r grows) hold below any factor where they hold. So a two-point solve
+at (a, b) proves the piece, and its matrices often hold beyond it: `validity` finds how far
+from the blocks' eigenvalues in floating point (keeping a fraction `KEEP` of the slack at
+the piece's inner end), and the widened piece is proven again at its two ends in ball
+arithmetic (`delaystab.lmi.search.Certifier.prove`): the floating-point step only proposes.
 
-Cost. A piece costs one point solve (a two-point solve of the same criterion is about twice
-as large) and no failed tries when the next point's interval reaches back to the covered
-end; `cover` aims the next point from the width of the last interval. On the 6-state,
-three-delay network of `benchmarks/several_delays.py` this needs a third of the solves of
-searching each piece's largest end (`delaystab.lmi.search.largest` per piece).
+Where the pieces are. A piece near a criterion's limit (the largest, or for a window away
+from 0 the smallest, factor with a point certificate) is narrow: its matrices have almost no
+slack at that end. A piece further inside is wide: on the 6-state, three-delay network of
+`benchmarks/several_delays.py` one set of matrices holds from the nominal delay to three
+times it. So `cover` starts at the range's ends, a little inside the point limits (a "hard"
+end), with a narrow piece, and lets each side's next width grow `GROWTH`-fold after a
+proven piece (halved after a failed one) until the two sides meet. An end that is not at a
+limit (the factor 0 of a window from 0, the search cap) starts with the whole gap.
 """
 
 from __future__ import annotations
@@ -27,11 +30,20 @@ import numpy as np
 
 from .search import Attempt, rational_up, rational
 
-__all__ = ["KEEP", "validity", "widen", "cover"]
+__all__ = ["KEEP", "GROWTH", "FIRST", "validity", "cover"]
 
-#: The fraction of a point solution's slack (its worst eigenvalue at c) kept at the ends of
-#: the interval it is widened to: the ball-arithmetic proof there needs a strict margin.
+#: The fraction of a solution's slack (its worst eigenvalue at the factor c it was solved
+#: for) kept at the ends of the interval it is widened to: the ball-arithmetic proof there
+#: needs a strict margin.
 KEEP = 0.1
+#: After a proven piece of width w, the next piece on the same side is tried GROWTH w wide.
+GROWTH = 8
+#: The first piece at a hard end (backed off by a relative ``backoff`` from a point limit)
+#: is tried FIRST * backoff (relative) wide: near a limit the widest piece grows about in
+#: proportion to the distance from it.
+FIRST = 16
+#: A side stops after this many failed tries in a row (its width halved each time).
+MAX_FAILS = 6
 
 
 def _coefficients(program, values):
@@ -99,72 +111,85 @@ def validity(program, values, c: float, lo: float, hi: float, keep: float = KEEP
     return edge(c, lo, False), edge(c, hi, True)
 
 
-def widen(cert, attempt: Attempt, lo: float, hi: float) -> Attempt | None:
-    """The proven point ``attempt`` of the `Certifier` ``cert`` widened to the piece of
-    factors in [lo, hi] its matrices hold on (`validity`), proven at both ends (short
-    decimals inside the interval); None when there is nothing to widen or the proof fails."""
-    c = attempt.points[0]
-    span = validity(cert.float_program, attempt.values, float(c), lo, hi)
+def _grow(cert, attempt: Attempt, inner: Fraction, bound: Fraction, down: bool) -> Attempt:
+    """The proven two-point ``attempt`` widened at its ``inner`` end towards ``bound`` as far
+    as its matrices hold (`validity`), and proven at its new ends; the attempt itself when
+    that gets nothing."""
+    a, b = attempt.points
+    span = validity(cert.float_program, attempt.values, float(inner), float(min(bound, a)),
+                    float(max(bound, b)))
     if span is None:
-        return None
-    ends = (min(rational_up(span[0]), c), max(rational(span[1]), c))
-    if ends[0] == ends[1]:
-        return None
-    piece = cert.prove(attempt, ends)
-    return piece if piece.verified else None
+        return attempt
+    if down:
+        new = max(bound, rational_up(span[0]))
+        if new >= a:
+            return attempt
+        ends = (new, b)
+    else:
+        new = min(bound, rational(span[1]))
+        if new <= b:
+            return attempt
+        ends = (a, new)
+    grown = cert.prove(attempt, ends)
+    return grown if grown.verified else attempt
 
 
-def cover(cert, start: Fraction, limit: float, stop: float, max_solves: int = 40):
-    """Pieces from the covered factor ``start`` towards ``limit`` (above or below it), each
-    from one point solve of the `Certifier` ``cert`` whose matrices hold on an interval
-    (`validity`) reaching back to the covered end r: the piece is [r, b] (or [a, r] below),
-    proven at both ends. The first point is half the way (at most r/4) beyond r; if it
-    fails, the next is 4 ``stop`` (relative) beyond r, and when even that fails the
-    criterion cannot go further (two solves spent; the covering stops whenever a point that
-    close fails). After a piece the next
-    point is aimed at 0.8 times its interval's width on the side of r; a point that is not
-    proven, or whose interval leaves a gap, halves the aim. Stops at ``limit``, when the aim
-    is below ``stop`` times r, or after ``max_solves`` solves.
+def cover(cert, lo: Fraction, hi: Fraction, hard: tuple[bool, bool], backoff: float,
+          max_solves: int = 60):
+    """Pieces covering [lo, hi] (factors; 0 <= lo < hi), each from one two-point solve of
+    the `Certifier` ``cert`` (two factors per attempt) and widened (`_grow`).
 
-    Returns (pieces in order from ``start`` outwards, the nearest factor beyond the last
-    piece at which a point failed, or None): a piece is proven at its far end too, so no
-    piece can pass a failed point."""
-    up = limit > float(start)
-    bounds = (float(start), limit) if up else (limit, float(start))
-    r, out = Fraction(start), []
-    d = min(abs(limit - float(start)) / 2, abs(float(start)) / 4)
-    failed = None
-    for _ in range(max_solves):
-        if d < stop * abs(float(r)) or (float(r) >= limit if up else float(r) <= limit):
-            break
-        c = rational(min(float(r) + d, limit)) if up else rational_up(max(float(r) - d, limit))
-        if c == r or (c > r) != up:
-            break
-        a = cert.attempt([c])
-        span = None if not a.verified else validity(cert.float_program, a.values, float(c),
-                                                    *bounds)
-        if span is None:
-            if not a.verified:
-                if failed is None or (c < failed if up else c > failed):
-                    failed = c
-                if d <= 4 * stop * abs(float(r)):
-                    break              # the point limit is within 4 stop: nothing to gain
-                if not out:
-                    d = 4 * stop * abs(float(r))   # none yet: try just beyond the start
-                    continue
-            d /= 2
+    ``hard``: (lo is near a criterion's limit, hi is): a hard end's first piece is tried
+    `FIRST` * ``backoff`` (relative to the end) wide, an easy end's first try is the whole
+    gap. The two sides take turns (the side whose next width spans the gap first); a side
+    stops when its width falls below ``backoff`` times its end or after `MAX_FAILS` failed
+    tries in a row.
+
+    Returns (pieces from lo upwards, contiguous, complete): complete when they cover all of
+    [lo, hi]; otherwise the longer of the two sides' chains (from lo, or up to hi)."""
+    lo, hi = Fraction(lo), Fraction(hi)
+    a, b = lo, hi                                   # the gap still to cover
+    below, above = [], []
+    width = [FIRST * backoff * float(lo) if hard[0] else float(hi - lo),
+             FIRST * backoff * float(hi) if hard[1] else float(hi - lo)]
+    open_ = [True, True]
+    fails = [0, 0]
+    solves = 0
+    while a < b and any(open_) and solves < max_solves:
+        gap = float(b - a)
+        side = 1 if open_[1] and (width[1] >= gap or not open_[0] or
+                                  width[0] < gap and len(above) <= len(below)) else 0
+        closing = width[side] >= gap
+        if side == 1:
+            x = a if closing else max(a, rational_up(float(b) - width[1]))
+            points = (x, b)
+        else:
+            y = b if closing else min(b, rational(float(a) + width[0]))
+            points = (a, y)
+        if points[0] >= points[1]:
+            open_[side] = False
             continue
-        reach = float(c) - span[0] if up else span[1] - float(c)
-        if (span[0] > float(r)) if up else (span[1] < float(r)):
-            d = min(d / 2, 0.8 * reach)                     # a gap: aim closer
-            continue
-        ends = (r, max(rational(span[1]), c)) if up else (min(rational_up(span[0]), c), r)
-        piece = cert.prove(a, ends)
-        if not piece.verified:
-            d /= 2
-            continue
-        out.append(piece)
-        r, d = (ends[1] if up else ends[0]), 0.8 * reach
-        if failed is not None and (failed <= r if up else failed >= r):
-            failed = None
-    return out, failed
+        attempt = cert.attempt(points)
+        solves += 1
+        if attempt.verified:
+            if side == 1:
+                piece = attempt if closing else _grow(cert, attempt, points[0], a, down=True)
+                above.append(piece)
+                b = piece.points[0]
+            else:
+                piece = attempt if closing else _grow(cert, attempt, points[1], b, down=False)
+                below.append(piece)
+                a = piece.points[1]
+            width[side] = GROWTH * float(piece.points[1] - piece.points[0])
+            fails[side] = 0
+        else:
+            width[side] = min(width[side], gap) / 2
+            fails[side] += 1
+            end = b if side == 1 else a
+            if width[side] < backoff * float(end) or fails[side] > MAX_FAILS:
+                open_[side] = False
+    if a >= b:
+        return below + above[::-1], True
+    up_len = float(a - lo)
+    down_len = float(hi - b)
+    return (below, False) if up_len >= down_len else (above[::-1], False)

@@ -42,6 +42,8 @@ SOLVER_OPTIONS = {
     "clarabel": dict(tol_gap_abs=1e-11, tol_gap_rel=1e-11, tol_feas=1e-11, max_iter=300),
     "scs": dict(eps_abs=1e-7, eps_rel=1e-7, max_iters=10000),
 }
+#: The secant step towards the proven margin's zero is taken this much short (`largest`).
+SECANT_DAMP = 0.8
 #: A positive margin below this says nothing (see `_f`).
 MARGIN_SIGNAL = 1e-8
 #: Relative tolerance of the searches (the issue asks for 1e-4; the literature's values are
@@ -244,12 +246,13 @@ def program_rows(system, method: str, order=None) -> int:
 
 
 def largest(attempt_at, hi: float, lo: float | None = None, rtol: float = RTOL,
-            max_solves: int = 60, open_top: bool = False):
+            max_solves: int = 60, open_top: bool = False, lo_attempt: Attempt | None = None):
     """The largest factor r in (0, hi] at which ``attempt_at(r)`` certifies, to relative
     tolerance ``rtol``, assuming certification fails beyond some limit (and holds below it
     down to ``lo`` if given). Returns the certified `Attempt` (None if nothing certified).
     ``open_top``: ``hi`` itself cannot be certified (an exact margin, where roots sit on the
     imaginary axis), so the search starts below it instead of wasting a solve there.
+    ``lo_attempt``: the proven attempt at ``lo`` when the caller has it (no solve there).
 
     Only proven attempts move the lower end of the bracket; the solver's margin t(r) at the
     upper end steers the regula falsi (Illinois), bisection when it is not available."""
@@ -262,7 +265,7 @@ def largest(attempt_at, hi: float, lo: float | None = None, rtol: float = RTOL,
             return a
         f_hi = _f(a)
     if lo is not None:
-        best = attempt_at(lo)
+        best = lo_attempt if lo_attempt is not None else attempt_at(lo)
         if best.verified:
             r_lo = lo
         else:
@@ -289,26 +292,29 @@ def largest(attempt_at, hi: float, lo: float | None = None, rtol: float = RTOL,
         else:
             r_hi, f_hi = r, _f(a)
     f_lo = best.margin
-    prev = None                                   # the previous proven (r, t), for the secant
+    proven = [(r_lo, best.margin)]                # the proven (r, t) in order, for the secant
     side, n = 0, 0
     while r_hi - r_lo > rtol * r_lo and n < max_solves:
         n += 1
-        r = None
+        r, closing = None, False
         if f_hi is not None and f_hi > f_lo:       # a sign change: regula falsi (Illinois)
             r = r_lo + (r_hi - r_lo) * (-f_lo) / (f_hi - f_lo)
-        elif prev is not None and side != 1 and prev[1] != f_lo:
-            # extrapolate the proven side's margin to its zero (t is close to linear there)
-            (r1, t1), (r2, t2) = prev, (r_lo, f_lo)
-            if t1 < 0 and t2 < 0:
-                r = (r2 + (r2 - r1) * (-t2) / (t2 - t1)) * (1 - 0.5 * rtol)
+        elif len(proven) >= 2:
+            # extrapolate the proven side's margin to its zero: t is close to linear there,
+            # its slope steepening towards the limit, so the secant overshoots and is damped
+            (r1, t1), (r2, t2) = proven[-2], proven[-1]
+            if r1 < r2 and t1 < t2 < 0:
+                r = r2 + SECANT_DAMP * (r2 - r1) * (-t2) / (t2 - t1)
+                if r - r2 < 0.5 * rtol * r2:
+                    r, closing = r2 * (1 + 0.9 * rtol), True   # close the bracket just above
         span = r_hi - r_lo
-        if r is None or not (r_lo < r < r_hi) or span <= 4 * rtol * r_lo:
+        if r is None or not (r_lo < r < r_hi) or (span <= 4 * rtol * r_lo and not closing):
             r = 0.5 * (r_lo + r_hi)
-        else:
+        elif not closing:
             r = min(max(r, r_lo + 0.01 * span), r_hi - 0.01 * span)
         a = attempt_at(r)
         if a.verified:
-            prev = (r_lo, f_lo)
+            proven.append((r, a.margin))
             r_lo, f_lo, best = r, a.margin, a
             if side == -1 and f_hi is not None:
                 f_hi *= 0.5                         # Illinois: the kept end's value halves
@@ -318,37 +324,6 @@ def largest(attempt_at, hi: float, lo: float | None = None, rtol: float = RTOL,
             if side == 1:
                 f_lo *= 0.5
             side = 1
-    return best
-
-
-def approach(attempt_at, start: float, limit: float, rtol: float = RTOL, steps: int = 14):
-    """The certified factor closest to ``limit`` on the way from a certified ``start``: steps
-    r_k = limit + (start - limit) 2^-k until one fails, then bisection between the last
-    proven step and the failure. Robust where the margin is far from linear (a search for
-    the smallest certified delay of a system unstable without delay)."""
-    best = None
-    prev = start
-    failed = None
-    for k in range(1, steps + 1):
-        r = limit + (start - limit) * 0.5 ** k
-        a = attempt_at(r)
-        if a.verified:
-            best, prev = a, r
-        else:
-            failed = r
-            break
-    if failed is None:
-        return best
-    lo, hi = prev, failed                          # lo proven (or the start), hi failed
-    for _ in range(20):
-        if abs(hi - lo) <= rtol * abs(lo):
-            break
-        r = 0.5 * (lo + hi)
-        a = attempt_at(r)
-        if a.verified:
-            best, lo = a, r
-        else:
-            hi = r
     return best
 
 

@@ -157,23 +157,14 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             finished.extend([1] * len(kinds))
             skipped.append(row_label(method, order))
             continue
-        done = {}
+        asked = [k for k in kinds if not (default and _tight_already(rows, k, exact, c_max))]
         for kind in kinds:
-            if default and _tight_already(rows, kind, exact, c_max):
+            if kind not in asked:
                 finished.append(1)
                 tight.append(f"{row_label(method, order)} ({kind})")
-                continue
-            rng = done.get("range")
-            inside = (rng.certificate.factors if kind == "point" and rng is not None
-                      and rng.certificate is not None else None)
-            row = search_window(system, method, order, kind, exact, cap, solver, rtol,
-                                inside=inside)
-            if isinstance(row, tuple):
-                row, done["lowest"] = row
-                add([row, done["lowest"]])
-            else:
-                add([row])
-            done[kind] = row
+        done = window_rows(system, method, order, asked, exact, cap, solver, rtol)
+        for kind in asked:
+            add([done[kind]] + ([done["lowest"]] if kind == "point" and "lowest" in done else []))
         _merge_lowest(done, rows)
     if default and file_tv is None and kinds and _covering(rows, file_tv, full=False) is None:
         escalated = _escalate(system, exact, cap, solver, rtol, kinds)
@@ -254,15 +245,34 @@ def _escalate(system, exact, cap, solver, rtol, kinds) -> list[Row]:
     for order in ESCALATION:
         if system.n * (1 + len(system.delays) * order) > ESCALATION_SIZE:
             break
-        for kind in ("range", "point"):
-            if kind not in kinds:
-                continue
-            row = search_window(system, "bessel-legendre", order, kind, exact, cap, solver, rtol)
-            row = row[0] if isinstance(row, tuple) else row
-            out.append(row)
-            if _covering([row], None, full=False) is not None:
-                return out
+        asked = [k for k in ("range", "point") if k in kinds]
+        done = window_rows(system, "bessel-legendre", order, asked, exact, cap, solver, rtol)
+        out += [done[k] for k in asked]
+        if _covering([done[k] for k in asked], None, full=False) is not None:
+            return out
     return out
+
+
+def window_rows(system, method, order, kinds, exact, cap, solver, rtol) -> dict:
+    """{kind: row} of one criterion in the nominal delay's window for the kinds ``range``
+    and ``point`` asked (and ``lowest``: the lowest point certificate's row, when there is
+    one). The point search runs first, and the range is covered between the point limits
+    it found (`search_window`'s ``ends``), so that those limits are searched once."""
+    done = {}
+    if "point" in kinds:
+        row = search_window(system, method, order, "point", exact, cap, solver, rtol)
+        if isinstance(row, tuple):
+            row, done["lowest"] = row
+        done["point"] = row
+    if "range" in kinds:
+        ends = None
+        if "point" in done:
+            low, top = done.get("lowest"), done["point"].certificate
+            ends = (None if low is None else low.certificate.factors[0],
+                    None if top is None else top.factors[1])
+        done["range"] = search_window(system, method, order, "range", exact, cap, solver, rtol,
+                                      ends=ends)
+    return done
 
 
 def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:

@@ -1,16 +1,16 @@
-"""A range's covering (`delaystab.lmi.covering`): point solutions widened to pieces, the
-pieces contiguous, inside the exact window, each proven at both ends by the kernel."""
+"""A range's covering (`delaystab.lmi.covering`): two-point pieces from the range's ends
+inwards, widened where their matrices hold, contiguous, inside the exact window, each proven
+at both ends by the kernel."""
 
 from fractions import Fraction
 
 import numpy as np
-import pytest
 
 from delaystab import LinearDDE
 from delaystab.crossings import stability_intervals
 from delaystab.kernel import check
 from delaystab.lmi.certificate import Certificate, Piece, builder
-from delaystab.lmi.covering import _coefficients, _worst, cover, validity, widen
+from delaystab.lmi.covering import _coefficients, _grow, _worst, cover, validity
 from delaystab.lmi.search import Certifier, rational_up, rational
 from delaystab.lmi.system import cert_system
 
@@ -51,61 +51,79 @@ def test_validity_is_an_interval_around_the_point_where_the_blocks_hold():
         assert max(_worst(p, b.sense, s) for b, p in blocks) > 0.1 * w0 - 1e-15
 
 
-def test_widen_gives_a_piece_proven_at_both_ends():
+def _certificate(system, pieces):
+    lo, hi = pieces[0].points[0], pieces[-1].points[1]
+    return Certificate(system, "coupled-bessel-legendre", 1, "range", (lo, hi),
+                       tuple(Piece(p.points, p.values, p.margin, p.solver) for p in pieces), True)
+
+
+def test_grow_widens_a_two_point_piece_and_proves_it():
     system = cert_system(_g4())
-    cert = _point(system)
-    a = cert.attempt([Fraction(1)])
-    piece = widen(cert, a, 0.21, 1.37)
-    assert piece is not None and piece.verified
-    p, q = piece.points
-    assert p < 1 < q
-    c = Certificate(system, "coupled-bessel-legendre", 1, "range", (p, q),
-                    (Piece(piece.points, piece.values, piece.margin, piece.solver),), True)
-    assert check(c.to_json()).proven
+    two = Certifier(system, builder("coupled-bessel-legendre"), 2, "clarabel", {"order": 1})
+    a = two.attempt([Fraction(9, 10), Fraction(1)])
+    assert a.verified
+    down = _grow(two, a, Fraction(9, 10), Fraction(1, 4), down=True)
+    up = _grow(two, a, Fraction(1), Fraction(13, 10), down=False)
+    assert down.points[0] < Fraction(9, 10) and down.points[1] == 1
+    assert up.points[0] == Fraction(9, 10) and up.points[1] > 1
+    for piece in (down, up):
+        assert piece.verified and check(_certificate(system, [piece]).to_json()).proven
+    # never past the bound it is given
+    assert down.points[0] >= Fraction(1, 4) and up.points[1] <= Fraction(13, 10)
 
 
-@pytest.mark.parametrize("dde, start, limit", [
-    (_scalar, Fraction(1, 2), 3 * np.pi / 4),                  # upwards, to half the margin
-    (_g4, Fraction(1), 0.2024524 * (1 + 1e-9)),                # downwards to the window's end
-])
-def test_cover_is_contiguous_inside_the_window_and_proven(dde, start, limit):
-    d = dde()
+def test_cover_between_two_hard_ends_is_contiguous_complete_and_proven():
+    """G4's window (0.2025, 1.3723) from just inside coupled N=1's point limits: the pieces
+    chain exactly from one end to the other, narrow at the ends and wide inside."""
+    d = _g4()
     system = cert_system(d)
     exact = stability_intervals(d, check=False)
-    window = exact.intervals[0] if exact.intervals[0][0] == 0 else exact.intervals[0]
-    cert = _point(system)
-    pieces, failed = cover(cert, start, limit, 2.5e-4)
-    assert pieces and all(p.verified and len(p.points) == 2 for p in pieces)
-    up = limit > start
-    ordered = pieces if up else pieces[::-1]
-    assert (ordered[0].points[0] == start) if up else (ordered[-1].points[1] == start)
-    for p, q in zip(ordered, ordered[1:]):
-        assert p.points[1] == q.points[0]                        # contiguous
-    lo, hi = ordered[0].points[0], ordered[-1].points[1]
-    assert window[0] < lo and (window[1] is None or hi < window[1])
-    # every piece is a claim the kernel proves
-    c = Certificate(system, "coupled-bessel-legendre", 1, "range", (lo, hi),
-                    tuple(Piece(p.points, p.values, p.margin, p.solver) for p in ordered), True)
-    assert check(c.to_json()).proven
-    # the covering gets well beyond its start; a failed point lies beyond its end
-    assert abs(float(hi if up else lo) - float(start)) > 0.3 * abs(limit - float(start))
-    if failed is not None:
-        assert failed > hi if up else failed < lo
-        assert not cert.attempt([failed]).verified
-
-
-def test_cover_stops_at_once_where_the_criterion_cannot_go_further():
-    """At a point certificate's own limit the first try and the one 4 stop beyond it fail,
-    and the covering stops after those two solves (not a series of halvings)."""
-    system = cert_system(_scalar())
-    cert = _point(system)
+    (w_lo, w_hi), = exact.intervals
+    point = _point(system)
     from delaystab.lmi.search import largest
-    top = 3 * np.pi / 2 * (1 - 1e-9)
-    best = largest(lambda r: cert.attempt([rational(r)]), top, rtol=1e-5, open_top=True)
-    assert best.points[0] < 0.9 * top                 # order 1 stops well short of exact
-    solves = cert.solves
-    pieces, failed = cover(cert, best.points[0], top, 2.5e-4)
-    assert pieces == [] and failed is not None and cert.solves - solves == 2
+    top = largest(lambda r: point.attempt([rational(r)]), w_hi * (1 - 1e-9), lo=1.0,
+                  rtol=1e-5, open_top=True).points[0]
+    lo, hi = rational_up(0.2035), rational(float(top) * (1 - 1e-4))
+    two = Certifier(system, builder("coupled-bessel-legendre"), 2, "clarabel", {"order": 1})
+    pieces, complete = cover(two, lo, hi, (True, True), 1e-4)
+    assert complete and all(p.verified and len(p.points) == 2 for p in pieces)
+    assert pieces[0].points[0] == lo and pieces[-1].points[1] == hi
+    for p, q in zip(pieces, pieces[1:]):
+        assert p.points[1] == q.points[0]                        # contiguous
+    assert w_lo < lo and hi < w_hi
+    widths = [float(p.points[1] - p.points[0]) for p in pieces]
+    assert max(widths) > 4 * max(widths[0], widths[-1])       # narrow at the hard ends
+    assert two.solves <= 3 * len(pieces)
+    assert check(_certificate(system, pieces).to_json()).proven
+
+
+def test_cover_from_an_easy_end_tries_the_whole_gap_first():
+    system = cert_system(_scalar())
+    two = Certifier(system, builder("coupled-bessel-legendre"), 2, "clarabel", {"order": 2})
+    pieces, complete = cover(two, Fraction(0), Fraction(4), (False, False), 1e-4)
+    assert complete and len(pieces) == 1 and two.solves == 1
+    assert pieces[0].points == (Fraction(0), Fraction(4))
+
+
+def test_cover_that_cannot_be_completed_returns_the_longer_proven_chain():
+    """Asked to reach beyond the criterion's limit (order 1 stops well short of the scalar
+    system's exact 3 pi / 2), the top side fails until its width is below the back-off and
+    stops; the chain from 0 is returned, proven, short of the limit."""
+    system = cert_system(_scalar())
+    point = _point(system)
+    from delaystab.lmi.search import largest
+    limit = largest(lambda r: point.attempt([rational(r)]), 3 * np.pi / 2 * (1 - 1e-9),
+                    rtol=1e-5, open_top=True).points[0]
+    assert limit < 0.9 * 3 * np.pi / 2
+    two = Certifier(system, builder("coupled-bessel-legendre"), 2, "clarabel", {"order": 1})
+    hi = rational(float(limit) * 1.01)
+    pieces, complete = cover(two, Fraction(0), hi, (False, True), 1e-3)
+    assert not complete and pieces and pieces[0].points[0] == 0
+    assert pieces[-1].points[1] <= limit                       # no piece passes the limit
+    for p, q in zip(pieces, pieces[1:]):
+        assert p.points[1] == q.points[0]
+    assert check(_certificate(system, pieces).to_json()).proven
+    assert two.solves <= 40
 
 
 def test_round_up_is_above_and_short():
