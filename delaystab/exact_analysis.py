@@ -7,6 +7,11 @@ It combines, for the system's delays (their ray, all scaled together):
   margin, cross-checked against the spectral abscissa (`delaystab.crossings`);
 - optionally the Padé comparison and peak gains (`delaystab.frequency`).
 
+A system with more than four states is first decomposed (`delaystab.decomposition`: a real
+orthogonal Q block-diagonalising A and every B_k); when it splits, each distinct block is
+analysed once and the results are combined (`delaystab.block_exact`, whose docstring says
+how each field is combined). ``structure=False`` forces the dense analysis.
+
 Time-varying delays are analysed as constant delays equal to their upper bound (the exact
 analysis is about constant delays; `certify` handles time-varying ones).
 """
@@ -17,6 +22,7 @@ import math
 import time
 from dataclasses import dataclass, field
 
+import numpy as np
 from threadpoolctl import threadpool_limits
 
 from .crossings import DelayStability, stability_intervals
@@ -42,6 +48,8 @@ class ExactAnalysis:
     gains: exact peak gains (empty unless asked).
     time_varying: whether the file's delays are time-varying (analysed at their bound).
     seconds: wall time of each part.
+    structure: the decomposition used (`block_exact.Structure`: block sizes and
+        multiplicities, residual), None when the system was analysed whole.
     """
 
     name: str
@@ -54,6 +62,7 @@ class ExactAnalysis:
     gains: tuple[PeakGain, ...] = ()
     time_varying: bool = False
     seconds: dict = field(default_factory=dict)
+    structure: object | None = None
 
     def __repr__(self) -> str:
         taus = ", ".join(_fmt(t, 6) for t in self.nominal_taus) or "none"
@@ -154,6 +163,7 @@ class ExactAnalysis:
                                   "roots_complete_above", "zero_roots", "zero_root_semisimple")},
             "summary": self.summary(),
             "seconds": self.seconds,
+            "decomposition": None if self.structure is None else self.structure.to_json(),
         }
         if st is not None:
             j = st.to_json()
@@ -194,6 +204,8 @@ class ExactAnalysis:
                  f"{'delays' if len(r.nominal_taus) > 1 else 'delay'} [s]: {taus}"
                  + ("  (time-varying delays analysed as constant, at their upper bound)"
                     if r.time_varying else "")]
+        if r.structure is not None:
+            lines.append(f"  structure: {r.structure.line()}")
         lines += ["", f"Verdict: {r.summary()}."]
         lines += ["", f"At the delay{'s' if len(r.nominal_taus) > 1 else ''} {taus} s: {sp.verdict}"]
         if sp.zero_roots:
@@ -280,7 +292,8 @@ def _roots_text(sp) -> list[str]:
 
 def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
           tau_max: float | None = None, pade: bool = False, gains: bool = False,
-          method: str = "auto", check: bool = True, progress=None) -> ExactAnalysis:
+          method: str = "auto", check: bool = True, progress=None,
+          structure: bool = True) -> ExactAnalysis:
     """The exact analysis of ``dde`` (an `ErrorDDE` is converted with ``numeric()``).
 
     Parameters
@@ -295,6 +308,9 @@ def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
     method: crossing method, ``auto`` | ``sweep`` | ``kronecker``.
     check: cross-check the intervals against the spectral abscissa.
     progress: called with (stage, fraction done) as the stages end.
+    structure: decompose the system first and analyse each distinct block once
+        (`delaystab.block_exact`); False: the dense analysis of the whole system. Systems
+        of at most four states, without delays, or that do not split are analysed whole.
 
     Raises `SpecError` for a negative ``tau``, a ``tau_max`` not positive, ``roots`` below 1
     or an unknown ``method``. Runs with one BLAS thread throughout (the roots, crossings, Padé and gains; see
@@ -302,7 +318,7 @@ def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
     """
     _check_options(tau, roots, tau_max, method)
     with threadpool_limits(limits=1, user_api="blas"):
-        return _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress)
+        return _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress, structure)
 
 
 METHODS = ("auto", "sweep", "kronecker")
@@ -322,16 +338,27 @@ def _check_options(tau, roots, tau_max, method) -> None:
                         key="--method")
 
 
-def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress) -> ExactAnalysis:
+def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
+           structure=True) -> ExactAnalysis:
     if hasattr(dde, "numeric") and not isinstance(dde, LinearDDE):
         dde = dde.numeric()
+    if structure:
+        from . import block_exact
+        t0 = time.perf_counter()
+        decomposition, blocks = block_exact.structure_of(dde)
+        elapsed = time.perf_counter() - t0
+        if blocks is not None:
+            return _exact_blocks(dde, decomposition, blocks, elapsed, tau, roots, tau_max,
+                                 pade, gains, method, check, progress)
+    else:
+        elapsed = None
     stages = ["roots", "crossings"] + (["pade"] if pade else []) + (["gains"] if gains else [])
 
     def done(stage):
         if progress is not None:
             progress(stage, (stages.index(stage) + 1) / len(stages))
 
-    seconds = {}
+    seconds = {} if elapsed is None else {"decomposition": elapsed}
     c_max = max(dde.taus, default=0.0)
     taus = dde.taus if tau is None or not dde.terms else tuple(tau * c / c_max for c in dde.taus)
     t0 = time.perf_counter()
@@ -367,6 +394,62 @@ def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress) -> Ex
                          spectrum=spectrum, stability=stability, pade=pade_result,
                          gains=gain_result, time_varying=any(t.delay.varying for t in dde.terms),
                          seconds=seconds)
+
+
+def _exact_blocks(dde, decomposition, blocks, elapsed, tau, roots, tau_max, pade, gains, method,
+                  check, progress) -> ExactAnalysis:
+    """`_exact` block by block (`delaystab.block_exact`)."""
+    from . import block_exact as bx
+
+    stages = ["roots", "crossings"] + (["pade"] if pade else []) + (["gains"] if gains else [])
+
+    def done(stage):
+        if progress is not None:
+            progress(stage, (stages.index(stage) + 1) / len(stages))
+
+    seconds = {"decomposition": elapsed}
+    mults = [m for _, m in blocks]
+    c_max = max(dde.taus, default=0.0)
+    taus = dde.taus if tau is None or not dde.terms else tuple(tau * c / c_max for c in dde.taus)
+    t0 = time.perf_counter()
+    spectra = [rightmost_roots(b, k=roots, taus=taus) for b, _ in blocks]
+    spectrum = bx.combined_spectrum(dde, spectra, mults, roots, taus, bx.whole_scale(blocks))
+    seconds["roots"] = time.perf_counter() - t0
+    done("roots")
+    stability = None
+    per_block = None
+    if dde.terms and c_max > 0:
+        if tau_max is None:
+            tau_max = max(10.0, 10.0 * c_max)
+        t0 = time.perf_counter()
+        per_block = [bx.constant_stability(b, tau_max / c_max) if not any(np.any(B) for B in b.Bs)
+                     else _consistent_intervals(b, tau_max / c_max, method, check)
+                     for b, _ in blocks]
+        stability = bx.combined_stability(per_block, mults, tau_max / c_max)
+        seconds["crossings"] = time.perf_counter() - t0
+    done("crossings")
+    pade_result = ()
+    if pade and stability is not None:
+        t0 = time.perf_counter()
+        per = [pade_margins(b, tau_max=tau_max, exact=st) for (b, _), st in zip(blocks, per_block)]
+        pade_result = tuple(bx.combined_pade(per, stability.delay_margin))
+        seconds["pade"] = time.perf_counter() - t0
+    if pade:
+        done("pade")
+    gain_result = ()
+    if gains:
+        t0 = time.perf_counter()
+        gain_result = [bx.block_gain(blocks, dde.has_consensus_mode)]
+        if dde.forcing:                 # F is not block-diagonal in general: the whole system
+            gain_result.append(peak_gain(dde, input="reference", output="position"))
+        gain_result = tuple(gain_result)
+        seconds["gains"] = time.perf_counter() - t0
+        done("gains")
+    return ExactAnalysis(name=dde.name, states=dde.n_states,
+                         consensus_dimension=dde.consensus_dimension, nominal_taus=tuple(taus),
+                         spectrum=spectrum, stability=stability, pade=pade_result,
+                         gains=gain_result, time_varying=any(t.delay.varying for t in dde.terms),
+                         seconds=seconds, structure=bx.Structure.of(decomposition))
 
 
 def _consistent_intervals(dde: LinearDDE, scale_max: float, method: str, check: bool) -> DelayStability:
