@@ -346,7 +346,7 @@ def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
         from . import block_exact
         t0 = time.perf_counter()
         decomposition, blocks = block_exact.structure_of(dde)
-        elapsed = time.perf_counter() - t0
+        elapsed = time.perf_counter() - t0 if decomposition is not None else None
         if blocks is not None:
             return _exact_blocks(dde, decomposition, blocks, elapsed, tau, roots, tau_max,
                                  pade, gains, method, check, progress)
