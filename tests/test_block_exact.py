@@ -159,15 +159,42 @@ def test_cross_coupled_consensus_network():
     assert den.delay_margin is not None and den.delay_margin > 0
 
 
-def test_root_touching_the_axis():
-    """x' = -x(t - tau) per mode scaled by the ring Laplacian plus a block with a purely
-    oscillating A (roots on the axis for every delay): never asymptotically stable."""
+def test_ring_with_rotating_coupling():
+    """A ring with a pinned, non-symmetric (rotation-like) delayed coupling: complex blocks."""
     p = 6
     L = ring_laplacian(p) + 0.5 * np.eye(p)
     A0 = np.array([[-0.2, 0.0], [0.0, -0.2]])
     K = np.array([[1.0, 0.3], [-0.3, 1.0]])
     dde = LinearDDE.from_matrices(np.kron(np.eye(p), A0), [(-np.kron(L, K), 0.2)])
-    assert_agree(dde)
+    dec, _ = assert_agree(dde)
+    assert dec.structure is not None and dec.stability.crossings
+
+
+def _tangent(a):
+    """s^2 + a s + 1 + a s e^{-s tau} (as in test_crossings): the roots +-j touch the axis
+    at tau = pi, 3 pi, ... and return."""
+    return np.array([[0.0, 1.0], [-1.0, -a]]), np.array([[0.0, 0.0], [0.0, -a]])
+
+
+@pytest.mark.parametrize("method", ["auto", "sweep"])
+def test_tangency_in_equal_and_distinct_blocks(method):
+    """Three copies of one tangent system and one of another, hidden by a random rotation:
+    both touch the axis at the same delays, so the touches merge (8 roots)."""
+    import scipy.linalg
+
+    (A1, B1), (A2, B2) = _tangent(1.0), _tangent(2.5)
+    A = scipy.linalg.block_diag(A1, A1, A1, A2)
+    B = scipy.linalg.block_diag(B1, B1, B1, B2)
+    Q, _ = np.linalg.qr(np.random.default_rng(1).standard_normal((8, 8)))
+    dde = LinearDDE.from_matrices(Q @ A @ Q.T, [(Q @ B @ Q.T, 1.0)])
+    dec, den = assert_agree(dde, tau_max=12.0, method=method)
+    assert dec.structure.block_count == 4 and dec.structure.distinct_count == 2
+    st = dec.stability
+    assert st.touches_tau == pytest.approx([np.pi, 3 * np.pi], abs=1e-12)
+    assert [c.roots for c in st.crossings] == [8, 8, 8]
+    assert sorted(c.blocks for c in st.crossings)[0] == (0, 1)
+    assert dec.delay_margin == pytest.approx(np.pi, abs=1e-12)
+    assert list(dec.spectrum.multiplicities).count(3) == 3
 
 
 def test_small_systems_and_structure_false_are_dense():
