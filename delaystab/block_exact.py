@@ -19,7 +19,7 @@ Each distinct block is analysed once with the dense machinery (`spectrum.rightmo
 `LinearDDE` of its own (A_i, B_ki, the same delays, no forcing), and the results are combined
 here. The combination of each field:
 
-* `Spectrum`: the blocks' ``k`` rightmost roots, merged (a root found in two distinct blocks
+* `Spectrum`: the blocks' rightmost roots (as many from each as needed, `block_roots`), merged (a root found in two distinct blocks
   is listed once, multiplicities added; equal blocks multiply the multiplicity), sorted as
   `rightmost_roots` sorts, cut to ``k`` (conjugate pairs kept together). ``complete_above``
   is the largest of the blocks' bounds, raised to the real part of every root cut off, so
@@ -62,7 +62,7 @@ from .dde import DelayTerm, LinearDDE
 from .decomposition import Decomposition, decompose
 from .frequency import PadeMargin, PeakGain, pade_margins, peak_gain
 from .jsonio import jsonable
-from .spectrum import Spectrum, rightmost_roots, zero_root_semisimple
+from .spectrum import Spectrum, _rightmost_roots, zero_root_semisimple
 
 #: Systems with at most this many states are analysed densely (decomposing costs more).
 MIN_STATES = 5
@@ -163,6 +163,36 @@ def structure_of(dde: LinearDDE, *, tol: float = TOLERANCE):
 
 
 # --------------------------------------------------------------------------- roots
+
+def block_roots(dde: LinearDDE, blocks, k: int, taus, scale: float):
+    """The whole system's `Spectrum` (``k`` rightmost roots) from the distinct blocks', and the
+    blocks' spectra.
+
+    A block need not give ``k`` roots: it is asked for a few first (about k / the number of
+    distinct blocks, at least 2: a conjugate pair), and for twice as many (up to k) while
+    its completeness bound lies right of the k-th root of the combined list, where it could
+    hide roots among the k rightmost. Once every block's bound is at most that root's real
+    part (or the block gave k roots), the combined list holds the k rightmost roots of the
+    whole system."""
+    mults = [m for _, m in blocks]
+    ks = [min(k, max(2, math.ceil(k / len(blocks))))] * len(blocks)
+    spectra = [_roots(b, ki, taus) for (b, _), ki in zip(blocks, ks)]
+    while True:
+        sp = combined_spectrum(dde, spectra, mults, k, taus, scale)
+        kth = float(sp.roots[k - 1].real) if len(sp.roots) >= k else -math.inf
+        need = [i for i, (s_, ki) in enumerate(zip(spectra, ks)) if ki < k and s_.complete_above > kth]
+        if not need:
+            return sp, spectra
+        for i in need:
+            ks[i] = min(k, 2 * ks[i])
+            spectra[i] = _roots(blocks[i][0], ks[i], taus)
+
+
+def _roots(block, k, taus):
+    """`rightmost_roots` without its BLAS thread limit (set once by `exact`; entering
+    threadpool_limits costs about 5 ms, more than a small block's roots)."""
+    return _rightmost_roots(block, k, tuple(taus), None, -math.inf)
+
 
 def combined_spectrum(dde: LinearDDE, spectra, mults, k: int, taus, scale: float) -> Spectrum:
     """The whole system's `Spectrum` from the distinct blocks' (module docstring)."""

@@ -247,9 +247,16 @@ class ExactAnalysis:
                     lines.append(f"    ... {len(shown) - 20} more (see --json)")
             if st.checks:
                 ok = "agree" if st.consistent else "DISAGREE"
-                vals = "; ".join(f"tau {c.scale * st.tau_scale:.4g}: {c.spectral_abscissa:+.3g}"
-                                 for c in st.checks)
-                lines.append(f"Cross-check (spectral abscissa by collocation, {ok}): {vals}")
+                if r.structure is None:
+                    vals = "; ".join(f"tau {c.scale * st.tau_scale:.4g}: {c.spectral_abscissa:+.3g}"
+                                     for c in st.checks)
+                    lines.append(f"Cross-check (spectral abscissa by collocation, {ok}): {vals}")
+                else:                       # each block's own checks (block_exact.BlockCheck)
+                    vals = "; ".join(f"block {c.block + 1} tau {c.scale * st.tau_scale:.4g}: "
+                                     f"{c.spectral_abscissa:+.3g}" for c in st.checks[:8])
+                    more = f"; ... {len(st.checks) - 8} more" if len(st.checks) > 8 else ""
+                    lines.append(f"Cross-check per block (spectral abscissa by collocation, {ok}): "
+                                 f"{vals}{more}")
         if r.pade:
             lines += ["", "Padé approximations of the delay (control.pade), predicted margin:"]
             lines.append("    order  margin [s]       error")
@@ -412,8 +419,7 @@ def _exact_blocks(dde, decomposition, blocks, elapsed, tau, roots, tau_max, pade
     c_max = max(dde.taus, default=0.0)
     taus = dde.taus if tau is None or not dde.terms else tuple(tau * c / c_max for c in dde.taus)
     t0 = time.perf_counter()
-    spectra = [rightmost_roots(b, k=roots, taus=taus) for b, _ in blocks]
-    spectrum = bx.combined_spectrum(dde, spectra, mults, roots, taus, bx.whole_scale(blocks))
+    spectrum, _ = bx.block_roots(dde, blocks, roots, taus, bx.whole_scale(blocks))
     seconds["roots"] = time.perf_counter() - t0
     done("roots")
     stability = None
