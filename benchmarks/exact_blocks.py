@@ -18,10 +18,21 @@ decomposition included); dense exact seconds (in a child process, killed after t
 "> budget"); their ratio; the largest relative difference of the delay margin and of the
 four rightmost roots (each dense root against the nearest decomposed one) between the two.
 
-Run (2-core machine, shared; single-threaded BLAS as `exact` sets), 2026-12-18:
-``PYTHONPATH=$PWD python benchmarks/exact_blocks.py``
+Usage: ``PYTHONPATH=$PWD python benchmarks/exact_blocks.py [budget seconds, default 120]``.
 
-TABLE
+Measured 2026-12-18 (2-core machine, shared; single-threaded BLAS as `exact` sets), with
+``PYTHONPATH=$PWD python benchmarks/exact_blocks.py 300`` (a budget of 300 s):
+
+        system          states  blocks (distinct)      decomp [s]  decomposed [s]       dense [s]    dense/decomp  margin rel diff  roots rel diff
+        ring 8              16           8 (5)          0.0215           0.317           0.501            1.58        4.44e-16        3.06e-16
+       ring 16              32          16 (9)           0.125           0.634            1.05            1.66        4.44e-16           7e-16
+       ring 32              64         32 (17)           0.172            1.17            2.85            2.44               0        4.34e-16
+       ring 64             128         64 (33)           0.271            2.23            11.5            5.17               0        4.11e-16
+    random 100             300       100 (100)           0.497            6.05           > 300               -               -               -
+
+The dense analysis of the 300-state network did not finish within 300 s (its collocation
+matrix alone is about 3900 x 3900 and its crossing sweep eigendecomposes 300 x 300 matrices);
+the decomposed one took 6 s. The agreement columns are at rounding level wherever both ran.
 """
 
 from __future__ import annotations
