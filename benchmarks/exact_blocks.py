@@ -30,9 +30,9 @@ Measured 2026-12-18 (2-core machine, shared; single-threaded BLAS as `exact` set
        ring 64             128         64 (33)           0.271            2.23            11.5            5.17               0        4.11e-16
     random 100             300       100 (100)           0.497            6.05           > 300               -               -               -
 
-The dense analysis of the 300-state network did not finish within 300 s (its collocation
-matrix alone is about 3900 x 3900 and its crossing sweep eigendecomposes 300 x 300 matrices);
-the decomposed one took 6 s. The agreement columns are at rounding level wherever both ran.
+The dense analysis of the 300-state network did not finish within 300 s (not profiled; its
+collocation matrix is 3900 x 3900 and its crossing sweep works on 300 x 300 matrices); the
+decomposed one took 6 s. The agreement columns are at rounding level wherever both ran.
 """
 
 from __future__ import annotations
