@@ -25,43 +25,45 @@ Run:  python benchmarks/several_delays.py [--systems scalar G4 chain3 osc4 net6]
 (solves "75/9p": 75 solves for a range covered by 9 pieces; "cover": the certified range's
 length over the exact interval's.)
 
-Measured 2026-12-16 (rtol 1e-4, a 2-core machine shared with other jobs: wall >> cpu),
-ratio of the certified upper end to the exact one, cpu seconds [solves]:
+Measured 2026-12-18 (`python benchmarks/several_delays.py --criteria BL1 BL2 BL3 C1 C2 C3
+--kinds point range --rtol 1e-4 --budget 150`; a 2-core machine shared with other jobs for
+the 4- and 6-state rows, so wall > cpu there), ratio of the certified upper end to the exact
+one, solves (range: solves/pieces), wall seconds:
 
-  point    BL1            BL2            BL3             C1             C2             C3
-  scalar   0.3076 0.2     0.4895 0.2     0.5503 0.4      0.8385 0.1     0.9845 0.2     0.9990 0.3
-  G4       0.9507 0.2     0.9991 0.5     0.9999 0.7      0.9655 0.2     0.9996 0.4     0.9999 0.9
-  chain3   0.8405 1.3     0.9714 10.6    0.9985 26.1     0.9950 1.3     0.9999 4.0     0.9999 12.3
-  osc4     0.8822 1.2     0.9636 2.7     0.9661 10.6     0.8938 3.4     0.9947 23.8    > 120 s wall
-  net6     0.8777 18.0    > 120 s wall   > 120 s wall    0.9019 36.5    0.9941 185.5 [12]  > 120 s wall
+  point    BL1            BL2            BL3            C1             C2             C3
+  scalar   0.3076 10 0.1  0.4895 14 0.1  0.5503 16 0.2  0.8385  7 0.1  0.9845  5 0.1  0.9990  9 0.2
+  G4       0.9507  8 0.1  0.9991  8 0.3  0.9999  7 0.5  0.9655  9 0.1  0.9995 10 0.3  0.9999  7 0.6
+  chain3   0.8405 10 0.9  0.9714 20 7.2  0.9985 10 12.9 0.9950 12 0.9  0.9999  8 2.9  0.9999  9 12.1
+  osc4     0.8822 10 0.6  0.9636  7 2.0  0.9661  7 7.1  0.8939 12 4.0  0.9947  9 16.3 0.9687 12 89.5
+  net6     0.8777 11 18.5 0.9491 17 141  > 150 s        0.9019 13 45.9 > 150 s        > 150 s
 
-Range claims, measured again after ranges came to be covered by widened point solutions
-(`delaystab.lmi.covering`; same day, rtol 1e-4, the machine loaded by other jobs: compare the
-solves more than the seconds), certified interval, ratio of its upper end to the exact one,
-solves / pieces, cpu seconds:
+  range    BL1              BL2             BL3             C1              C2             C3
+  scalar   0.3076 19/6p 0.2 0.4895 22/6p 0.3 0.5502 22/5p 0.3 0.8384 10/3p 0.2 0.9844 5/1p 0.1 0.9989 9/1p 0.2
+  G4       0.9506 37/6p 0.6 0.9990 19/2p 0.7 0.9998 19/2p 1.6 0.9654 25/6p 0.4 0.9994 24/6p 1.0 0.9998 19/2p 1.8
+  chain3   0.8404 16/5p 2.0 0.9713 23/3p 9.7 0.9984 13/3p 27  0.9949 15/3p 1.6 0.9998 8/1p 3.4 0.9998 9/1p 16
+  osc4     0.8821 47/12p 6  0.9635 24/6p 11  0.9660 22/6p 42  0.8938 33/8p 16  0.9946 27/6p 76 > 150 s
+  net6     0.8776 31/8p 71  > 150 s         > 150 s         0.9018 27/8p 137 > 150 s        (not run)
 
-  scalar  BL2 [0, 4.61371]            0.4895  44/15p   0.9   C1 [0, 7.90227] 0.8385 30/5p 0.5
-          C2  [0, 9.27859]            0.9845  16/1p    0.4
-  G4      BL2 [0.20245, 1.37103]      0.9991  78/18p   5.2   C1 [0.20326, 1.32488] 0.9655 77/25p 2.2
-          C2  [0.20245, 1.37171]      0.9996  70/19p   4.7   (before: C2 [0.20245, 1.3717], 44 two-point solves, 4.1 s)
-  chain3  BL2 [0, 3.52548]            0.9714  34/8p   44.2   C1 [0, 3.61129] 0.9951 19/3p 4.5
-          C2  [0, 3.62875]            0.9999   9/1p   18.4
-  osc4    BL2 [0.52717, 4.78799]      0.9636  88/47p  62.5   C1 [0.5344, 4.4412] 0.8938 102/50p 92.1
-          C2  over the 300 s budget (before: BL2, C1 and C2 all over 300 s)
-  net6    C1  [1.0035, 4.43342]       0.9017  93/44p   607   (524 s wall; before: over 1400 s
-              wall, 756 s cpu; point pieces only, without the last two-point piece at each
-              end: [1.0065, 4.4198] 0.8989, 73/42p, 390 s cpu)
-          point C1 4.43421 0.9019, 18 solves, 101 s cpu on the loaded machine (36.5 s above)
+The range rows include their own point searches (the lowest and largest certified point of
+the window, one-point solves) and then the covering between them (two-point solves,
+`delaystab.lmi.covering`); ranges stay rtol inside the point limits, hence the ratio one
+unit below the point's in the 4th digit. net6 C1 range on the quiet machine (the same
+command with `--systems net6 --criteria C1 --kinds range`): [1.0036, 4.43361], 0.9018,
+32 solves / 8 pieces, 89.5 s wall, about 23 point solves of 1.5-2 s and 9 two-point solves
+of 4-6 s. Before (2026-12-16, ranges from widened point solutions): 93 solves / 44 pieces,
+524 s wall, 607 s CPU; osc4 C2 range was over 300 s (now 76 s), chain3 BL2 range 34/8p
+44 s CPU (now 23/3p 9.7 s), G4 C2 range 70/19p (now 24/6p).
 
-What this says: at 6 states and 3 delays a point certificate reaches 0.90 of exact within a
-minute of solver time (coupled N=1), a range certificate reaches 0.90 too but needs about
-nine minutes: one solve of the 42-row programme takes 3-5 s in Clarabel (its KKT system is
-effectively dense, about 2,300 square), and one set of decision matrices holds on only a few
-per cent of the delay (42 pieces; keeping less of a point solution's slack at the ends does
-not widen them: KEEP 0.1, 0.02, 0.005 gave 25, 30, 25 pieces on G4; a likely cause, not
-measured, is that the functional's best matrices change with the delay, its Legendre
-moments scaling with h). The order-2 programme (60 rows) costs about
-15 s a solve, so it is not in the default table at this size (`SEVERAL_MAX_ROWS`).
+What this says: at 6 states and 3 delays coupled N=1 certifies 0.90 of exact as a point in
+under a minute (13 solves) and as a range in 1.5 minutes; the range misses the one-minute
+target: one solve of that 42-row programme takes 1.5-2 s at one delay factor and 4-6 s at
+two (Clarabel; its KKT system is about 2,300 square and effectively dense), and the
+covering needs about 4 pieces at each end of the window, where the pieces are narrow
+(near a criterion's limit one set of matrices holds on a short interval; away from it, on
+the net6 window, one set holds from 1.02 to 3.0 s). Order 2 (60 rows) costs about 15 s a
+solve, so it is not in the default table at this size (`SEVERAL_MAX_ROWS`). osc4's C3 point
+(0.9687) is below its C2 (0.9947): at 64 rows the automatic solver choice is SCS, less
+accurate (issue 14 asks for a hierarchy that never certifies less at a higher order).
 """
 
 from __future__ import annotations

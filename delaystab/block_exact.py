@@ -64,6 +64,8 @@ from .frequency import PadeMargin, PeakGain, pade_margins, peak_gain
 from .jsonio import jsonable
 from .spectrum import Spectrum, _rightmost_roots, zero_root_semisimple
 
+#: Block entries below this times the whole system's scale are rounding (`block_systems`).
+ZERO = 1e-13
 #: Systems with at most this many states are analysed densely (decomposing costs more).
 MIN_STATES = 5
 #: The residual accepted from `decompose` (relative to the matrices' norms).
@@ -136,11 +138,21 @@ class Structure:
 
 def block_systems(dde: LinearDDE, d: Decomposition) -> list[tuple[LinearDDE, int]]:
     """One `LinearDDE` per distinct block (its A_i, B_ki, the system's delays, no forcing),
-    with the block's multiplicity."""
+    with the block's multiplicity. Entries below `ZERO` times the whole system's scale
+    (||A|| + sum ||B_k||, 2-norms) are set to 0: they are rounding of the change of basis,
+    and a block judged on its own scale would take them for data (a consensus block
+    B_i = -2e-31 would not be singular)."""
+    scale = np.linalg.norm(dde.A, 2) + sum(np.linalg.norm(B, 2) for B in dde.Bs)
+
+    def clean(M):
+        M = np.array(M, dtype=float)
+        M[np.abs(M) < ZERO * scale] = 0.0
+        return M
     out = []
     for i, b in enumerate(d.distinct()):
         name = f"{dde.name} block {i + 1}" if dde.name else f"block {i + 1}"
-        out.append((LinearDDE(A=b.A, terms=tuple(DelayTerm(B, t.delay) for B, t in zip(b.Bs, dde.terms)),
+        out.append((LinearDDE(A=clean(b.A), terms=tuple(DelayTerm(clean(B), t.delay)
+                                                        for B, t in zip(b.Bs, dde.terms)),
                               name=name), b.multiplicity))
     return out
 

@@ -175,7 +175,9 @@ def residual(dde: LinearDDE, s: complex, v: np.ndarray, taus=None, norms=None) -
     taus = dde.taus if taus is None else taus
     norms = _norms(dde) if norms is None else norms
     D, _ = characteristic(dde, s, taus)
-    return float(np.linalg.norm(D @ v) / (np.linalg.norm(v) * _scale(dde, s, taus, norms)))
+    num = float(np.linalg.norm(D @ v))
+    den = float(np.linalg.norm(v) * _scale(dde, s, taus, norms))
+    return 0.0 if num == 0.0 and den == 0.0 else num / den    # s = 0 of x' = 0: exact
 
 
 def polish(dde: LinearDDE, s0: complex, v0=None, taus=None, iterations: int = 40, norms=None):

@@ -155,3 +155,19 @@ def test_options_are_not_abbreviated(capsys):
     assert stop.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--tau" in err[0]
+
+
+def test_exact_no_structure_analyses_the_system_whole(capsys):
+    """`exact` decomposes a ring of identical agents into blocks (the JSON says how); with
+    --no-structure the same margin comes from the dense path (decomposition null)."""
+    path = str(EXAMPLES / "self_delayed_ring.yaml")
+    assert main(["exact", path, "--json", "--no-check"]) == 0
+    blocks = json.loads(capsys.readouterr().out)
+    assert main(["exact", path, "--json", "--no-check", "--no-structure"]) == 0
+    dense = json.loads(capsys.readouterr().out)
+    assert dense["decomposition"] is None
+    d = blocks["decomposition"]
+    assert d is not None and sum(b["size"] * b["multiplicity"] for b in d["blocks"]) == d["n"]
+    assert len(d["blocks"]) > 1
+    m1, m2 = blocks["stability"]["delay_margin"], dense["stability"]["delay_margin"]
+    assert m1 == pytest.approx(m2, rel=1e-9)

@@ -37,6 +37,8 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--no-pade", dest="pade", action="store_false", help=argparse.SUPPRESS)
     p.add_argument("--gains", action="store_true", help="exact peak (L2) gains")
     p.add_argument("--no-check", action="store_true", help="skip the cross-check")
+    p.add_argument("--no-structure", action="store_true",
+                   help="analyse the system whole (no block decomposition first)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 
@@ -61,7 +63,7 @@ def run(args) -> int:
     try:
         result = exact(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max, pade=args.pade,
                        gains=args.gains, method=args.method, check=not args.no_check,
-                       progress=bar)
+                       progress=bar, structure=not args.no_structure)
     finally:
         closing(bar)
     if args.plot:
