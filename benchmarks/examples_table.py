@@ -9,8 +9,8 @@ code. The table replaces what is between the markers ``<!-- examples-table -->``
 `tests/test_examples_readme.py` checks that the table lists exactly the files in examples/.
 
 Run:  python benchmarks/examples_table.py [--check] [FILE ...]
-      (every file: about 10 minutes on 2 cores, the self-delayed ring's certify table most
-      of it; with FILEs only those rows are run again)
+      (every file: 2 min 16 s on 2 cores on 2026-12-18, the self-delayed ring's certify
+      table 42 s of it; with FILEs only those rows are run again)
 """
 
 from __future__ import annotations

@@ -1,0 +1,211 @@
+"""Networks beyond a dozen states: the commands users type, timed on network files of growing
+size (issue 14's table), the decomposed exact analysis against the dense one in the same run.
+
+Networks (written as network files, as a user would, into a temporary directory):
+- ring-P:    self-delayed ring of P two-DOF planar arms (the shape of
+             examples/self_delayed_ring.yaml), 2P states;
+- random-P:  cross-coupled random graph of P three-DOF arms (each pair an edge with
+             probability 3/P, made connected along a path), diagonal weights, one agent
+             pinned, 3P states;
+- path-P:    pinned path of P three-DOF arms with a different full SPD weight matrix on
+             every edge (no symmetry, no Kronecker structure), 3P states;
+- ring1-P:   ring of P one-DOF agents (self-delayed), P states.
+
+For each file: ``delaystab derive FILE --json`` (the symbolic derivation), ``delaystab exact
+FILE --json --no-check`` with the block decomposition (the default) and with
+``--no-structure`` (the dense path), each a fresh process with a wall budget; the blocks
+found; the ratio dense / decomposed; the relative difference of the two margins. With
+``--certify``, also ``delaystab certify FILE --json`` (the default table) within the budget.
+Growth exponents (log-log slope of wall time against states) over the rings.
+
+Run:  python benchmarks/scale.py [--sizes 8 16 32 64] [--budget 120] [--certify]
+          [--networks ring random path ring1]
+
+Measured 2026-12-18 (2-core machine; see the table printed by the command above, copied
+below when it was run).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+ARM2 = """robot:
+  model: planar-rods
+  links: [{mass: 1.0, length: 0.3}, {mass: 0.5, length: 0.25}]
+controller: {lambda: 3.0, K: 8.0, boundary_layer: 0.02}
+reference:
+  q_d: ["0.4*sin(0.5*t)", "0.2*sin(0.5*t)"]
+"""
+ARM3 = """robot:
+  model: planar-point-masses
+  gravity: 9.81
+  links: [{mass: 8.0, length: 0.4}, {mass: 6.0, length: 0.3}, {mass: 0.5, length: 0.3}]
+controller: {lambda: [5.0, 5.0, 4.0], K: 20.0, boundary_layer: 0.05}
+reference:
+  q_d: ["0.5*sin(t)", "0.4*sin(t)", "0.3*sin(t)"]
+"""
+ARM1 = """robot:
+  model: planar-rods
+  links: [{mass: 1.0, length: 0.3}]
+controller: {lambda: 3.0, K: 8.0, boundary_layer: 0.02}
+reference:
+  q_d: ["0.4*sin(0.5*t)"]
+"""
+
+
+def _agents(p):
+    return [f"A{i + 1}" for i in range(p)]
+
+
+def _file(name, dof, agents, scheme, edges, tau, robot, pinning=None):
+    lines = [f"name: {name}", f"dof: {dof}", f"agents: [{', '.join(agents)}]", "coupling:",
+             f"  scheme: {scheme}", "  edges:"]
+    lines += [f"    - {{between: [{a}, {b}], weight: {w}}}" for a, b, w in edges]
+    if pinning:
+        lines.append("  pinning: {" + ", ".join(f"{a}: {g}" for a, g in pinning.items()) + "}")
+    lines += ["delay:", f"  tau: {tau}", "", robot]
+    return "\n".join(lines)
+
+
+def ring(p):
+    a = _agents(p)
+    return _file(f"Self-delayed ring of {p} two-DOF arms", 2, a, "self-delayed",
+                 [(a[i], a[(i + 1) % p], 1.0) for i in range(p)], 0.05, ARM2)
+
+
+def ring1(p):
+    a = _agents(p)
+    return _file(f"Self-delayed ring of {p} one-DOF agents", 1, a, "self-delayed",
+                 [(a[i], a[(i + 1) % p], 1.0) for i in range(p)], 0.05, ARM1)
+
+
+def random_graph(p, seed=1):
+    rng = random.Random(seed)
+    a = _agents(p)
+    pairs = {(i, i + 1) for i in range(p - 1)}
+    pairs |= {(i, j) for i in range(p) for j in range(i + 2, p) if rng.random() < 3.0 / p}
+    w = "[2.0, 1.5, 1.0]"
+    return _file(f"Cross-coupled random graph of {p} three-DOF arms", 3, a, "cross-coupled",
+                 [(a[i], a[j], w) for i, j in sorted(pairs)], 0.1, ARM3, pinning={a[0]: 1.0})
+
+
+def path(p, seed=2):
+    rng = random.Random(seed)
+    a = _agents(p)
+    edges = []
+    for i in range(p - 1):
+        # a full SPD weight: M M^T + I with a random M, rounded to 2 decimals, symmetric
+        m = [[rng.uniform(-0.6, 0.6) for _ in range(3)] for _ in range(3)]
+        s = [[round(sum(m[r][k] * m[c][k] for k in range(3)) + (1.5 if r == c else 0.0), 2)
+              for c in range(3)] for r in range(3)]
+        s = [[s[min(r, c)][max(r, c)] for c in range(3)] for r in range(3)]
+        edges.append((a[i], a[i + 1], "[" + ", ".join("[" + ", ".join(f"{x:g}" for x in row) + "]"
+                                                     for row in s) + "]"))
+    return _file(f"Pinned path of {p} three-DOF arms, a full SPD weight per edge", 3, a,
+                 "cross-coupled", edges, 0.1, ARM3, pinning={a[0]: 1.0})
+
+
+NETWORKS = {"ring": ring, "random": random_graph, "path": path, "ring1": ring1}
+
+
+def run(args, budget):
+    """(wall seconds, parsed JSON or None, status) of ``delaystab ARGS --json``."""
+    t0 = time.perf_counter()
+    try:
+        out = subprocess.run([sys.executable, "-m", "delaystab", *args, "--json"], cwd=ROOT,
+                             capture_output=True, text=True, timeout=budget)
+    except subprocess.TimeoutExpired:
+        return time.perf_counter() - t0, None, f"> {budget:g} s"
+    wall = time.perf_counter() - t0
+    try:
+        data = json.loads(out.stdout)
+    except json.JSONDecodeError:
+        return wall, None, f"exit {out.returncode}: {out.stderr.strip().splitlines()[-1:]}"
+    return wall, data, "ok"
+
+
+def slope(points):
+    """Least-squares slope of log(time) against log(states)."""
+    pts = [(math.log(n), math.log(t)) for n, t in points if t and t > 0]
+    if len(pts) < 2:
+        return None
+    mx = sum(x for x, _ in pts) / len(pts)
+    my = sum(y for _, y in pts) / len(pts)
+    sxx = sum((x - mx) ** 2 for x, _ in pts)
+    return sum((x - mx) * (y - my) for x, y in pts) / sxx if sxx else None
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--networks", nargs="+", default=["ring", "random", "path"],
+                    choices=list(NETWORKS))
+    ap.add_argument("--sizes", nargs="+", type=int, default=[4, 8, 16, 32])
+    ap.add_argument("--budget", type=float, default=120.0, help="wall seconds per command")
+    ap.add_argument("--certify", action="store_true")
+    args = ap.parse_args(argv)
+    print(f"{'network':12} {'states':>6} {'derive s':>9} {'blocks':>12} {'exact s':>9} "
+          f"{'dense s':>9} {'dense/dec':>9} {'margin diff':>11}"
+          + (f" {'certify s':>10} {'certified/exact':>15}" if args.certify else ""), flush=True)
+    growth = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for net in args.networks:
+            for p in args.sizes:
+                f = Path(tmp) / f"{net}-{p}.yaml"
+                f.write_text(NETWORKS[net](p))
+                t_der, der, s_der = run(["derive", str(f)], args.budget)
+                states = der.get("states") if der else None
+                t_dec, dec, s_dec = run(["exact", str(f), "--no-check"], args.budget)
+                t_den, den, s_den = run(["exact", str(f), "--no-check", "--no-structure"],
+                                        args.budget)
+                blocks = "-"
+                if dec and dec.get("decomposition"):
+                    d = dec["decomposition"]
+                    blocks = f"{d['block_count']} ({len(d['blocks'])})"
+                elif dec:
+                    blocks = "whole"
+                states = states or (dec or den or {}).get("states")
+                diff = "-"
+                if dec and den:
+                    m1, m2 = dec.get("delay_margin"), den.get("delay_margin")
+                    if m1 is None and m2 is None:
+                        diff = "both inf"
+                    elif m1 is not None and m2 is not None:
+                        diff = f"{abs(m1 - m2) / max(abs(m2), 1e-300):.1e}"
+                    else:
+                        diff = "DIFFER"
+                ratio = f"{t_den / t_dec:.2f}" if dec and den else "-"
+                line = (f"{net + '-' + str(p):12} {states or '-':>6} "
+                        f"{(f'{t_der:.1f}' if der else s_der):>9} {blocks:>12} "
+                        f"{(f'{t_dec:.1f}' if dec else s_dec):>9} "
+                        f"{(f'{t_den:.1f}' if den else s_den):>9} {ratio:>9} {diff:>11}")
+                if args.certify:
+                    t_c, cert, s_c = run(["certify", str(f)], args.budget)
+                    best = "-"
+                    if cert:
+                        rows = [r for r in cert.get("certificates", [])
+                                if r.get("verified") and r.get("claim") == "range"]
+                        top = max((r.get("tau_certified") or 0 for r in rows), default=0)
+                        m = cert["exact"]["delay_margin"]
+                        best = f"{top / m:.4f}" if top and m else "none"
+                    line += f" {(f'{t_c:.1f}' if cert else s_c):>10} {best:>15}"
+                print(line, flush=True)
+                if states and dec:
+                    growth.setdefault(net, []).append((states, t_dec))
+    for net, pts in growth.items():
+        k = slope(pts)
+        if k is not None:
+            print(f"growth of exact (decomposed) on {net}: time ~ states^{k:.2f}")
+
+
+if __name__ == "__main__":
+    main()
