@@ -44,6 +44,8 @@ one, solves (range: solves/pieces), wall seconds:
   osc4     0.8821 47/12p 6  0.9635 24/6p 11  0.9660 22/6p 42  0.8938 33/8p 16  0.9946 27/6p 76 > 150 s
   net6     0.8776 31/8p 71  > 150 s         > 150 s         0.9018 27/8p 137 > 150 s        (not run)
 
+net6 C2 point, measured 2026-12-16 with a 300 s budget: 0.9941, 12 solves, 185.5 s CPU.
+
 The range rows include their own point searches (the lowest and largest certified point of
 the window, one-point solves) and then the covering between them (two-point solves,
 `delaystab.lmi.covering`); ranges stay rtol inside the point limits, hence the ratio one
