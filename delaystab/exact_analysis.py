@@ -14,6 +14,9 @@ how each field is combined). ``structure=False`` forces the dense analysis.
 
 Time-varying delays are analysed as constant delays equal to their upper bound (the exact
 analysis is about constant delays; `certify` handles time-varying ones).
+
+Size: about 500 lines: the result object and its text and JSON are two thirds of it, the
+one call (`exact`: dense or per block) the rest.
 """
 
 from __future__ import annotations
@@ -347,105 +350,66 @@ def _check_options(tau, roots, tau_max, method) -> None:
 
 def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
            structure=True) -> ExactAnalysis:
+    """`exact`'s stages, on the whole system or, when it splits (``structure``), block by
+    block (`delaystab.block_exact`: each distinct block once, the results combined)."""
+    from . import block_exact as bx
     if hasattr(dde, "numeric") and not isinstance(dde, LinearDDE):
         dde = dde.numeric()
+    seconds = {}
+    decomposition = blocks = None
     if structure:
-        from . import block_exact
         t0 = time.perf_counter()
-        decomposition, blocks = block_exact.structure_of(dde)
-        elapsed = time.perf_counter() - t0 if decomposition is not None else None
-        if blocks is not None:
-            return _exact_blocks(dde, decomposition, blocks, elapsed, tau, roots, tau_max,
-                                 pade, gains, method, check, progress)
+        decomposition, blocks = bx.structure_of(dde)
+        if decomposition is not None:
+            seconds["decomposition"] = time.perf_counter() - t0
+    stages = ["roots", "crossings"] + (["pade"] if pade else []) + (["gains"] if gains else [])
+
+    def done(stage):
+        if progress is not None:
+            progress(stage, (stages.index(stage) + 1) / len(stages))
+
+    c_max = max(dde.taus, default=0.0)
+    taus = dde.taus if tau is None or not dde.terms else tuple(tau * c / c_max for c in dde.taus)
+    t0 = time.perf_counter()
+    if blocks is None:
+        spectrum = rightmost_roots(dde, k=roots, taus=taus)
     else:
-        elapsed = None
-    stages = ["roots", "crossings"] + (["pade"] if pade else []) + (["gains"] if gains else [])
-
-    def done(stage):
-        if progress is not None:
-            progress(stage, (stages.index(stage) + 1) / len(stages))
-
-    seconds = {} if elapsed is None else {"decomposition": elapsed}
-    c_max = max(dde.taus, default=0.0)
-    taus = dde.taus if tau is None or not dde.terms else tuple(tau * c / c_max for c in dde.taus)
-    t0 = time.perf_counter()
-    spectrum = rightmost_roots(dde, k=roots, taus=taus)
+        spectrum, _ = bx.block_roots(dde, blocks, roots, taus, bx.whole_scale(blocks))
     seconds["roots"] = time.perf_counter() - t0
     done("roots")
-    stability = None
+    stability = per_block = None
     if dde.terms and c_max > 0:
         if tau_max is None:
             tau_max = max(10.0, 10.0 * c_max)
+        scale_max = tau_max / c_max
         t0 = time.perf_counter()
-        stability = _consistent_intervals(dde, tau_max / c_max, method, check)
+        if blocks is None:
+            stability = _consistent_intervals(dde, scale_max, method, check)
+        else:
+            per_block = [bx.constant_stability(b, scale_max) if not any(np.any(B) for B in b.Bs)
+                         else _consistent_intervals(b, scale_max, method, check)
+                         for b, _ in blocks]
+            stability = bx.combined_stability(per_block, [m for _, m in blocks], scale_max)
         seconds["crossings"] = time.perf_counter() - t0
     done("crossings")
     pade_result = ()
     if pade and stability is not None:
         t0 = time.perf_counter()
-        pade_result = tuple(pade_margins(dde, tau_max=tau_max, exact=stability))
+        if blocks is None:
+            pade_result = tuple(pade_margins(dde, tau_max=tau_max, exact=stability))
+        else:
+            per = [pade_margins(b, tau_max=tau_max, exact=st)
+                   for (b, _), st in zip(blocks, per_block)]
+            pade_result = tuple(bx.combined_pade(per, stability.delay_margin))
         seconds["pade"] = time.perf_counter() - t0
     if pade:
         done("pade")
     gain_result = ()
     if gains:
         t0 = time.perf_counter()
-        pairs = [("d", "disagreement" if dde.has_consensus_mode else "state")]
-        if dde.forcing:
-            pairs.append(("reference", "position"))
-        gain_result = tuple(peak_gain(dde, input=i, output=o) for i, o in pairs)
-        seconds["gains"] = time.perf_counter() - t0
-        done("gains")
-    return ExactAnalysis(name=dde.name, states=dde.n_states,
-                         consensus_dimension=dde.consensus_dimension, nominal_taus=tuple(taus),
-                         spectrum=spectrum, stability=stability, pade=pade_result,
-                         gains=gain_result, time_varying=any(t.delay.varying for t in dde.terms),
-                         seconds=seconds)
-
-
-def _exact_blocks(dde, decomposition, blocks, elapsed, tau, roots, tau_max, pade, gains, method,
-                  check, progress) -> ExactAnalysis:
-    """`_exact` block by block (`delaystab.block_exact`)."""
-    from . import block_exact as bx
-
-    stages = ["roots", "crossings"] + (["pade"] if pade else []) + (["gains"] if gains else [])
-
-    def done(stage):
-        if progress is not None:
-            progress(stage, (stages.index(stage) + 1) / len(stages))
-
-    seconds = {"decomposition": elapsed}
-    mults = [m for _, m in blocks]
-    c_max = max(dde.taus, default=0.0)
-    taus = dde.taus if tau is None or not dde.terms else tuple(tau * c / c_max for c in dde.taus)
-    t0 = time.perf_counter()
-    spectrum, _ = bx.block_roots(dde, blocks, roots, taus, bx.whole_scale(blocks))
-    seconds["roots"] = time.perf_counter() - t0
-    done("roots")
-    stability = None
-    per_block = None
-    if dde.terms and c_max > 0:
-        if tau_max is None:
-            tau_max = max(10.0, 10.0 * c_max)
-        t0 = time.perf_counter()
-        per_block = [bx.constant_stability(b, tau_max / c_max) if not any(np.any(B) for B in b.Bs)
-                     else _consistent_intervals(b, tau_max / c_max, method, check)
-                     for b, _ in blocks]
-        stability = bx.combined_stability(per_block, mults, tau_max / c_max)
-        seconds["crossings"] = time.perf_counter() - t0
-    done("crossings")
-    pade_result = ()
-    if pade and stability is not None:
-        t0 = time.perf_counter()
-        per = [pade_margins(b, tau_max=tau_max, exact=st) for (b, _), st in zip(blocks, per_block)]
-        pade_result = tuple(bx.combined_pade(per, stability.delay_margin))
-        seconds["pade"] = time.perf_counter() - t0
-    if pade:
-        done("pade")
-    gain_result = ()
-    if gains:
-        t0 = time.perf_counter()
-        gain_result = [bx.block_gain(blocks, dde.has_consensus_mode)]
+        output = "disagreement" if dde.has_consensus_mode else "state"
+        gain_result = [peak_gain(dde, input="d", output=output) if blocks is None
+                       else bx.block_gain(blocks, dde.has_consensus_mode)]
         if dde.forcing:                 # F is not block-diagonal in general: the whole system
             gain_result.append(peak_gain(dde, input="reference", output="position"))
         gain_result = tuple(gain_result)
@@ -455,7 +419,8 @@ def _exact_blocks(dde, decomposition, blocks, elapsed, tau, roots, tau_max, pade
                          consensus_dimension=dde.consensus_dimension, nominal_taus=tuple(taus),
                          spectrum=spectrum, stability=stability, pade=pade_result,
                          gains=gain_result, time_varying=any(t.delay.varying for t in dde.terms),
-                         seconds=seconds, structure=bx.Structure.of(decomposition))
+                         seconds=seconds,
+                         structure=None if blocks is None else bx.Structure.of(decomposition))
 
 
 def _consistent_intervals(dde: LinearDDE, scale_max: float, method: str, check: bool) -> DelayStability:

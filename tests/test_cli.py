@@ -167,7 +167,7 @@ def test_exact_no_structure_analyses_the_system_whole(capsys):
     dense = json.loads(capsys.readouterr().out)
     assert dense["decomposition"] is None
     d = blocks["decomposition"]
-    assert d is not None and sum(b["size"] * b["multiplicity"] for b in d["blocks"]) == d["n"]
+    assert d is not None and sum(b["size"] * b["multiplicity"] for b in d["blocks"]) == d["states"]
     assert len(d["blocks"]) > 1
     m1, m2 = blocks["stability"]["delay_margin"], dense["stability"]["delay_margin"]
     assert m1 == pytest.approx(m2, rel=1e-9)
