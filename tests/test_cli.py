@@ -169,5 +169,5 @@ def test_exact_no_structure_analyses_the_system_whole(capsys):
     d = blocks["decomposition"]
     assert d is not None and sum(b["size"] * b["multiplicity"] for b in d["blocks"]) == d["states"]
     assert len(d["blocks"]) > 1
-    m1, m2 = blocks["stability"]["delay_margin"], dense["stability"]["delay_margin"]
-    assert m1 == pytest.approx(m2, rel=1e-9)
+    assert blocks["delay_margin"] == pytest.approx(dense["delay_margin"], rel=1e-9)
+    assert blocks["delay_margin"] == pytest.approx(0.3926990817, rel=1e-9)
