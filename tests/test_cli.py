@@ -30,6 +30,11 @@ def test_derive_json_keys(capsys):
     assert len(data["disagreement_basis"]) == 9 and len(data["disagreement_basis"][0]) == 6
     assert data["reduced"]["states"] == 6
     assert data["symbols"] == []
+    # the seed's cross-coupled scheme with identical weights: one 1-state block per agent
+    # and joint, in two groups of equal blocks
+    d = data["decomposition"]
+    assert d["states"] == 9 and sum(b["size"] * b["multiplicity"] for b in d["blocks"]) == 9
+    assert d["block_count"] == 9 and d["residual"] < 1e-9
 
 
 def test_derive_json_raw(capsys):

@@ -190,7 +190,8 @@ class ErrorDDE:
         """What ``delaystab derive --json`` prints: the numeric system (`LinearDDE.to_json`,
         floats; every parameter needs a value), the symbols and their values, for a network
         its scheme and connected components, the exact disagreement dynamics when the
-        system decouples (``reduced``, else null) and the derivation's notes."""
+        system decouples (``reduced``, else null), the block structure (``decomposition``:
+        `delaystab.decomposition`, null when it does not split) and the derivation's notes."""
         from ..jsonio import jsonable
         num = self.numeric()
         out = {"kind": self.kind, **num.to_json(), "symbols": list(self.parameters),
@@ -203,6 +204,9 @@ class ErrorDDE:
             red = num.reduced()
             out["reduced"] = {"states": red.n_states, "A": red.A,
                               "delays": [{**t.delay.to_json(), "B": t.B} for t in red.terms]}
+        from .display import structure_of
+        structure = structure_of(self)
+        out["decomposition"] = None if structure is None else structure.to_json()
         out["notes"] = self.notes()
         return jsonable(out)
 
