@@ -207,7 +207,9 @@ def theorem(c: Claim) -> dict:
     K = len(taus)
     dim = (m.n - c.W.shape[1]) if c.W is not None else None
     if c.method == "consensus-explicit":
-        dim = consensus_basis(m.A, [B for _, B, _ in m.delays]).ncols()
+        # ker(A + sum B_k) = {0} (a pinned network): the same argument gives every solution
+        # tending to 0 and |x(t)|^2 <= V bounded by the history: asymptotic stability
+        dim = consensus_basis(m.A, [B for _, B, _ in m.delays]).ncols() or None
     consensus_ = dim is not None
     out = {"kind": c.kind, "criterion": {"method": c.method, "order": c.order,
                                          "rate": None if c.rate is None else str(c.rate)},
@@ -251,8 +253,9 @@ def _statement(c: Claim, taus, dim) -> str:
             f"{dim}), i.e. the disagreement tends to 0 (not stability: the consensus value "
             "need not settle)") if dim is not None else None
     if c.method == "consensus-explicit":
-        return head + cons + (" (non-strict functional V = |x|^2 + sum_k int x^T Q_k x and the "
-                              "Krasovskii-LaSalle invariance principle)")
+        return head + (cons or "the system is asymptotically stable (every solution tends to 0)") + (
+            " (non-strict functional V = |x|^2 + sum_k int x^T Q_k x and the "
+            "Krasovskii-LaSalle invariance principle)")
     if c.alpha is not None:
         what = "the distance of every solution to the consensus subspace" if cons else "every solution"
         return head + (f"{what} decays at least like e^(-{_num(c.alpha)} t)"

@@ -20,7 +20,10 @@ With V >= |x|^2, solutions are bounded, and by the Krasovskii–LaSalle invarian
 for retarded equations (J. K. Hale, S. M. Verduyn Lunel, Introduction to Functional
 Differential Equations, 1993, sec. 5.3) every solution tends to the largest invariant set
 in {V' = 0}, which (b) and (c) show consists of constant consensus states: every solution
-converges to the consensus subspace, for every set of constant delays. (proofs/
+converges to the consensus subspace, for every set of constant delays. When that subspace is
+{0} (a pinned network: K > 0 makes A + sum B_k nonsingular) every solution tends to 0, and
+|x(t)|^2 <= V(x_t) <= V(x_0) bounds it by its initial history: the system is asymptotically
+stable for every set of constant delays. (proofs/
 cross_coupled_delay_independence.py derives the sum-of-squares identity in general.)
 """
 

@@ -37,12 +37,13 @@ CAPPED_NOTE = "reached the search cap tau_max (the exact margin is infinite)"
 
 
 def explicit_consensus(source) -> Row | None:
-    """The explicit LaSalle certificate of a cross-coupled network with a consensus mode
-    (`delaystab.lmi.consensus`), or None when it does not apply."""
+    """The explicit LaSalle certificate of a cross-coupled network (`delaystab.lmi.consensus`):
+    convergence to the consensus subspace, or asymptotic stability when that subspace is {0}
+    (a pinned network); None when it does not apply."""
     from ..exact_model import model_of
     from . import consensus
     spec = getattr(source, "spec", None)
-    if getattr(spec, "scheme", None) != "cross-coupled" or not source.consensus_dimension:
+    if getattr(spec, "scheme", None) != "cross-coupled":
         return None
     t0 = time.perf_counter()
     A, Bs, Ds = consensus.explicit_matrices(spec, source)

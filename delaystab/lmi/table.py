@@ -125,6 +125,12 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         with_decay = False
         decay_note = ("decay-rate rows not computed by default for several delays (each "
                       "search takes minutes); ask with --decay ALPHA")
+    elif with_decay and decay is None and \
+            program_rows(system, *_decay_criterion(delay_dependent)) > AUTO_DECAY_ROWS:
+        with_decay = False
+        decay_note = (f"decay-rate rows not computed by default for {system.n} states (matrix "
+                      f"inequalities over {AUTO_DECAY_ROWS} rows: minutes per search); ask with "
+                      "--decay ALPHA")
     planned = (("time-varying" in kinds) + sum(1 if m == "delay-independent" else
                                                len([k for k in kinds if k != "time-varying"])
                                                for m, _ in methods)
@@ -147,9 +153,16 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         add(tv_rows)
         kinds = tuple(k for k in kinds if k != "time-varying")
     notes = []
+    explicit_all = explicit is not None and explicit.certificate is not None
     for method, order in methods:
         if method == "delay-independent":
-            add([delay_independent_row(system, solver)])
+            if default and explicit_all:
+                # the explicit certificate already covers every constant delay (exactly, in
+                # no time); the LMI would repeat it at a cost growing like n^6
+                finished.append(1)
+                skipped.append(row_label(method, order))
+            else:
+                add([delay_independent_row(system, solver)])
             continue
         if default and kinds and any(r.claim is ClaimKind.DELAY_INDEPENDENT
                                      and r.certificate is not None for r in rows):
@@ -184,9 +197,7 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         method, order = bl_like[-1] if bl_like else ("bessel-legendre", 2)
         add([l2_gain(system, method, order, solver)])
     if with_decay:
-        method, order = bl_like[-1] if bl_like else ("bessel-legendre", 2)
-        if method == "bessel-legendre" and order > 2:
-            order = 2          # decay rows: order 2 is nearly as tight, and twice as fast
+        method, order = _decay_criterion(delay_dependent)
         best = best_decay(system, method, order, solver, rtol)
         add([best])
         alpha = decay
@@ -222,11 +233,29 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
                      "with --method")
     if skipped:
         what = " for the disagreement" if system.reduction == "disagreement" else ""
+        by = "the explicit certificate" if explicit_all else "delay-independent"
         notes.append(f"{', '.join(skipped)}: not searched, since every constant delay is "
-                     f"already certified{what} (delay-independent); ask for one with --method")
+                     f"already certified{what} ({by}); ask for one with --method")
     return CertifyResult(system.name, system, c_max, exact, tuple(rows), nominal_by is not None,
                          nominal_by, time.perf_counter() - t_start, tuple(notes), consensus,
                          disagreement_by)
+
+
+#: The decay-rate rows the table adds by itself (no --decay: a system stable for every delay)
+#: run only while their programme has at most this many rows (the seed's network: 24); each
+#: is a search of about 20 solves, at 12 states and 48 rows about 80 s.
+AUTO_DECAY_ROWS = 24
+
+
+def _decay_criterion(delay_dependent):
+    """The (method, order) of the decay rows: the table's strongest Bessel-Legendre-family
+    criterion (the kernel checks decay claims for that family only), order at most 2 (order
+    2 is nearly as tight as 3, and twice as fast)."""
+    bl_like = [(m, o) for m, o in delay_dependent if m in ("jensen", "wirtinger", "bessel-legendre")]
+    method, order = bl_like[-1] if bl_like else ("bessel-legendre", 2)
+    if method == "bessel-legendre" and order > 2:
+        order = 2
+    return method, order
 
 
 #: Bessel-Legendre orders tried, in turn, when the default table leaves a nominal delay

@@ -53,3 +53,20 @@ def test_claims_are_typed():
     assert [d["claim"] for d in data] == ["point", "l2-gain", "decay-rate", "decay"]
     assert [d["kind"] for d in data] == ["point"] * 4
     assert data[0]["capped"] and data[0]["lowest"] is None
+
+
+def test_automatic_decay_rows_only_for_small_programmes():
+    """A system stable for every delay gets decay-rate rows by itself only while their
+    programme has at most AUTO_DECAY_ROWS rows; above, a note says how to ask for them."""
+    import numpy as np
+    from delaystab import LinearDDE
+    from delaystab.lmi import table
+
+    def system(n):
+        return LinearDDE.from_matrices(-2.0 * np.eye(n), [(0.5 * np.eye(n), 1.0)])
+    small = table.certify(system(2))
+    assert {r.claim.value for r in small.rows} >= {"decay-rate", "decay"}
+    large = table.certify(system(7))           # Bessel-Legendre N=2: 28 rows > 24
+    assert not any(r.claim.value in ("decay-rate", "decay") for r in large.rows)
+    assert any("decay-rate rows not computed by default for 7 states" in n for n in large.notes)
+    assert large.nominal_certified
