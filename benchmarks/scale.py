@@ -192,11 +192,14 @@ def main(argv=None):
                     t_c, cert, s_c = run(["certify", str(f)], args.budget)
                     best = "-"
                     if cert:
-                        rows = [r for r in cert.get("certificates", [])
-                                if r.get("verified") and r.get("claim") == "range"]
+                        verified = [r for r in cert.get("certificates", []) if r.get("verified")]
+                        rows = [r for r in verified if r.get("claim") == "range"]
                         top = max((r.get("tau_certified") or 0 for r in rows), default=0)
                         m = cert["exact"]["delay_margin"]
-                        best = f"{top / m:.4f}" if top and m else "none"
+                        if any(r.get("claim") == "delay-independent" for r in verified):
+                            best = "every delay"
+                        else:
+                            best = f"{top / m:.4f}" if top and m else "none"
                     line += f" {(f'{t_c:.1f}' if cert else s_c):>10} {best:>15}"
                 print(line, flush=True)
                 if states and dec:

@@ -383,13 +383,7 @@ def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
             tau_max = max(10.0, 10.0 * c_max)
         scale_max = tau_max / c_max
         t0 = time.perf_counter()
-        if blocks is None:
-            stability = _consistent_intervals(dde, scale_max, method, check)
-        else:
-            per_block = [bx.constant_stability(b, scale_max) if not any(np.any(B) for B in b.Bs)
-                         else _consistent_intervals(b, scale_max, method, check)
-                         for b, _ in blocks]
-            stability = bx.combined_stability(per_block, [m for _, m in blocks], scale_max)
+        stability, per_block = _stability(dde, blocks, scale_max, method, check)
         seconds["crossings"] = time.perf_counter() - t0
     done("crossings")
     pade_result = ()
@@ -421,6 +415,34 @@ def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
                          gains=gain_result, time_varying=any(t.delay.varying for t in dde.terms),
                          seconds=seconds,
                          structure=None if blocks is None else bx.Structure.of(decomposition))
+
+
+def _stability(dde, blocks, scale_max, method, check):
+    """(the stability set, the blocks' sets or None): `_consistent_intervals` on the whole
+    system, or on each distinct block and intersected (`block_exact.combined_stability`)."""
+    from . import block_exact as bx
+    if blocks is None:
+        return _consistent_intervals(dde, scale_max, method, check), None
+    per_block = [bx.constant_stability(b, scale_max) if not any(np.any(B) for B in b.Bs)
+                 else _consistent_intervals(b, scale_max, method, check) for b, _ in blocks]
+    return bx.combined_stability(per_block, [m for _, m in blocks], scale_max), per_block
+
+
+def stability_set(dde: LinearDDE, scale_max: float | None = None, *, method: str = "auto",
+                  check: bool = True, structure: bool = True) -> DelayStability:
+    """The exact stability set along the ray of the delays, as `exact` computes it: block by
+    block when the system splits (``structure``, `delaystab.block_exact`), never returned
+    while a cross-check contradicts it (`_consistent_intervals`). ``scale_max``: as
+    `crossings.stability_intervals` (ray factors; default the larger of 10 s and ten times
+    the largest delay, over the largest delay). What `certify` judges its certificates
+    against."""
+    from . import block_exact as bx
+    if scale_max is None:
+        c_max = max(dde.taus, default=0.0)
+        scale_max = max(10.0, 10.0 * c_max) / c_max if c_max > 0 else 10.0
+    blocks = bx.structure_of(dde)[1] if structure else None
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _stability(dde, blocks, scale_max, method, check)[0]
 
 
 def _consistent_intervals(dde: LinearDDE, scale_max: float, method: str, check: bool) -> DelayStability:

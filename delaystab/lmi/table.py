@@ -32,6 +32,7 @@ from fractions import Fraction
 import numpy as np
 
 from ..crossings import stability_intervals
+from ..exact_analysis import stability_set
 from ..errors import CertificationError
 from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
                      explicit_consensus, l2_gain, linear, rate_bound, search_window,
@@ -105,7 +106,7 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     if tau_max is None:
         tau_max = max(10.0, 10.0 * c_max)
     cap = tau_max / c_max
-    exact = _reusable(exact, system, cap) or stability_intervals(linear(system), check=False)
+    exact = _reusable(exact, system, cap) or stability_set(linear(system), check=False)
     file_tv = next((tv for tv in system.time_varying if tv is not None), None)
     if kinds is None:
         kinds = ("range", "point") + (("time-varying",) if file_tv else ())
