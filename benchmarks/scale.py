@@ -21,8 +21,33 @@ Growth exponents (log-log slope of wall time against states) over the rings.
 Run:  python benchmarks/scale.py [--sizes 8 16 32 64] [--budget 120] [--certify]
           [--networks ring random path ring1]
 
-Measured 2026-12-18 (2-core machine; see the table printed by the command above, copied
-below when it was run).
+Measured 2026-12-18 on the 2-core machine (wall seconds of each command, process start
+included, about 1.5 s):
+
+  python benchmarks/scale.py --networks path random --sizes 8 32 100 --certify --budget 150
+  network    states  derive s  blocks   exact s  dense s  dense/dec  margin diff  certify s  certified
+  path-8         24       1.5  whole        1.7      1.7       0.96  both inf           2.0  every delay
+  path-32        96       1.8  whole        4.4      4.4       1.00  both inf           4.2  every delay
+  path-100      300       3.4  whole       85.2     99.5       1.17  both inf          76.8  every delay
+  random-8       24       1.9  3 (3)        1.9      1.7       0.89  both inf           1.8  every delay
+  random-32      96       1.8  3 (3)        2.2      3.4       1.55  both inf           2.6  every delay
+  random-100    300       3.0  3 (3)        9.3     39.4       4.24  both inf          12.5  every delay
+
+  python benchmarks/scale.py --networks ring --sizes 4 8 64 --certify --budget 60
+  ring-4          8       2.0  8 (4)        2.6      2.4       0.93  0.0e+00            8.1  1.0000
+  ring-8         16       2.0  16 (6)       2.5      2.7       1.07  4.2e-16         > 60 s  -
+  ring-64       128       3.5  128 (34)     4.0     11.4       2.81  2.8e-16         > 60 s  -
+
+  (and without --certify, --sizes 16 32 64: ring-64 2.5 s decomposed, 9.3 s dense; the
+  exact margins of the two paths agree to 6e-16 wherever both ran.)
+
+Read against issue 14's table: the random graph of 100 three-DOF arms (300 states) takes
+9.3 + 12.5 s (exact + certify; target < 60 s); the pinned path of 32 arms with a full SPD
+weight per edge (96 states, no structure) 4.4 s exact (target < 30 s) and a verified
+certificate of every constant delay in 4.2 s (the explicit certificate; target >= 0.9 x exact
+in < 10 min). Not met: the self-delayed ring (no explicit certificate) certifies nothing
+within a minute from 16 states on (the LMIs are not yet solved per block; target for 128
+states: exact + certify < 10 s); the ring of 1,000 one-DOF agents was not run.
 """
 
 from __future__ import annotations
