@@ -38,8 +38,12 @@ included, about 1.5 s):
   ring-8         16       2.0  16 (6)       2.5      2.7       1.07  4.2e-16         > 60 s  -
   ring-64       128       3.5  128 (34)     4.0     11.4       2.81  2.8e-16         > 60 s  -
 
+  python benchmarks/scale.py --networks ring1 --sizes 100 1000 --budget 180
+  ring1-100     100       1.9  100 (51)     2.2     10.5       4.76  9.9e-16
+  ring1-1000   1000      25.8  1000 (501)  23.1   > 180 s         -  -
+
   (and without --certify, --sizes 16 32 64: ring-64 2.5 s decomposed, 9.3 s dense; the
-  exact margins of the two paths agree to 6e-16 wherever both ran.)
+  exact margins of the two paths agree to 1e-15 wherever both ran.)
 
 Read against issue 14's table: the random graph of 100 three-DOF arms (300 states) takes
 9.3 + 12.5 s (exact + certify; target < 60 s); the pinned path of 32 arms with a full SPD
@@ -47,7 +51,8 @@ weight per edge (96 states, no structure) 4.4 s exact (target < 30 s) and a veri
 certificate of every constant delay in 4.2 s (the explicit certificate; target >= 0.9 x exact
 in < 10 min). Not met: the self-delayed ring (no explicit certificate) certifies nothing
 within a minute from 16 states on (the LMIs are not yet solved per block; target for 128
-states: exact + certify < 10 s); the ring of 1,000 one-DOF agents was not run.
+states: exact + certify < 10 s). The ring of 1,000 one-DOF agents: exact 23.1 s (target
+< 60 s), its certify not run.
 """
 
 from __future__ import annotations
