@@ -60,7 +60,7 @@ import numpy as np
 from .crossings import (Check, Crossing, DelayStability, _unstable_at_zero)
 from .dde import DelayTerm, LinearDDE
 from .decomposition import Decomposition, decompose
-from .frequency import PadeMargin, PeakGain, pade_margins, peak_gain
+from .frequency import PadeMargin, PeakGain, peak_gain
 from .jsonio import jsonable
 from .spectrum import Spectrum, _rightmost_roots, zero_root_semisimple
 
@@ -155,6 +155,15 @@ def block_systems(dde: LinearDDE, d: Decomposition) -> list[tuple[LinearDDE, int
                                                         for B, t in zip(b.Bs, dde.terms)),
                               name=name), b.multiplicity))
     return out
+
+
+def summary(dde: LinearDDE) -> Structure | None:
+    """The block structure of ``dde`` as `derive` shows it, or None when it has no delays or
+    does not split (unlike `structure_of`, for any size)."""
+    if not dde.terms:
+        return None
+    d = decompose(dde.A, dde.Bs)
+    return None if len(d.blocks) == 1 else Structure.of(d)
 
 
 def structure_of(dde: LinearDDE, *, tol: float = TOLERANCE):

@@ -367,6 +367,12 @@ def _unstable_at_zero(dde: LinearDDE) -> int:
     return int((ev.real > ABSCISSA_TOL * scale).sum()), int((np.abs(ev.real) <= ABSCISSA_TOL * scale).sum())
 
 
+def default_scale_max(tau_scale: float) -> float:
+    """The ray factors examined by default: up to the larger of 10 s and ten times the
+    largest delay ``tau_scale`` [s]."""
+    return max(10.0, 10.0 * tau_scale) / tau_scale
+
+
 def stability_intervals(dde: LinearDDE, scale_max: float | None = None, *, method: str = "auto",
                         check: bool = True) -> DelayStability:
     """The exact stability set along the ray of the system's delays (module docstring).
@@ -386,7 +392,7 @@ def stability_intervals(dde: LinearDDE, scale_max: float | None = None, *, metho
     if tau_scale <= 0:
         raise SpecError("the delays are all zero: no ray to scale", key="delays")
     if scale_max is None:
-        scale_max = max(10.0, 10.0 * tau_scale) / tau_scale
+        scale_max = default_scale_max(tau_scale)
     events, freqs, complete, used = crossings(dde, scale_max, method)
     n0, on_axis = _unstable_at_zero(dde)
     # pieces of the ray between events, with the number of unstable roots on each

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from .crossings import DelayStability, stability_intervals
+from .crossings import DelayStability, default_scale_max, stability_intervals
 from .wording import count
 from .errors import AnalysisError, SpecError
 from .jsonio import jsonable
@@ -438,8 +438,7 @@ def stability_set(dde: LinearDDE, scale_max: float | None = None, *, method: str
     against."""
     from . import block_exact as bx
     if scale_max is None:
-        c_max = max(dde.taus, default=0.0)
-        scale_max = max(10.0, 10.0 * c_max) / c_max if c_max > 0 else 10.0
+        scale_max = default_scale_max(max(dde.taus))
     blocks = bx.structure_of(dde)[1] if structure else None
     with threadpool_limits(limits=1, user_api="blas"):
         return _stability(dde, blocks, scale_max, method, check)[0]

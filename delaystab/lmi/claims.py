@@ -335,7 +335,8 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
         return Row(method, order, claim, *args, window=shown, **kw)
     top = cap if hi_bound is None else hi_bound
     label = f"{method}{'' if order is None else f' N={order}'}"
-    point = Certifier(system, build, 1, solver, params)
+    point = Certifier(system, build, 1, solver, params) if kind == "point" or ends is None \
+        else None
     if kind == "point":
         best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol)
         if best is None:
@@ -369,15 +370,15 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
     lowest, largest_r = ends
     if lo_bound > 0 and lowest is None:
         lowest = largest_r
+    point_solves = 0 if point is None else point.solves
     if largest_r is None:
-        return row(None, time.perf_counter() - t0, point.solves, "not certified")
-    backoff = rtol
+        return row(None, time.perf_counter() - t0, point_solves, "not certified")
     capped = hi_bound is None and float(largest_r) >= top * (1 - 1e-6)
-    hi = Fraction(largest_r) if capped else rational(float(largest_r) * (1 - backoff))
-    lo = Fraction(0) if lo_bound == 0 else rational_up(float(lowest) * (1 + backoff))
+    hi = Fraction(largest_r) if capped else rational(float(largest_r) * (1 - rtol))
+    lo = Fraction(0) if lo_bound == 0 else rational_up(float(lowest) * (1 + rtol))
     two = Certifier(system, build, 2, solver, params)
-    pieces = cover(two, lo, hi, (lo_bound > 0, not capped), backoff)[0] if lo < hi else []
-    solves = two.solves + point.solves
+    pieces = cover(two, lo, hi, (lo_bound > 0, not capped), rtol)[0] if lo < hi else []
+    solves = two.solves + point_solves
     pieces = [Piece(p.points, p.values, p.margin, p.solver) for p in pieces]
     if not pieces:
         return row(None, time.perf_counter() - t0, solves, "not certified")

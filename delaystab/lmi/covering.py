@@ -15,8 +15,8 @@ arithmetic (`delaystab.lmi.search.Certifier.prove`): the floating-point step onl
 Where the pieces are. A piece near a criterion's limit (the largest, or for a window away
 from 0 the smallest, factor with a point certificate) is narrow: its matrices have almost no
 slack at that end. A piece further inside is wide: on the 6-state, three-delay network of
-`benchmarks/several_delays.py` one set of matrices holds from the nominal delay to three
-times it. So `cover` starts at the range's ends, a little inside the point limits (a "hard"
+`benchmarks/several_delays.py` one set of matrices holds for largest delays from 1.02 s to
+3.0 s (ray factors 0.34 to 1; its window is 0.97 to 4.92 s). So `cover` starts at the range's ends, a little inside the point limits (a "hard"
 end), with a narrow piece, and lets each side's next width grow `GROWTH`-fold after a
 proven piece (halved after a failed one) until the two sides meet. An end that is not at a
 limit (the factor 0 of a window from 0, the search cap) starts with the whole gap.

@@ -75,18 +75,6 @@ def _matrix_text(M: sp.MatrixBase, indent: str) -> list[str]:
     return [indent + "[" + "  ".join(c.rjust(width) for c in row) + "]" for row in cells]
 
 
-def structure_of(dde):
-    """The block structure of the numeric system (`delaystab.block_exact.Structure`), or None
-    for a system with free parameters, without delays or that does not split."""
-    from ..block_exact import Structure
-    from ..decomposition import decompose
-    if dde.free_parameters or not dde.terms:
-        return None
-    num = dde.numeric()
-    d = decompose(num.A, num.Bs)
-    return None if len(d.blocks) == 1 else Structure.of(d)
-
-
 def text(dde) -> str:
     """The derived equations as plain text."""
     lines = [dde.name]
@@ -100,7 +88,7 @@ def text(dde) -> str:
                      f"{count(len(spec.edges), 'edge')}")
     else:
         lines.append(f"  raw linear DDE: {count(dde.n_states, 'state')}")
-    structure = structure_of(dde)
+    structure = dde.structure()
     if structure is not None:
         lines.append(f"  structure: {structure.line()} (independent blocks, `delaystab exact`"
                      " analyses each distinct one once)")

@@ -181,6 +181,15 @@ class ErrorDDE:
                           for f in self.forcing),
             state_labels=self.state_labels, name=self.name, **kwargs)
 
+    def structure(self, num: LinearDDE | None = None):
+        """The independent blocks of the numeric system (`delaystab.block_exact.summary`), or
+        None with free parameters, without delays, or when it does not split. ``num``: its
+        `numeric()` when the caller has it."""
+        from ..block_exact import summary
+        if self.free_parameters:
+            return None
+        return summary(num if num is not None else self.numeric())
+
     def notes(self) -> list[str]:
         """What the derivation shows against the seed's text, in words."""
         from .display import notes
@@ -204,8 +213,7 @@ class ErrorDDE:
             red = num.reduced()
             out["reduced"] = {"states": red.n_states, "A": red.A,
                               "delays": [{**t.delay.to_json(), "B": t.B} for t in red.terms]}
-        from .display import structure_of
-        structure = structure_of(self)
+        structure = self.structure(num)
         out["decomposition"] = None if structure is None else structure.to_json()
         out["notes"] = self.notes()
         return jsonable(out)
