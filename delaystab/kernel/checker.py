@@ -17,8 +17,8 @@ import numpy as np
 
 from . import bessel_legendre, consensus, delay_independent, multiple_delay, time_varying
 from .model import FormatError, Model, fields, matrix, rational
-from .ops import BallOps, ball
-from .program import check_blocks, evaluate_blocks
+from .ops import ball
+from .program import check_blocks, evaluate_blocks, proof_ops
 from .system import CertSystem, consensus_basis, full, reduce
 
 FORMAT = "delaystab-certificate/2"
@@ -269,23 +269,28 @@ def _statement(c: Claim, taus, dim) -> str:
     return head + (cons or "the system is asymptotically stable (every solution tends to 0)")
 
 
-def _program(c: Claim, system: CertSystem):
+def _builder(c: Claim):
+    """The criterion of the claim as a programme builder (system, ops) -> Program."""
     if c.method == "delay-independent":
-        return delay_independent.program(system, _ops())
+        return delay_independent.program
     if c.method in TV:
         inequality, augmentation = TV[c.method]
-        return time_varying.program(system, _ops(), inequality, augmentation, c.rate)
+        return lambda system, ops: time_varying.program(system, ops, inequality, augmentation,
+                                                        c.rate)
     if c.method == COUPLED:
-        try:
-            return multiple_delay.program(system, _ops(), c.order)
-        except ValueError as err:          # delays not commensurate enough for it
-            raise FormatError(f"criterion: {err}") from None
+        return lambda system, ops: multiple_delay.program(system, ops, c.order)
     order = {"jensen": 0, "wirtinger": 1}.get(c.method, c.order)
-    return bessel_legendre.program(system, _ops(), order, c.gamma is not None)
+    return lambda system, ops: bessel_legendre.program(system, ops, order, c.gamma is not None)
 
 
-def _ops():
-    return BallOps()
+def _program(c: Claim, system: CertSystem):
+    """(program, ops): the claim's programme in the backend of its proof (`proof_ops`)."""
+    try:
+        return proof_ops(_builder(c), system)
+    except ValueError as err:          # delays not commensurate enough for the coupled one
+        if c.method == COUPLED:
+            raise FormatError(f"criterion: {err}") from None
+        raise
 
 
 def _coverage(c: Claim) -> tuple[str, bool]:
@@ -304,13 +309,13 @@ def _coverage(c: Claim) -> tuple[str, bool]:
 def _prove_piece(c: Claim, system: CertSystem, k: int, points, mats) -> list:
     if c.alpha is not None:
         system = replace(system, decay=(c.alpha, points[-1]))   # the point it is proven at
-    program = _program(c, system)
+    program, ops = _program(c, system)
     shapes = {v.name: (v.size, v.size) for v in program.variables}
     if {k_: M.shape for k_, M in mats.items()} != shapes:
         return [(f"piece {k}: the decision matrices are those of the criterion {shapes}", False)]
     where = f"piece {k} at factors [{', '.join(str(p) for p in points)}]"
     checks = [(f"{where}: {name}", ok)
-              for name, ok in check_blocks(evaluate_blocks(program, mats, list(points)))]
+              for name, ok in check_blocks(evaluate_blocks(program, mats, list(points), ops), ops)]
     if c.gamma is not None:
         g = ball(float(mats["g"][0, 0]))
         checks.append((f"{where}: g <= gamma^2 (the certified squared gain)",

@@ -84,6 +84,17 @@ class BallOps:
         """e^x a, e^x enclosed rigorously."""
         return ball(x).exp() * a
 
+    def neg(self, a):
+        return -a
+
+    def sym(self, a):
+        """(a + a^T) / 2."""
+        return (a + a.transpose()) * ball(Fraction(1, 2))
+
+    def positive_definite(self, M) -> bool:
+        from .program import positive_definite
+        return positive_definite(M)
+
     def selector(self, i: int, m: int, n: int) -> arb_mat:
         E = arb_mat(n, m * n)
         for k in range(n):

@@ -19,11 +19,12 @@ Definiteness: M > 0 iff M_11 > 0 and M_22 - M_12^T M_11^{-1} M_12 > 0, recursive
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import numpy as np
 from flint import arb_mat
 
-from .ops import BallOps, ball
+from .ops import BallOps
 
 
 @dataclass(frozen=True)
@@ -73,32 +74,54 @@ def role_points(role: str, npoints: int):
     return {"delay": range(npoints), "upper": [npoints - 1], "static": [npoints - 1]}[role]
 
 
-def evaluate_blocks(program: Program, values: dict, points, ops: BallOps | None = None):
-    """The blocks of ``program`` (built with `BallOps`) at the factors ``points`` (exact
-    rationals) from decision matrices ``values`` (float arrays, taken exactly; symmetric
-    variables are symmetrised exactly). Returns [(name, sense, arb_mat)]."""
+#: Programmes whose largest block has at least this many rows are proven in rigorous float
+#: intervals (`delaystab.kernel.float_proof`) instead of 256-bit balls: both are proofs; balls
+#: cost O(n^3) multiple-precision operations (0.1 s at 120 rows, tens of seconds at 500), the
+#: float test milliseconds, and needs a margin of a few n u ||M||.
+FLOAT_PROOF_ROWS = 100
+
+
+def proof_ops(builder_fn, system, **params):
+    """(program, ops): the criterion ``builder_fn`` built for ``system`` in the backend its
+    proof uses: `IntervalOps` when its largest block has `FLOAT_PROOF_ROWS` rows or more,
+    else `BallOps`."""
+    from .float_proof import IntervalOps
+    ops = IntervalOps()
+    try:
+        program = builder_fn(system, ops, **params)
+        if max(b.size for b in program.blocks) >= FLOAT_PROOF_ROWS:
+            return program, ops
+    except ArithmeticError:            # an overflow in floats: balls do not overflow
+        pass
+    ops = BallOps()
+    return builder_fn(system, ops, **params), ops
+
+
+def evaluate_blocks(program: Program, values: dict, points, ops=None):
+    """The blocks of ``program`` (built with ``ops``: `BallOps`, the default, or
+    `delaystab.kernel.float_proof.IntervalOps`) at the factors ``points`` (exact rationals)
+    from decision matrices ``values`` (float arrays, taken exactly; symmetric variables are
+    symmetrised, (X + X^T)/2 enclosed). Returns [(name, sense, matrix)]."""
     ops = ops or BallOps()
     X = {}
     for v in program.variables:
         M = ops.mat(np.asarray(values[v.name], dtype=float))
-        if v.symmetric:
-            M = (M + M.transpose()) * ball(0.5)
-        X[v.name] = M
+        X[v.name] = ops.sym(M) if v.symmetric else M
     out = []
     for block in program.blocks:
         for i in role_points(block.role, len(points)):
-            r = ball(points[i])
-            coeff = {0: None, 1: r, 2: r * r, -1: (1 / r) if points[i] != 0 else ball(0)}
+            r = Fraction(points[i])
+            coeff = {0: None, 1: r, 2: r * r, -1: (1 / r) if r != 0 else Fraction(0)}
             total = ops.zeros(block.size, block.size)
             for term in block.terms:
                 c = coeff[term.power]
                 if term.var is None:
                     M = term.left
                 else:
-                    M = ops.T(term.left) * X[term.var] * term.right
+                    M = ops.mul(ops.mul(ops.T(term.left), X[term.var]), term.right)
                     if term.sym:
-                        M = M + M.transpose()
-                total = total + (c * M if c is not None else M)
+                        M = ops.add(M, ops.T(M))
+                total = ops.add(total, ops.scale(c, M) if c is not None else M)
             out.append((f"{block.name}@{i}", block.sense, total))
     return out
 
@@ -132,6 +155,9 @@ def positive_definite(M: arb_mat) -> bool:
     return positive_definite((S + S.transpose()) * 0.5)   # the exact complement is symmetric
 
 
-def check_blocks(blocks) -> list[tuple[str, bool]]:
-    """[(name, proven)] for blocks [(name, sense, M)]: sense "neg" means M < 0."""
-    return [(name, positive_definite(-M if sense == "neg" else M)) for name, sense, M in blocks]
+def check_blocks(blocks, ops=None) -> list[tuple[str, bool]]:
+    """[(name, proven)] for blocks [(name, sense, M)] of the backend ``ops`` (default
+    `BallOps`): sense "neg" means M < 0."""
+    ops = ops or BallOps()
+    return [(name, ops.positive_definite(ops.neg(M) if sense == "neg" else M))
+            for name, sense, M in blocks]

@@ -20,6 +20,7 @@ import numpy as np
 from ..errors import CertificationError
 from .certificate import Certificate, Piece, builder
 from .result import ClaimKind, Row, home_window, sound_intervals
+from .blocks import certifier
 from .covering import cover
 from .search import (Certifier, rational_up, check_sound, float_down, fmt_down, fmt_exact,
                      fmt_up, largest, rational)
@@ -85,7 +86,7 @@ def time_varying_rows(system, rate, exact, cap, solver, rtol, file_tv) -> list[R
                             "unstable without delay: no time-varying certificate from 0", rate=rate))
             continue
         top = cap if home[1] is None else home[1] * (1 - 1e-9)
-        cert = Certifier(system, builder(method), 1, solver, {"rate": rate})
+        cert = certifier(system, builder(method), 1, solver, {"rate": rate})
         best = largest(lambda r: cert.attempt([rational(r)]), top, rtol=rtol,
                        open_top=home[1] is not None)
         if best is None:
@@ -179,7 +180,7 @@ def exact_rate(system: CertSystem, factor) -> float:
 def _decay_certificate(system, method, order, alpha, factor, solver):
     params = {} if order is None else {"order": order}
     view = replace(system, decay=(Fraction(alpha), Fraction(factor)))
-    cert = Certifier(view, builder(method), 1, solver, params)
+    cert = certifier(view, builder(method), 1, solver, params)
     return cert, cert.attempt([Fraction(factor)])
 
 
@@ -253,7 +254,7 @@ def linear(system: CertSystem):
 
 def delay_independent_row(system, solver) -> Row:
     t0 = time.perf_counter()
-    cert = Certifier(system, builder("delay-independent"), 1, solver)
+    cert = certifier(system, builder("delay-independent"), 1, solver)
     a = cert.attempt([Fraction(1)])
     c = None
     if a.verified:
@@ -335,7 +336,7 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
         return Row(method, order, claim, *args, window=shown, **kw)
     top = cap if hi_bound is None else hi_bound
     label = f"{method}{'' if order is None else f' N={order}'}"
-    point = Certifier(system, build, 1, solver, params) if kind == "point" or ends is None \
+    point = certifier(system, build, 1, solver, params) if kind == "point" or ends is None \
         else None
     if kind == "point":
         best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol)
@@ -376,7 +377,7 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
     capped = hi_bound is None and float(largest_r) >= top * (1 - 1e-6)
     hi = Fraction(largest_r) if capped else rational(float(largest_r) * (1 - rtol))
     lo = Fraction(0) if lo_bound == 0 else rational_up(float(lowest) * (1 + rtol))
-    two = Certifier(system, build, 2, solver, params)
+    two = certifier(system, build, 2, solver, params)
     pieces = cover(two, lo, hi, (lo_bound > 0, not capped), rtol)[0] if lo < hi else []
     solves = two.solves + point_solves
     pieces = [Piece(p.points, p.values, p.margin, p.solver) for p in pieces]

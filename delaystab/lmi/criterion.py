@@ -65,39 +65,52 @@ class CompiledProblem:
 GAIN_STRICTNESS = 1e-7
 
 
-def compile_problem(program: Program, npoints: int, objective: str = "margin") -> CompiledProblem:
+def compile_problem(program, npoints: int, objective: str = "margin") -> CompiledProblem:
     """The cvxpy problem of ``program`` (built with `FloatOps`) at ``npoints`` factors (the
     last is the largest). Set the factors with `CompiledProblem.set_points`.
 
+    ``program`` may be a list of programmes (the blocks of a decomposed system,
+    `delaystab.lmi.blocks`): one problem with one margin t for all of them and the traces of
+    all their positive blocks summing to 1, so t < 0 exactly when every programme is
+    strictly feasible; its variables are keyed (index, name).
+
     ``objective="gain"``: minimise the decision variable g (an L2 gain squared) with every
     negative block <= -eps I and positive block >= eps I instead of the margin."""
-    X = {v.name: cp.Variable((v.size, v.size), symmetric=v.symmetric, name=v.name)
-         for v in program.variables}
+    programs = [program] if isinstance(program, Program) else list(program)
+    keyed = not isinstance(program, Program)
+    X = {}
+    for i, prog in enumerate(programs):
+        for v in prog.variables:
+            key = (i, v.name) if keyed else v.name
+            X[key] = cp.Variable((v.size, v.size), symmetric=v.symmetric,
+                                 name=f"{v.name}_{i}" if keyed else v.name)
     t = cp.Variable(name="margin")
     factors = [{1: cp.Parameter(nonneg=True), 2: cp.Parameter(nonneg=True),
                 -1: cp.Parameter(nonneg=True)} for _ in range(npoints)]
     constraints = []
     traces = 0
 
-    def block_expr(block, params):
+    def block_expr(block, params, Xi):
         total = 0
         for term in block.terms:
             coeff = None if term.power == 0 else params[term.power]
-            total = total + _expr(term, X, coeff)
+            total = total + _expr(term, Xi, coeff)
         return 0.5 * (total + total.T)          # exactly symmetric for cvxpy's PSD cone
 
-    for block in program.blocks:
-        for i in role_points(block.role, npoints):
-            M = block_expr(block, factors[i])
-            I = np.eye(block.size)
-            if objective == "gain":
-                constraints.append(M << -GAIN_STRICTNESS * I if block.sense == "neg"
-                                   else M >> GAIN_STRICTNESS * I)
-            elif block.sense == "neg":
-                constraints.append(M << t * I)
-            else:
-                constraints.append(M >> -t * I)
-                traces = traces + cp.trace(M)
+    for i, prog in enumerate(programs):
+        Xi = {v.name: X[(i, v.name) if keyed else v.name] for v in prog.variables}
+        for block in prog.blocks:
+            for k in role_points(block.role, npoints):
+                M = block_expr(block, factors[k], Xi)
+                I = np.eye(block.size)
+                if objective == "gain":
+                    constraints.append(M << -GAIN_STRICTNESS * I if block.sense == "neg"
+                                       else M >> GAIN_STRICTNESS * I)
+                elif block.sense == "neg":
+                    constraints.append(M << t * I)
+                else:
+                    constraints.append(M >> -t * I)
+                    traces = traces + cp.trace(M)
     if objective == "gain":
         constraints.append(t == -GAIN_STRICTNESS)
         problem = cp.Problem(cp.Minimize(X["g"][0, 0]), constraints)

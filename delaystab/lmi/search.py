@@ -25,9 +25,9 @@ import numpy as np
 
 from ..errors import CertificationError
 from .certificate import builder
-from .criterion import build, compile_problem, evaluate_blocks
+from .criterion import compile_problem, evaluate_blocks
 from .ops import FloatOps
-from ..kernel.program import check_blocks
+from ..kernel.program import check_blocks, proof_ops
 
 SOLVERS = {"clarabel": "CLARABEL", "scs": "SCS"}
 #: ``auto``: Clarabel (interior point, accurate) for small programs; from this many rows in
@@ -172,7 +172,8 @@ class Certifier:
     objective: str = "margin"
 
     def __post_init__(self):
-        self.float_program, self.ball_program = build(self.builder, self.system, **self.params)
+        self.float_program = self.builder(self.system, FloatOps(), **self.params)
+        self.proof_program, self.proof_ops = proof_ops(self.builder, self.system, **self.params)
         self.compiled = compile_problem(self.float_program, self.npoints, self.objective)
         self.attempts: list[Attempt] = []
         rows = max(b.size for b in self.float_program.blocks)
@@ -231,7 +232,8 @@ class Certifier:
             g = float(values["g"][0, 0])
             trials = [dict(values, g=np.array([[g * (1 + f) + 1e-12]])) for f in GAIN_SLACK]
         for trial in trials:
-            results = check_blocks(evaluate_blocks(self.ball_program, trial, points))
+            results = check_blocks(evaluate_blocks(self.proof_program, trial, points,
+                                                   self.proof_ops), self.proof_ops)
             failed = tuple(name for name, ok in results if not ok)
             if not failed:
                 break
@@ -240,9 +242,11 @@ class Certifier:
 
 def program_rows(system, method: str, order=None) -> int:
     """The rows of the largest matrix inequality of a criterion on ``system`` (what a
-    solve's cost grows with)."""
+    solve's cost grows with): of its largest block when it is certified block by block
+    (`delaystab.lmi.blocks`)."""
+    from .blocks import largest_block
     params = {} if order is None else {"order": order}
-    return max(b.size for b in builder(method)(system, FloatOps(), **params).blocks)
+    return max(b.size for b in builder(method)(largest_block(system), FloatOps(), **params).blocks)
 
 
 def largest(attempt_at, hi: float, lo: float | None = None, rtol: float = RTOL,

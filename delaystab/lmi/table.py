@@ -34,6 +34,7 @@ import numpy as np
 from ..crossings import stability_intervals
 from ..exact_analysis import stability_set
 from ..errors import CertificationError
+from .blocks import structured
 from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
                      explicit_consensus, l2_gain, linear, rate_bound, search_window,
                      time_varying_rows)
@@ -69,7 +70,8 @@ MAX_OTHER_WINDOWS = 3
 
 def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
-            rate="file", l2: bool = False, progress=None, exact=None) -> CertifyResult:
+            rate="file", l2: bool = False, progress=None, exact=None,
+            structure: bool = True) -> CertifyResult:
     """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
 
     Parameters
@@ -93,7 +95,15 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         or an `ExactAnalysis` holding one, e.g. from `delaystab.exact`): used instead of
         computing it again when it is the set of the very system certified (same delays,
         no reduction to the disagreement, examined at least up to the search cap).
+    structure: solve a system that decomposes block by block (`delaystab.lmi.blocks`; the
+        certificates still prove the whole system); False: one programme for the whole.
     """
+    with structured(structure):
+        return _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2,
+                        progress, exact)
+
+
+def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, progress, exact):
     t_start = time.perf_counter()
     explicit = explicit_consensus(source)
     try:

@@ -246,8 +246,18 @@ def _outcome(data):
     return r if r.proven else None
 
 
+@pytest.fixture(params=["ball", "float"])
+def backend(request, monkeypatch):
+    """Every proof in 256-bit balls, or every proof in rigorous float intervals (the backend
+    of large programmes, `delaystab.kernel.float_proof`, forced here for every size)."""
+    if request.param == "float":
+        import delaystab.kernel.program as program
+        monkeypatch.setattr(program, "FLOAT_PROOF_ROWS", 1)
+    return request.param
+
+
 @pytest.mark.parametrize("label", LABELS_OF_CERTIFICATES)
-def test_honest_certificates_are_proven_and_true(certificates, label):
+def test_honest_certificates_are_proven_and_true(certificates, label, backend):
     data = certificates[label]
     r = check(copy.deepcopy(data))
     assert r.proven, [w for w, ok in r.checks if not ok]
@@ -258,7 +268,7 @@ def test_honest_certificates_are_proven_and_true(certificates, label):
 
 
 @pytest.mark.parametrize("label", LABELS_OF_CERTIFICATES)
-def test_mutations_are_refused_or_true(certificates, label):
+def test_mutations_are_refused_or_true(certificates, label, backend):
     data = certificates[label]
     others = {k: v for k, v in certificates.items() if k != label}
     rng = random.Random(label)
@@ -275,7 +285,7 @@ def test_mutations_are_refused_or_true(certificates, label):
     assert accepted > 0          # harmless mutations (provenance, equal re-spellings) pass
 
 
-def test_the_known_false_claims_are_not_proven(certificates):
+def test_the_known_false_claims_are_not_proven(certificates, backend):
     # x' = -x(t - tau(t)): tau = 1.5708 is stable as a constant delay, not for every tau(t)
     tv = _rehash(certificates["tv-any-rate"])
     tv["factors"] = ["0", "1.5708"]
@@ -343,8 +353,9 @@ def _code_lines(path):
 def test_the_kernel_is_small():
     files = list((ROOT / "delaystab" / "kernel").glob("*.py"))
     code = sum(_code_lines(p) for p in files)
-    # README: "What verify proves" (1,040 with the coupled criterion of several delays)
-    assert code < 1100, code
+    # README: "What verify proves" (1,193 with the coupled criterion of several delays and
+    # the rigorous float proof of large programmes)
+    assert code < 1250, code
 
 
 def test_canonical_form_and_hash():

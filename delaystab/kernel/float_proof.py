@@ -1,0 +1,243 @@
+"""A rigorous floating-point backend of the criteria, for programmes too large for balls.
+
+`IntervalOps` has the interface of `delaystab.kernel.ops.BallOps` (mat, zeros, eye, blocks,
+mul, T, scale, add, scale_exp, selector, neg, positive_definite) on `Interval` matrices: a
+float64 midpoint m and radius r >= 0 with the exact matrix inside [m - r, m + r] entrywise.
+Every operation runs in numpy's round-to-nearest arithmetic and widens the radius by an a
+priori bound of the rounding errors (S. M. Rump, "Fast and parallel interval arithmetic",
+BIT 39, 1999; N. J. Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed.,
+SIAM 2002, Lemma 3.1 and Section 3.1 (inner products), Section 2.1 (gradual underflow)):
+
+* a float matrix product of inner dimension k: |fl(A B) - A B| <= gamma_k |A| |B| + k eta,
+  gamma_k = k u / (1 - k u), u = 2^-53, in any order of summation (so for BLAS), eta the
+  smallest subnormal; the radius of the product is
+  |m_A| (r_B + gamma_k |m_B|) + r_A (|m_B| + r_B), itself a sum of non-negative products
+  computed in floats and so raised by the factor `_up` and an absolute `_tiny`;
+* an exact rational c as a float: m = fl(c), |c - m| <= u |m| (+ eta).
+
+Positive definiteness (Rump, "Verification of positive definiteness", BIT 46, 2006, the
+idea of Theorem 2.3, here with the a posteriori form of the bound): for the symmetric exact
+X in [m +- r], take m_s = (m + m^T)/2 (symmetric as computed) and R >= |X - m_s|; with
+rho >= ||R||_inf >= ||R||_2, s >= 0 a float, Y = fl(m_s - s I) and L the floating-point
+Cholesky factor of Y (computed here, column by column; it must run to completion with
+positive pivots), Higham's Theorem 10.3 gives L L^T = Y + Delta with
+|Delta| <= gamma_{n+1} |L| |L^T|, so ||Delta||_2 <= gamma_{n+1} ||L||_F^2, and
+Y = m_s - s I + D with |D_ii| <= u |Y_ii|. Hence
+
+    X = L L^T + (s I - Delta - D + (X - m_s))  is positive definite when
+    s > rho + gamma_{n+1} ||L||_F^2 + u max |Y_ii| (+ an underflow allowance),
+
+all terms bounded above in floats. An undecided test is a failure, never a proof.
+A proof costs O(n^3) float operations (milliseconds at n = 500), against O(n^3) ball
+operations at 256 bits for `BallOps` (seconds to minutes); it needs a margin of a few
+n u ||X|| where balls need almost none, so the kernel uses it for large programmes only
+(`delaystab.kernel.program.proof_ops`).
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+U = 2.0 ** -53
+ETA = 2.0 ** -1074
+REALMIN = 2.0 ** -1022
+#: Products of fewer entries than this are computed densely (selecting the non-zero rows and
+#: columns costs more than it saves).
+SMALL = 4096
+
+
+def _gamma(k: int) -> float:
+    """gamma_k = k u / (1 - k u), rounded up generously (a float)."""
+    ku = k * U
+    if ku >= 0.01:
+        raise ArithmeticError("the inner dimension is too large for the a priori bound")
+    return 1.01 * ku / (1.0 - ku)
+
+
+def _up(x: np.ndarray, ops: int) -> np.ndarray:
+    """An upper bound of the exact value of ``x``, a non-negative quantity computed in
+    floats with at most ``ops`` roundings per entry (relative error (1 - u)^ops each)."""
+    return x * (1.0 + 2.0 * _gamma(ops + 2)) + (ops + 2) * REALMIN
+
+
+def _tiny(k: int) -> float:
+    """The underflow allowance of an inner product of length k."""
+    return (k + 2) * REALMIN
+
+
+class Interval:
+    """A real matrix enclosed entrywise: exact in [mid - rad, mid + rad]."""
+
+    __slots__ = ("mid", "rad")
+
+    def __init__(self, mid, rad=None):
+        self.mid = np.asarray(mid, dtype=float)
+        self.rad = np.zeros_like(self.mid) if rad is None else np.asarray(rad, dtype=float)
+        if self.mid.shape != self.rad.shape or self.mid.ndim != 2:
+            raise ValueError("an interval matrix needs 2-D midpoint and radius of one shape")
+        if not (np.all(np.isfinite(self.mid)) and np.all(np.isfinite(self.rad))):
+            raise ArithmeticError("an interval matrix overflowed or holds a non-finite value")
+
+    @property
+    def shape(self):
+        return self.mid.shape
+
+    def nrows(self) -> int:
+        return self.mid.shape[0]
+
+    def ncols(self) -> int:
+        return self.mid.shape[1]
+
+
+def _scalar(c) -> tuple[float, float]:
+    """(midpoint, radius) of an exact rational (or float) c."""
+    q = Fraction(c)
+    m = float(q)
+    return m, (0.0 if Fraction(m) == q else 2.0 * U * abs(m) + 2.0 * ETA)
+
+
+class IntervalOps:
+    """Rigorous float64 interval matrices (see the module docstring)."""
+
+    name = "interval"
+
+    def mat(self, M) -> Interval:
+        if isinstance(M, np.ndarray) and M.dtype == np.float64:
+            return Interval(M.copy())           # floats are exact
+        M = np.asarray(M, dtype=object)
+        mid = np.empty(M.shape, dtype=float)
+        rad = np.zeros(M.shape, dtype=float)
+        for idx, v in np.ndenumerate(M):
+            mid[idx], rad[idx] = _scalar(v)
+        return Interval(mid, rad)
+
+    def zeros(self, r: int, c: int) -> Interval:
+        return Interval(np.zeros((r, c)))
+
+    def eye(self, n: int) -> Interval:
+        return Interval(np.eye(n))
+
+    def selector(self, i: int, m: int, n: int) -> Interval:
+        E = np.zeros((n, m * n))
+        E[:, i * n:(i + 1) * n] = np.eye(n)
+        return Interval(E)
+
+    def blocks(self, rows) -> Interval:
+        return Interval(np.block([[b.mid for b in row] for row in rows]),
+                        np.block([[b.rad for b in row] for row in rows]))
+
+    def T(self, a: Interval) -> Interval:
+        return Interval(a.mid.T, a.rad.T)
+
+    def mul(self, a: Interval, b: Interval) -> Interval:
+        """a b, over the rows of a, the columns of b and the inner indices that are not
+        identically zero (exact zeros contribute exactly 0; the criteria's matrices are
+        mostly selectors)."""
+        if a.mid.size + b.mid.size < SMALL:
+            return self._mul(a.mid, a.rad, b.mid, b.rad)
+        nz_a, nz_b = (a.mid != 0) | (a.rad != 0), (b.mid != 0) | (b.rad != 0)
+        rows, cols = np.flatnonzero(nz_a.any(axis=1)), np.flatnonzero(nz_b.any(axis=0))
+        inner = np.flatnonzero(nz_a.any(axis=0) & nz_b.any(axis=1))
+        mid = np.zeros((a.mid.shape[0], b.mid.shape[1]))
+        rad = np.zeros_like(mid)
+        if len(inner) == 0 or len(rows) == 0 or len(cols) == 0:
+            return Interval(mid, rad)
+        part = self._mul(a.mid[np.ix_(rows, inner)], a.rad[np.ix_(rows, inner)],
+                         b.mid[np.ix_(inner, cols)], b.rad[np.ix_(inner, cols)])
+        mid[np.ix_(rows, cols)] = part.mid
+        rad[np.ix_(rows, cols)] = part.rad
+        return Interval(mid, rad)
+
+    @staticmethod
+    def _mul(am, ar, bm, br) -> Interval:
+        k = am.shape[1]
+        if k == 0:
+            return Interval(np.zeros((am.shape[0], bm.shape[1])))
+        g = _gamma(k)
+        abs_a, abs_b = np.abs(am), np.abs(bm)
+        r = abs_a @ (br + g * abs_b)
+        if np.any(ar):
+            r = r + ar @ (abs_b + br)
+        return Interval(am @ bm, _up(r, k + 4) + _tiny(k))
+
+    def add(self, a: Interval, b: Interval) -> Interval:
+        mid = a.mid + b.mid
+        return Interval(mid, _up(a.rad + b.rad + U * np.abs(mid), 3))
+
+    def scale(self, c, a: Interval) -> Interval:
+        cm, cr = _scalar(c)
+        mid = cm * a.mid
+        rad = abs(cm) * a.rad + U * np.abs(mid)
+        if cr:
+            rad = rad + cr * (np.abs(a.mid) + a.rad)
+        return Interval(mid, _up(rad, 4) + 2.0 * ETA)
+
+    def neg(self, a: Interval) -> Interval:
+        return Interval(-a.mid, a.rad)
+
+    def scale_exp(self, x, a: Interval) -> Interval:
+        """e^x a, e^x enclosed by an arb ball turned into a float midpoint and radius."""
+        from .ops import ball
+        e = ball(x).exp()
+        m = float(e.mid())
+        r = float(e.rad()) * (1.0 + 4.0 * U) + 4.0 * U * abs(m) + 2.0 * ETA
+        mid = m * a.mid
+        rad = abs(m) * a.rad + r * (np.abs(a.mid) + a.rad) + U * np.abs(mid)
+        return Interval(mid, _up(rad, 6) + 2.0 * ETA)
+
+    def sym(self, a: Interval) -> Interval:
+        """(a + a^T) / 2, exactly symmetric midpoint."""
+        return self.scale(Fraction(1, 2), self.add(a, self.T(a)))
+
+    def positive_definite(self, M: Interval) -> bool:
+        return positive_definite(M)
+
+
+def _cholesky(Y: np.ndarray) -> np.ndarray | None:
+    """The floating-point Cholesky factor of Y (lower), column by column (each entry one
+    inner product, `_cholesky`'s bound holds for any order of summation), or None when a
+    pivot is not positive."""
+    n = Y.shape[0]
+    L = np.zeros_like(Y)
+    for j in range(n):
+        v = Y[j:, j] - L[j:, :j] @ L[j, :j]
+        if not v[0] > 0.0:
+            return None
+        d = math.sqrt(v[0])
+        L[j, j] = d
+        L[j + 1:, j] = v[1:] / d
+    return L
+
+
+def positive_definite(M: Interval) -> bool:
+    """True only if every symmetric matrix in the interval matrix M is positive definite
+    (the module docstring's test)."""
+    n = M.nrows()
+    if n != M.ncols():
+        return False
+    if n == 0:
+        return True
+    m_s = (M.mid + M.mid.T) * 0.5
+    R = _up((M.rad + M.rad.T) * 0.5 + U * np.abs(m_s), 4) + 2.0 * ETA
+    rho = float(_up(np.max(R.sum(axis=1), keepdims=True).reshape(1, 1), n + 2)[0, 0])
+    diag = np.diag(m_s)
+    if not np.all(diag > 0.0):
+        return False
+    g = _gamma(n + 1)
+    trace = float(_up(np.array([[diag.sum()]]), n + 2)[0, 0])
+    s = 2.0 * (rho + g * trace + U * float(diag.max())) + _tiny(n)
+    Y = m_s - s * np.eye(n)
+    if not math.isfinite(s):
+        return False
+    L = _cholesky(Y)
+    if L is None or not np.all(np.isfinite(L)):
+        return False
+    frob = float(_up(np.array([[np.sum(L * L)]]), n * n + 2)[0, 0])
+    lmax = float(np.max(np.abs(L)))
+    underflow = 4.0 * n * n * (n + 1) * ETA * (2.0 + lmax)
+    bound = rho + g * frob + U * float(np.max(np.abs(np.diag(Y)))) + underflow
+    bound = float(_up(np.array([[bound]]), 6)[0, 0])
+    return s > bound

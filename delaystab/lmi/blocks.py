@@ -1,0 +1,214 @@
+"""Certificates found block by block and proven for the whole system.
+
+When the system decomposes (`delaystab.decomposition.decompose`: a real orthogonal Q with
+Q^T A Q and every Q^T B_k Q block-diagonal, equal blocks rotated to equal matrices), every
+criterion's programme decouples too: its constant matrices are built from selectors
+(e_i (x) I_n), A and the B_k only, so in the basis I_m (x) Q each matrix inequality is the
+direct sum of the blocks' inequalities. A block's decision matrices X_i (each acting on m
+stacked copies of the block's state) give the whole system's
+
+    X = sum_j (I_m (x) Q_j) X_i(j) (I_m (x) Q_j)^T        (Q_j: the columns of block j),
+
+and then every block of the whole programme is the direct sum of the blocks' ones, up to
+the rounding of Q (for the disagreement dynamics of a consensus mode, Q is orthogonal in the
+coordinates of an orthonormal basis of the disagreement subspace: `_plan`). So each distinct block is solved on its own (small programmes: Clarabel,
+milliseconds), the whole system's matrices are rebuilt, and the *whole* programme is proven
+by the kernel, exactly as for a certificate found in one solve: the certificate format and
+its checker do not change, and nothing about the decomposition has to be trusted (a wrong Q
+only makes the proof fail).
+
+`BlockCertifier` is a `search.Certifier` (``attempt``, ``prove``, ``solves``,
+``float_program``), so every search of `delaystab.lmi.claims` runs on it unchanged; the
+distinct blocks' programmes are one cvxpy problem of many small cones (one margin for all),
+solved once per attempt.
+`certifier` chooses between the two; `structured` switches the block path off
+(``delaystab certify --no-structure``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import contextvars
+from dataclasses import dataclass, replace
+from fractions import Fraction
+
+import numpy as np
+
+from ..kernel.program import check_blocks, evaluate_blocks, proof_ops
+from .criterion import compile_problem
+from .ops import FloatOps
+from .search import AUTO_SCS_ROWS, Attempt, Certifier
+from .system import CertSystem
+
+#: Systems with fewer states are certified in one piece (a decomposition gains nothing).
+MIN_STATES = 4
+#: Block entries below this times the system's scale are rounding of Q (set to 0).
+ZERO = 1e-13
+
+_STRUCTURE = contextvars.ContextVar("delaystab_structure", default=True)
+_PLANS: dict = {}
+
+
+@contextlib.contextmanager
+def structured(on: bool):
+    """Within this context, certifiers use the block path only if ``on``."""
+    token = _STRUCTURE.set(bool(on))
+    try:
+        yield
+    finally:
+        _STRUCTURE.reset(token)
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The decomposition of a `CertSystem` as the certifier uses it: per distinct block its
+    exact `CertSystem` (the float block matrices, exactly) and the columns Q_j of each copy."""
+
+    blocks: tuple            # ((CertSystem, (Q_j, ...)), ...)
+    residual: float
+
+    @property
+    def largest(self) -> int:
+        return max(s.n for s, _ in self.blocks)
+
+
+def plan_of(system: CertSystem) -> Plan | None:
+    """The block plan of ``system`` (cached per matrix A; `_plan`), or None when it does not split,
+    is small (< `MIN_STATES`), has no delay, or states an L2-gain problem."""
+    if system.n < MIN_STATES or not system.Bs:
+        return None
+    key = id(system.A)
+    if key in _PLANS and _PLANS[key][0] is system.A:
+        plan = _PLANS[key][1]
+    else:
+        plan = _plan(system)
+        _PLANS[key] = (system.A, plan)
+    if plan is None:
+        return None
+    if system.decay is not None:
+        plan = Plan(tuple((replace(s, decay=system.decay), cols) for s, cols in plan.blocks),
+                    plan.residual)
+    return plan
+
+
+def _plan(system: CertSystem) -> Plan | None:
+    """Decompose the system in coordinates where the decomposition is orthogonal: for the
+    disagreement dynamics y (x = W y, W rational, not orthonormal), u = S y with
+    S = (W^T W)^(1/2) are the coordinates of an orthonormal basis W S^-1 of the same
+    subspace, A_u = S A_W S^-1 (and the B_k alike). A block's columns Q_j of that basis give
+    the block's coordinates z_j = Q_j^T S y, so the rebuilt matrices use T_j = S Q_j."""
+    from ..decomposition import decompose
+    A, Bs = system.A_float, system.Bs_float
+    S = None
+    if system.reduction == "disagreement" and system.original is not None:
+        W = np.asarray(system.original["W"], dtype=object).astype(float)
+        lam, U = np.linalg.eigh(W.T @ W)
+        S = (U * np.sqrt(lam)) @ U.T
+        S_inv = (U / np.sqrt(lam)) @ U.T
+        A, Bs = S @ A @ S_inv, [S @ B @ S_inv for B in Bs]
+    d = decompose(A, Bs)
+    if len(d.blocks) == 1:
+        return None
+    scale = np.linalg.norm(A, 2) + sum(np.linalg.norm(B, 2) for B in Bs)
+
+    def exact(M):
+        M = np.array(M, dtype=float)
+        M[np.abs(M) < ZERO * scale] = 0.0
+        return np.array([[Fraction(v) for v in row] for row in M], dtype=object).reshape(M.shape)
+    out = []
+    for i, b in enumerate(d.distinct()):
+        s = CertSystem(f"{system.name} block {i + 1}", exact(b.A), tuple(exact(B) for B in b.Bs),
+                       system.delays, "none", b.size, 0, system.time_varying)
+        cols = tuple(d.blocks[j].columns for j in b.copies)
+        out.append((s, cols if S is None else tuple(S @ Q for Q in cols)))
+    return Plan(tuple(out), float(d.residual))
+
+
+def largest_block(system: CertSystem) -> CertSystem:
+    """The system a programme's size is judged on: its largest distinct block when the
+    block path applies, else the system itself."""
+    plan = plan_of(system) if _STRUCTURE.get() else None
+    return system if plan is None else max((s for s, _ in plan.blocks), key=lambda s: s.n)
+
+
+def certifier(system, build, npoints: int, solver: str = "auto", params=None,
+              objective: str = "margin"):
+    """A `BlockCertifier` when ``system`` decomposes and the criterion's decision matrices
+    all act on stacked copies of the state (and the objective is the margin), else a
+    `search.Certifier`."""
+    params = params or {}
+    plan = plan_of(system) if _STRUCTURE.get() and objective == "margin" \
+        and not params.get("l2") else None
+    if plan is not None:
+        probe = build(plan.blocks[0][0], FloatOps(), **params)
+        m = plan.blocks[0][0].n
+        if all(v.size % m == 0 for v in probe.variables):
+            return BlockCertifier(system, build, npoints, solver, params, plan=plan)
+    return Certifier(system, build, npoints, solver, params, objective=objective)
+
+
+def rebuild(values: list, plan: Plan, n: int) -> dict:
+    """The whole system's decision matrices from the distinct blocks' (``values[i]`` for
+    ``plan.blocks[i]``): X = sum_j (I_m (x) Q_j) X_i (I_m (x) Q_j)^T, computed as
+    (I_m (x) T) X_b (I_m (x) T)^T with T = [Q_1 .. Q_J] and X_b the blocks' matrices placed
+    on the diagonal of each of the m x m sub-blocks."""
+    T = np.hstack([Q for _, copies in plan.blocks for Q in copies])
+    out = {}
+    for name in values[0]:
+        m = np.asarray(values[0][name]).shape[0] // plan.blocks[0][0].n
+        Xb = np.zeros((m, n, m, n))
+        offset = 0
+        for (s, copies), vals in zip(plan.blocks, values):
+            X4 = np.asarray(vals[name], dtype=float).reshape(m, s.n, m, s.n)
+            for _ in copies:
+                sl = slice(offset, offset + s.n)
+                Xb[:, sl, :, sl] = X4
+                offset += s.n
+        # (I_m (x) T) applied on both sides, one sub-block index at a time
+        Y = np.einsum("pi,aibj->apbj", T, Xb, optimize=True)
+        out[name] = np.einsum("apbj,qj->apbq", Y, T, optimize=True).reshape(m * n, m * n)
+    return out
+
+
+@dataclass(eq=False)
+class BlockCertifier(Certifier):
+    """`search.Certifier` for a decomposed system: the distinct blocks' programmes compiled
+    into one problem (one margin, `criterion.compile_problem` of a list: many small cones,
+    one solve per attempt), the whole system's matrices rebuilt from the blocks' (`rebuild`)
+    and proven by the kernel on the whole system's programme."""
+
+    plan: Plan | None = None
+
+    def __post_init__(self):
+        self.plan = self.plan or plan_of(self.system)
+        self.block_programs = [self.builder(s, FloatOps(), **self.params)
+                               for s, _ in self.plan.blocks]
+        self.compiled = compile_problem(self.block_programs, self.npoints, self.objective)
+        self.attempts: list[Attempt] = []
+        self._float = self._proof = None
+        rows = max(b.size for p in self.block_programs for b in p.blocks)
+        if self.solver == "auto":
+            self.order = ["scs"] if rows >= AUTO_SCS_ROWS else ["clarabel"]
+        else:
+            self.order = [self.solver]
+
+    @property
+    def float_program(self):
+        """The whole system's float programme (`covering.validity` reads it)."""
+        if self._float is None:
+            self._float = self.builder(self.system, FloatOps(), **self.params)
+        return self._float
+
+    def _prove(self, values, points):
+        """The blocks' solution (keys (block, name)) rebuilt, or whole-system matrices as
+        they are, proven on the whole system's programme: (values, failed blocks)."""
+        if values and isinstance(next(iter(values)), tuple):
+            per_block = [{} for _ in self.plan.blocks]
+            for (i, name), v in values.items():
+                per_block[i][name] = v
+            values = rebuild(per_block, self.plan, self.system.n)
+        if self._proof is None:
+            self._proof = proof_ops(self.builder, self.system, **self.params)
+        program, ops = self._proof
+        results = check_blocks(evaluate_blocks(program, values, points, ops), ops)
+        return values, tuple(name for name, ok in results if not ok)
