@@ -76,7 +76,7 @@ def exact(dde, *, tau=None, roots=10, tau_max=None, pade=False, gains=False, met
 
 
 def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rtol=1e-6,
-            decay=None, rate="file", l2=False, progress=None, exact=None):
+            decay=None, rate="file", l2=False, progress=None, exact=None, structure=True):
     """Lyapunov–Krasovskii certificates of the delay margin beside the exact margin: what
     ``delaystab certify`` prints (cvxpy is imported on first use).
 
@@ -104,10 +104,13 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
     progress: called with (the row just finished, fraction done) (default None).
     exact: the result of `exact` on the same system (or its ``.stability``), reused instead
         of computing the exact stability set again (default None).
+    structure: solve a system that decomposes into independent blocks block by block (default
+        True; the certificates prove the whole system either way, `delaystab.lmi.blocks`).
     """
     from .lmi import certify as run
     return run(source, methods=methods, kinds=kinds, solver=solver, tau_max=tau_max,
-               rtol=rtol, decay=decay, rate=rate, l2=l2, progress=progress, exact=exact)
+               rtol=rtol, decay=decay, rate=rate, l2=l2, progress=progress, exact=exact,
+               structure=structure)
 
 
 def verify(certificate):

@@ -51,6 +51,9 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--tau-max", type=float, metavar="T",
                    help="largest delay searched when the margin is infinite [s]")
     p.add_argument("--out", metavar="CERT.json", help="write the certificates")
+    p.add_argument("--no-structure", action="store_true",
+                   help="solve the system whole (no block-by-block solve of a system that "
+                        "decomposes; the certificates are of the whole system either way)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 
@@ -92,7 +95,7 @@ def run(args) -> int:
     try:
         report = certify(symbolic, methods=methods, kinds=kinds, solver=args.solver,
                          tau_max=args.tau_max, rate=rate, decay=args.decay, l2=args.l2,
-                         progress=bar)
+                         progress=bar, structure=not args.no_structure)
     finally:
         closing(bar)
     if args.out:

@@ -62,10 +62,18 @@ def test_automatic_decay_rows_only_for_small_programmes():
     from delaystab import LinearDDE
     from delaystab.lmi import table
 
-    def system(n):
-        return LinearDDE.from_matrices(-2.0 * np.eye(n), [(0.5 * np.eye(n), 1.0)])
+    def system(n, seed=0):
+        """Stable for every delay; generic (no common invariant subspace: one block)."""
+        rng = np.random.default_rng(seed)
+        E = rng.standard_normal((n, n))
+        return LinearDDE.from_matrices(-2.0 * np.eye(n) + 0.1 * E,
+                                       [(0.5 * np.eye(n) + 0.05 * E.T, 1.0)])
     small = table.certify(system(2))
     assert {r.claim.value for r in small.rows} >= {"decay-rate", "decay"}
+    # the same size split into 1-state blocks: block programmes, small again
+    split = table.certify(LinearDDE.from_matrices(-2.0 * np.eye(7), [(0.5 * np.eye(7), 1.0)]),
+                          kinds=("point",))
+    assert {r.claim.value for r in split.rows} >= {"decay-rate", "decay"}
     large = table.certify(system(7))           # Bessel-Legendre N=2: 28 rows > 24
     assert not any(r.claim.value in ("decay-rate", "decay") for r in large.rows)
     assert any("decay-rate rows not computed by default for 7 states" in n for n in large.notes)

@@ -321,7 +321,9 @@ def test_literature_g4_and_scalar_cases():
 def test_default_table_leaves_out_programmes_too_large():
     """Several delays: the default table runs the coupled orders whose largest LMI has at
     most SEVERAL_MAX_ROWS rows, and says which it left out (the 6-state, three-delay network
-    of benchmarks/several_delays.py: order 1 has 42 rows, order 2 60, order 3 78)."""
+    of benchmarks/several_delays.py: whole, order 1 has 42 rows, order 2 60, order 3 78; it
+    splits into blocks of 2 and 4 states, solved block by block: 28, 40, 52 rows)."""
+    from delaystab.lmi.blocks import structured
     from delaystab.lmi.search import program_rows
     from delaystab.lmi.table import DEFAULT_SEVERAL, SEVERAL_MAX_ROWS, default_methods
     A0 = np.array([[0.0, 1.0], [-2.0, 0.1]])
@@ -331,12 +333,14 @@ def test_default_table_leaves_out_programmes_too_large():
                                   [(np.kron(np.eye(3), C), 1.0), (0.2 * np.kron(ring, C), 2.0),
                                    (-0.1 * np.kron(ring.T, C), 3.0)])
     system = cert_system(dde)
-    rows = {o: program_rows(system, "coupled-bessel-legendre", o) for o in (1, 2, 3)}
-    assert rows == {1: 42, 2: 60, 3: 78}
-    methods, left_out = default_methods(system)
-    assert ("coupled-bessel-legendre", 1) in methods
-    assert left_out == [("coupled-bessel-legendre", 2), ("coupled-bessel-legendre", 3)]
-    assert all(program_rows(system, m, o) <= SEVERAL_MAX_ROWS for m, o in methods)
+    for structure, expected, kept in ((False, {1: 42, 2: 60, 3: 78}, 1), (True, {1: 28, 2: 40, 3: 52}, 2)):
+        with structured(structure):
+            rows = {o: program_rows(system, "coupled-bessel-legendre", o) for o in (1, 2, 3)}
+            assert rows == expected
+            methods, left_out = default_methods(system)
+            assert ("coupled-bessel-legendre", kept) in methods
+            assert left_out == [("coupled-bessel-legendre", o) for o in range(kept + 1, 4)]
+            assert all(program_rows(system, m, o) <= SEVERAL_MAX_ROWS for m, o in methods)
     # a small system keeps the whole table
     small = cert_system(LinearDDE.from_matrices(np.array([[-2.0]]), [(np.array([[1.0]]), 1.0),
                                                                       (np.array([[-2.0]]), 2.0)]))
