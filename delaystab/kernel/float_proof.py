@@ -93,10 +93,16 @@ class Interval:
 
 
 def _scalar(c) -> tuple[float, float]:
-    """(midpoint, radius) of an exact rational (or float) c."""
-    q = Fraction(c)
+    """(midpoint, radius) of an exact rational (or float) c: radius 0 for a dyadic rational
+    a float holds exactly, else 2 u |fl(c)| + 2 eta (fl rounds to nearest)."""
+    if isinstance(c, float):
+        return c, 0.0
+    q = c if isinstance(c, Fraction) else Fraction(c)
+    num, den = q.numerator, q.denominator
+    if den & (den - 1) == 0 and abs(num) < 2 ** 53 and den < 2 ** 1000:
+        return num / den, 0.0            # both exact in binary: the quotient is exact
     m = float(q)
-    return m, (0.0 if Fraction(m) == q else 2.0 * U * abs(m) + 2.0 * ETA)
+    return m, 2.0 * U * abs(m) + 2.0 * ETA
 
 
 class IntervalOps:

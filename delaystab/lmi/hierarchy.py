@@ -1,0 +1,73 @@
+"""The Bessel–Legendre hierarchy made monotone: a certificate of order N is one of every
+higher order.
+
+Order N's decision matrices (P on z_N = [x; Omega_{k,0..N-1} per delay piece k], S_k, R_k)
+embed into order M > N with zero blocks for the new moments Omega_{k,N..M-1}: the
+positivity condition gains the blocks (2j+1) S_k / delta_k > 0 on its diagonal, and Phi_M of
+the embedded matrices is Phi_N (extended by zeros) minus the added Bessel terms
+(2j+1) Gamma_{k,j}^T R_k Gamma_{k,j}, j = N+1..M, each <= 0 and, through the coefficient
+-2(2j-1) of Omega_{k,j-1} in Gamma_{k,j}, strictly negative in the new directions (a Schur
+complement gives Phi_M < 0 from Phi_N < 0; A. Seuret, F. Gouaisbaut, Systems & Control
+Letters 81, 2015, the hierarchy property). So a higher order never has to certify less: when
+its search ends below a lower order's certificate (a solver's inaccuracy near the limit,
+SCS on a large programme), the lower order's certificate is embedded (`embed_certificate`)
+and proven by the kernel as a certificate of the higher order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from .certificate import Certificate, Piece, check_data
+
+#: criterion -> its order in the hierarchy
+ORDER = {"jensen": 0, "wirtinger": 1}
+
+
+def order_of(method: str, order) -> int | None:
+    """The Bessel–Legendre order of a criterion of the family, else None."""
+    if method in ORDER:
+        return ORDER[method]
+    return order if method == "bessel-legendre" else None
+
+
+def embed(values: dict, n: int, delays: int, low: int, high: int) -> dict:
+    """Order ``low``'s decision matrices as order ``high``'s (module docstring): P grows from
+    (1 + K low) n to (1 + K high) n rows, each piece's moments kept in place and the new ones
+    zero; S_k and R_k unchanged."""
+    if high < low:
+        raise ValueError("can only embed into a higher order")
+    P = np.asarray(values["P"], dtype=float)
+    old = [np.arange(n)]
+    new = [np.arange(n)]
+    for k in range(delays):
+        for j in range(low):
+            old.append(n * (1 + k * low + j) + np.arange(n))
+            new.append(n * (1 + k * high + j) + np.arange(n))
+    o, w = np.concatenate(old), np.concatenate(new)
+    out = dict(values)
+    big = np.zeros((n * (1 + delays * high),) * 2)
+    big[np.ix_(w, w)] = P[np.ix_(o, o)]
+    out["P"] = big
+    return out
+
+
+def embed_certificate(cert: Certificate, method: str, order) -> Certificate | None:
+    """``cert`` (a point or range certificate of a lower order of the family, no decay or
+    L2 part) as a certificate of (``method``, ``order``), proven by the kernel; None when it
+    does not apply or is not proven."""
+    low, high = order_of(cert.method, cert.order), order_of(method, order)
+    if low is None or high is None or high <= low or cert.kind not in ("point", "range") \
+            or cert.system.decay is not None or cert.extra.get("l2"):
+        return None
+    n, K = cert.system.n, len(cert.system.delays)
+    pieces = tuple(replace(p, matrices=embed(p.matrices, n, K, low, high)) for p in cert.pieces)
+    out = Certificate(cert.system, method, order if method == "bessel-legendre" else None,
+                      cert.kind, cert.factors, pieces, True, cert.solver, 0.0, 0,
+                      extra={k: v for k, v in cert.extra.items() if k == "exact_gain"})
+    return out if check_data(out.to_json()).proven else None
+
+
+__all__ = ["Piece", "embed", "embed_certificate", "order_of"]
