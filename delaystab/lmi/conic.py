@@ -134,7 +134,7 @@ def _term_triplets(term, m, coords, offset):
     return rows[keep], cols[keep], vals[keep]
 
 
-def _constant_svec(term, m):
+def _constant_svec(term):
     C = np.asarray(term.left, dtype=float)
     return svec(0.5 * (C + C.T))
 
@@ -152,7 +152,7 @@ class _BlockMap:
         self.const = {p: np.zeros(self.dim) for p in POWERS}
         for term in block.terms:
             if term.var is None:
-                self.const[term.power] += _constant_svec(term, m)
+                self.const[term.power] += _constant_svec(term)
                 continue
             t = _term_triplets(term, m, coords[term.var], columns[term.var])
             if t is not None:
@@ -205,7 +205,7 @@ class ConicProblem:
         # rows: the trace row (zero cone), then one cone per block instance
         rows, cols, vals, facs = [], [], [], []   # facs: the factor index of each entry
         self._consts = []                         # (row slice start, block map, point, sign)
-        trace_r, trace_c, trace_v, trace_f = [], [], [], []
+        trace_c, trace_v, trace_f = [], [], []   # the trace row's entries
         self._trace_consts = []                   # (block map, point)
         cones = [clarabel.ZeroConeT(1)]
         row = 1
