@@ -179,12 +179,16 @@ def sweep_candidates(dde: LinearDDE, ray: Ray, phi_end: float, zero_roots: int):
             ts = np.linspace(a, b, 33)
             vals = hermite(fa, ga, fb, gb, a, b, ts)
             vals = vals[int(za):len(vals) - int(zb)]
-            if (np.all(vals > 0) or np.all(vals < 0)) and np.sign(actual) == np.sign(vals[0]) \
-                    and err <= 0.1 * abs(actual):
+            # off the axis means by more than rounding: a branch within `tiny` of it (at an
+            # end, or at its extremum inside) may touch it there, and is refined down to a
+            # candidate (a tangency at phi = 0 in a larger system has Re lambda = -3e-16)
+            clear = 0.0 if (za or zb) else tiny
+            if (np.all(vals > clear) or np.all(vals < -clear)) \
+                    and np.sign(actual) == np.sign(vals[0]) and err <= 0.1 * abs(actual):
                 continue                             # this branch stays off the axis
             changes = np.flatnonzero(np.diff(np.sign(vals)) != 0)
-            if fa * fb < 0 and len(changes) == 1 and not (za or zb) \
-                    and err <= 1e-2 * min(abs(fa), abs(fb)) + tiny:
+            if fa * fb < 0 and len(changes) == 1 and min(abs(fa), abs(fb)) > tiny \
+                    and not (za or zb) and err <= 1e-2 * min(abs(fa), abs(fb)) + tiny:
                 # one clean crossing: start Newton at the model's root
                 lo, hi = ts[changes[0]], ts[changes[0] + 1]
                 for _ in range(50):

@@ -58,7 +58,7 @@ from .dde import LinearDDE
 from .errors import SpecError
 from .jsonio import jsonable
 from .root_tendency import (Ray, directions, polish_crossing, ray_of, resolved_directions,
-                            tangent_point)
+                            same_point, tangent_point, wrap_phase)
 from .spectrum import ABSCISSA_TOL, ROOT_RESIDUAL_TOL, rightmost_roots
 
 #: The Kronecker-sum method is used (method "auto") when the pencil has at most this size.
@@ -308,20 +308,25 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
             if not complete:
                 continue
             phi, omega = -phi, -omega
-        if complete:
-            phi = phi % ray.period
-        elif phi < -1e-12:
+        if not complete and phi < -1e-12:
             continue
-        if any(abs(phi - p) <= DUPLICATE_TOL * (1 + abs(phi)) and abs(omega - w) <= DUPLICATE_TOL * (1 + w)
-               for p, w, _ in found):
+        phi = wrap_phase(max(phi, 0.0) if not complete else phi, ray.period)
+        if any(same_point((phi, omega), (p, w), ray.period, DUPLICATE_TOL) for p, w, _ in found):
             continue                           # a tangency is a double solution: Newton stops
         found.append((phi, omega, res))        # about sqrt(eps) from it, on either side
-
-    events: list[Crossing] = []
-    tau_scale = float(ray.c.max())
+    # a tangency located to machine precision (Newton stalls on it); points that meet there
+    # (candidates from either side of it, or from near 0 and near the period) are one
+    points: list[tuple[float, float, float]] = []
     for phi, omega, res in found:
         if phi / omega <= scale_max and any(d == 0 for d, _ in directions(dde, ray, phi / omega, omega)):
             phi, omega = tangent_point(dde, ray, phi, omega)
+            phi = wrap_phase(phi, ray.period) if complete or phi > 0 else 0.0
+        if not any(same_point((phi, omega), (p, w), ray.period, DUPLICATE_TOL) for p, w, _ in points):
+            points.append((phi, omega, res))
+
+    events: list[Crossing] = []
+    tau_scale = float(ray.c.max())
+    for phi, omega, res in points:
         m = 0
         while True:
             r = (phi + (m * ray.period if complete else 0.0)) / omega
@@ -345,7 +350,7 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
             beyond = e
     if beyond is not None:
         kept.append(beyond)
-    freqs = sorted({round(w, 12) for _, w, _ in found})
+    freqs = sorted({round(w, 12) for _, w, _ in points})
     return kept, [float(w) for w in freqs], complete, method
 
 

@@ -66,6 +66,29 @@ def phase_matrix(dde: LinearDDE, ray: Ray, phi: float):
 
 
 
+def wrap_phase(phi: float, period: float | None) -> float:
+    """The phase phi reduced to [0, period) (commensurate delays), and snapped to exactly 0
+    when it is within rounding of 0 or of the period: a root on the axis at phi = 0 is there
+    at the ray factor r = 0 (no delay), which must not come out as r = -9e-17 or as one
+    period later. (Rounding: 1e-13 of 1 + period, the precision `tangent_point` reaches.)"""
+    tol = 1e-13 * (1.0 + (period or 0.0))
+    if period is not None:
+        phi = phi % period
+        if period - phi <= tol:
+            phi = 0.0
+    return 0.0 if abs(phi) <= tol else float(phi)
+
+
+def same_point(a: tuple[float, float], b: tuple[float, float], period: float | None,
+               tol: float) -> bool:
+    """Whether the crossing points a = (phi, omega) and b are one (within ``tol`` relative),
+    the phases compared modulo the period (phi near 0 and near the period are one point)."""
+    dphi = abs(a[0] - b[0])
+    if period is not None:
+        dphi = min(dphi, period - dphi % period)
+    return dphi <= tol * (1.0 + abs(a[0])) and abs(a[1] - b[1]) <= tol * (1.0 + abs(a[1]))
+
+
 def polish_crossing(dde: LinearDDE, ray: Ray, phi: float, omega: float, v=None,
                     iterations: int = 30):
     """Newton on (j omega I - M(phi)) v = 0, c^H v = 1 in the real unknowns (v, omega, phi).
@@ -219,8 +242,12 @@ def net_crossing(dde: LinearDDE, ray: Ray, r: float, omega: float) -> int:
     none does, the crossing cannot be resolved in double precision and an error is raised
     (an undecided crossing is never turned into a verdict)."""
     speed = float(np.max(np.abs(rates(dde, ray, r, omega))))
+    scale = np.linalg.norm(dde.A, 2) + sum(np.linalg.norm(B, 2) for B in dde.Bs)
+    # at r = 0 (roots on the axis without delay) only the side after counts, at offsets
+    # relative to the factor whose largest delay is 1 / scale (the system's time scale)
+    unit = r if r > 0 else 1.0 / (max(1.0, scale) * float(np.max(ray.c)))
     for rel in (1e-4, 1e-3, 1e-2):
-        delta = rel * max(r, 1e-12)
+        delta = rel * unit
         # the roots at j omega move by about speed * delta (plus a second-order term)
         radius = 20.0 * delta * (1.0 + speed) + 10.0 * delta ** 2
         counts, clear = [], True
@@ -229,8 +256,7 @@ def net_crossing(dde: LinearDDE, ray: Ray, r: float, omega: float) -> int:
             if rr <= 0:
                 counts.append(0)
                 continue
-            tol = 10 * ABSCISSA_TOL * max(1.0, np.linalg.norm(dde.A, 2)
-                                          + sum(np.linalg.norm(B, 2) for B in dde.Bs))
+            tol = 10 * ABSCISSA_TOL * max(1.0, scale)
             near = roots_near(dde, [rr * c for c in ray.c], 1j * omega, radius)
             if near is None or any(abs(z.real) <= tol for z in near):
                 clear = False
