@@ -150,8 +150,16 @@ class DelayStability:
         return max(self.ray)
 
     @property
+    def on_axis_at_zero(self) -> bool:
+        """Roots (other than the zero root) on the imaginary axis without delay (r = 0,
+        within the 1e-12 that `stability_intervals` counts as 0): not asymptotically
+        stable there; if they all move left, the first interval is (0, r), open at 0."""
+        return any(c.scale <= 1e-12 and c.omega > 0 for c in self.crossings)
+
+    @property
     def stable_at_zero(self) -> bool:
-        return bool(self.intervals) and self.intervals[0][0] == 0.0
+        """Asymptotically stable without delay (not when a root is on the axis at r = 0)."""
+        return bool(self.intervals) and self.intervals[0][0] == 0.0 and not self.on_axis_at_zero
 
     @property
     def delay_independent(self) -> bool | None:
@@ -172,9 +180,12 @@ class DelayStability:
 
     @property
     def margin_scale(self) -> float | None:
-        """sup { r : stable for every factor in [0, r) } (0 if unstable at r = 0, None if
-        unbounded)."""
-        if not self.stable_at_zero:
+        """sup { r : stable for every factor in (0, r) } (0 if unstable for the small
+        factors, None if unbounded). The factor 0 itself is excluded only when roots are on
+        the axis there and move into the left half-plane (`on_axis_at_zero`): then the
+        system is not asymptotically stable without delay, and the margin is the end of
+        the stability interval (0, r) that follows."""
+        if not (self.intervals and self.intervals[0][0] == 0.0):
             return 0.0
         return self.intervals[0][1]
 

@@ -142,6 +142,9 @@ class ExactAnalysis:
             if len(st.intervals) > 1:
                 text += f", and again for delays in {windows(st.intervals[1:])}"
             return text
+        if st.intervals and st.intervals[0][0] == 0.0:      # roots on the axis at tau = 0
+            return (f"not asymptotically stable without delay (a root on the imaginary axis); "
+                    f"stable{mode} for delays in {windows(st.intervals)}")
         if st.intervals:
             return f"unstable without delay; stable{mode} only for delays in {windows(st.intervals)}"
         return "unstable for every delay examined"
@@ -230,10 +233,13 @@ class ExactAnalysis:
                              "axis (the crossing frequencies were searched over a whole period).")
             else:
                 of = " of the largest delay (all delays scaled together)" if several else ""
-                zero = " (unstable without delay)" if st.delay_margin == 0 else ""
+                zero = " (unstable without delay)" if st.delay_margin == 0 else \
+                    " (a root on the imaginary axis without delay: stable for tau in (0, margin))" \
+                    if st.on_axis_at_zero else ""
                 lines.append(f"Delay margin{of}: {_fmt(st.delay_margin)} s{zero}"
                              + (f" (ray factor {_fmt(st.margin_scale)})" if several else ""))
-                ints = ", ".join(f"[{_fmt(lo)}, {_fmt(hi)})" if lo == 0 else f"({_fmt(lo)}, {_fmt(hi)})"
+                ints = ", ".join(f"[{_fmt(lo)}, {_fmt(hi)})" if lo == 0 and st.stable_at_zero
+                                 else f"({_fmt(lo)}, {_fmt(hi)})"
                                  for lo, hi in st.intervals_tau()) or "none"
                 lines.append(f"Stable for {'tau' if not several else 'largest delay'} in: {ints}")
                 if not st.complete:
@@ -447,7 +453,9 @@ def stability_set(dde: LinearDDE, scale_max: float | None = None, *, method: str
 def _consistent_intervals(dde: LinearDDE, scale_max: float, method: str, check: bool) -> DelayStability:
     """`stability_intervals`, never returned while its own cross-check contradicts it: on a
     disagreement the other crossing method is tried, and if that disagrees too (or does not
-    apply) an `AnalysisError` is raised."""
+    apply) an `AnalysisError` is raised. The other method's answer is taken only if it has
+    every crossing the first found (each one a polished root on the axis, so a method
+    without it missed it: its own check, a few points of the ray, need not notice)."""
     first = stability_intervals(dde, scale_max, method=method, check=check)
     if first.consistent:
         return first
@@ -457,7 +465,16 @@ def _consistent_intervals(dde: LinearDDE, scale_max: float, method: str, check: 
     except ValueError:                  # the Kronecker method does not apply to this system
         second = None
     if second is not None and second.consistent:
-        return second
+        missed = [c for c in first.crossings if c.scale <= scale_max and not any(
+            abs(c.scale - d.scale) <= 1e-7 * (1 + c.scale) and abs(c.omega - d.omega)
+            <= 1e-7 * (1 + c.omega) for d in second.crossings)]
+        if not missed:
+            return second
+        raise AnalysisError(
+            f"the crossing methods disagree: {first.method} finds roots on the imaginary axis "
+            "that " + other + " does not (" + ", ".join(
+                f"tau {c.tau:.6g} s, omega {c.omega:.6g} rad/s" for c in missed[:3])
+            + f") and its own cross-check fails: no verdict")
     bad = [c for c in first.checks if c.agrees is False]
     raise AnalysisError(
         "the crossings and the spectral abscissa disagree (" + ", ".join(
