@@ -15,6 +15,8 @@ from delaystab import block_exact
 from delaystab.dde import LinearDDE
 from delaystab.exact_analysis import exact
 
+from touching_ring import assert_touching_ring, touching_ring
+
 REL = 1e-9
 
 
@@ -195,6 +197,27 @@ def test_tangency_in_equal_and_distinct_blocks(method):
     assert sorted(c.blocks for c in st.crossings)[0] == (0, 1)
     assert dec.delay_margin == pytest.approx(np.pi, abs=1e-12)
     assert list(dec.spectrum.multiplicities).count(3) == 3
+
+
+@pytest.mark.parametrize("p, seed", [(1, None), (3, None), (6, None), (6, 1)])
+def test_touch_of_one_block_on_both_paths(p, seed):
+    """The ring whose consensus block touches the axis at tau = 0, 2 pi, 4 pi (tests/
+    touching_ring.py), decomposed and dense, with exact entries and rotated by a random
+    orthogonal matrix: the decomposed block then carries rounding of 1e-16, so the roots pass
+    within 1e-16 of the axis (once an AnalysisError: a check between two copies of the
+    touch); the dense system once missed the touch and called it stable for every delay."""
+    dde = touching_ring(p, seed)
+    if p == 6 and seed is None:        # the dense path of this one: tests/test_exact.py (CLI)
+        dec = exact(dde, tau_max=13.0)
+        assert dec.structure is not None
+        assert_touching_ring(dec.stability)
+        return
+    dec, den = assert_agree(dde, tau_max=13.0)
+    assert (dec.structure is not None) == (p > 2)
+    for ex in (dec, den):
+        assert_touching_ring(ex.stability)
+        assert "touches the imaginary axis" in ex.summary()
+        assert "every constant delay" not in ex.summary()
 
 
 def test_small_systems_and_structure_false_are_dense():

@@ -12,6 +12,7 @@ from delaystab.network import laplacian
 
 from conftest import EXAMPLES
 from strategies import networks
+from touching_ring import assert_touching_ring, touching_ring
 
 BENCH = EXAMPLES / "benchmarks"
 
@@ -164,6 +165,17 @@ def test_tangency_is_a_point_outside_the_stability_set(a, copies, method):
     lo_hi = st_.intervals_tau()
     assert lo_hi[0] == pytest.approx([0.0, pi]) and lo_hi[1] == pytest.approx([pi, 3 * pi])
     assert st_.consistent and all(c.agrees for c in st_.checks)
+
+
+@pytest.mark.parametrize("p, seed, method", [(1, None, "auto"), (1, None, "sweep"), (1, 3, "sweep"),
+                                             (3, None, "auto"), (3, None, "sweep"),
+                                             (3, 1, "kronecker"), (3, 2, "sweep")])
+def test_a_touch_inside_a_larger_system_is_found(p, seed, method):
+    """The touching mode of the ring, alone (p = 1) or among others (p = 3: 6 states), with
+    exact or rounded (rotated) entries, by either method: the roots reach the axis with
+    Re lambda(phi) = -3e-16 instead of 0 in the larger system (once missed by the sweep),
+    and the touch at phi = 0 is the one at the period (once counted twice, 1e-17 apart)."""
+    assert_touching_ring(stability_intervals(touching_ring(p, seed), scale_max=26.0, method=method))
 
 
 def test_tangency_verdict_says_where_the_system_is_not_stable():

@@ -84,6 +84,51 @@ def test_tangency_file_through_the_command_line(capsys):
     assert "touches the imaginary axis" in capsys.readouterr().out
 
 
+def test_touching_ring_file_through_the_command_line(capsys):
+    """tests/data/ring_touch.yaml (the 12-state ring of tests/touching_ring.py): decomposed
+    and dense, the verdict names the touching delays and never says stable for every delay."""
+    from conftest import DATA
+    path = str(DATA / "ring_touch.yaml")
+    assert main(["exact", path, "--tau-max", "13"]) == 0        # stable at the nominal 0.5 s
+    out = capsys.readouterr().out
+    assert "touches the imaginary axis" in out and "every" not in out.split("At the delay")[0]
+    assert "not asymptotically stable at tau = 0, 6.283185307, 12.56637061 s" in out
+    assert "Stable for tau in: (0, 6.283185307), (6.283185307, 12.56637061)" in out
+    assert main(["exact", path, "--no-structure", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["touching_delays"] == pytest.approx([0.0, 2 * math.pi], abs=1e-12)
+    assert data["touching_delays"][0] == 0.0
+    assert data["delay_independent"] is False and data["stable_at_zero"] is False
+    assert data["delay_margin"] == pytest.approx(2 * math.pi, abs=1e-12)
+    (lo1, hi1), (lo2, hi2) = data["stable_intervals"][:2]
+    assert (lo1, hi1, lo2, hi2) == pytest.approx((0.0, 2 * math.pi, 2 * math.pi, 4 * math.pi),
+                                                 abs=1e-12)
+    assert data["consistent"] is True and "touches the imaginary axis" in data["summary"]
+
+
+def test_a_fallback_method_that_misses_a_crossing_is_no_verdict(monkeypatch):
+    """The first method's cross-check fails and the other method misses the roots on the
+    axis (as the sweep once missed the ring's touch) yet passes its own few checks: the
+    methods disagree, so no verdict (once: "stable for every delay")."""
+    import delaystab.crossings as crossings
+    from delaystab.errors import AnalysisError
+    from touching_ring import touching_ring
+
+    real_checks, calls = crossings._checks, []
+
+    def first_fails(dde, bounds, counts, scale_max, limit=6):
+        calls.append(1)
+        if len(calls) == 1:
+            return [crossings.Check(scale=0.5, unstable_roots=0, spectral_abscissa=0.3, agrees=False)]
+        return real_checks(dde, bounds, counts, scale_max, limit)
+
+    monkeypatch.setattr(crossings, "_checks", first_fails)
+    monkeypatch.setattr(crossings, "sweep_candidates", lambda *args: ([], 0))
+    with pytest.raises(AnalysisError, match="kronecker finds roots on the imaginary axis that sweep"):
+        exact(touching_ring(1), tau_max=13.0)
+    assert len(calls) == 2
+
+
 def test_a_disagreement_between_methods_is_an_error_not_a_result(monkeypatch, capsys):
     import delaystab.crossings as crossings
     from delaystab.errors import AnalysisError
