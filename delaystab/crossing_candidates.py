@@ -163,6 +163,7 @@ def sweep_candidates(dde: LinearDDE, ray: Ray, phi_end: float, zero_roots: int):
                 continue
             pairs.append((i, j, follow(Pb, j, Pm) if i is not None else None))
         ok = True
+        on_zero_a, on_zero_b = zero_branch(Pa), zero_branch(Pb)
         for i, j, k in pairs:
             if i is None or j is None or k is None or follow(Pb, j, Pa) != i:
                 ok = False
@@ -181,8 +182,9 @@ def sweep_candidates(dde: LinearDDE, ray: Ray, phi_end: float, zero_roots: int):
             vals = vals[int(za):len(vals) - int(zb)]
             # off the axis means by more than rounding: a branch within `tiny` of it (at an
             # end, or at its extremum inside) may touch it there, and is refined down to a
-            # candidate (a tangency at phi = 0 in a larger system has Re lambda = -3e-16)
-            clear = 0.0 if (za or zb) else tiny
+            # candidate (a tangency at phi = 0 in a larger system has Re lambda = -3e-16);
+            # not the zero root's branch, whose real part is O(phi^2) near phi = 0
+            clear = 0.0 if (za or zb or on_zero_a[i] or on_zero_b[j]) else tiny
             if (np.all(vals > clear) or np.all(vals < -clear)) \
                     and np.sign(actual) == np.sign(vals[0]) and err <= 0.1 * abs(actual):
                 continue                             # this branch stays off the axis
