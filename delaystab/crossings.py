@@ -331,7 +331,9 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
     for phi, omega, res in found:
         if phi / omega <= scale_max and any(d == 0 for d, _ in directions(dde, ray, phi / omega, omega)):
             phi, omega = tangent_point(dde, ray, phi, omega)
-            phi = wrap_phase(phi, ray.period) if complete or phi > 0 else 0.0
+            if not complete and wrap_phase(phi, None) < 0:
+                continue                       # the touch is at a negative factor
+            phi = wrap_phase(phi, ray.period)
         if not any(same_point((phi, omega), (p, w), ray.period, DUPLICATE_TOL) for p, w, _ in points):
             points.append((phi, omega, res))
 

@@ -178,6 +178,21 @@ def test_a_touch_inside_a_larger_system_is_found(p, seed, method):
     assert_touching_ring(stability_intervals(touching_ring(p, seed), scale_max=26.0, method=method))
 
 
+def test_a_touch_without_delay_is_at_exactly_zero():
+    """s^2 + s + 1 - s (e^{-s tau_1} + e^{-s tau_2}) / 2, tau_2 = sqrt(2) tau_1
+    (incommensurate): the roots +-j are on the axis at tau = 0 only (both exponentials 1)
+    and move left: a touch at exactly 0, not asymptotically stable there, stable after."""
+    B = np.array([[0.0, 0.0], [0.0, 0.5]])
+    dde = LinearDDE.from_matrices([[0.0, 1.0], [-1.0, -1.0]], [(B, 0.5), (B, 0.5 * math.sqrt(2))])
+    st_ = stability_intervals(dde, scale_max=10.0)
+    assert not st_.complete and st_.touches_tau == [0.0] and st_.crossings[0].omega == pytest.approx(1.0)
+    assert not st_.stable_at_zero and st_.intervals == ((0.0, 10.0),) and st_.consistent
+    ex = delaystab.exact(dde, tau_max=5.0)
+    assert ex.summary().startswith("not asymptotically stable without delay")
+    assert "not asymptotically stable at tau = 0 s" in ex.summary()
+    assert "Stable for largest delay in: (0, 5)" in ex.to_text()
+
+
 def test_tangency_verdict_says_where_the_system_is_not_stable():
     ex = delaystab.exact(_tangent(1.0), tau_max=12.0)
     assert "not asymptotically stable at tau = 3.141592654, 9.424777961 s" in ex.summary()
