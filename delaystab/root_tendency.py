@@ -10,6 +10,8 @@ P. van den Driessche, Funkcialaj Ekvacioj 29, 1986); where that sign is zero or 
 to trust, `resolved_directions` counts the roots near j omega on both sides of r (a
 tangency: the root touches the axis and returns), and `tangent_point` locates the touching
 point, a double solution on which Newton stalls, as the extremum of Re lambda(phi).
+`wrap_phase` and `same_point` reduce and compare crossing points modulo the period (a touch
+at phi = 0 is at r = 0 exactly, and is the same point as one found near the period).
 """
 
 from __future__ import annotations
@@ -240,7 +242,9 @@ def net_crossing(dde: LinearDDE, ray: Ray, r: float, omega: float) -> int:
     on both sides of a crossing whose direction the root tendency leaves undecided. The
     offset grows until every root near j omega is clearly off the axis on both sides; if
     none does, the crossing cannot be resolved in double precision and an error is raised
-    (an undecided crossing is never turned into a verdict)."""
+    (an undecided crossing is never turned into a verdict). At r = 0 (roots on the axis
+    without delay) there is no side before: only the roots right of the axis just after
+    count, at offsets relative to the factor whose largest delay is 1 / (||A|| + sum ||B_k||)."""
     speed = float(np.max(np.abs(rates(dde, ray, r, omega))))
     scale = np.linalg.norm(dde.A, 2) + sum(np.linalg.norm(B, 2) for B in dde.Bs)
     # at r = 0 (roots on the axis without delay) only the side after counts, at offsets
