@@ -40,7 +40,7 @@ cross; its branch near phi = 0 is ignored, and a change of its multiplicity (a r
 passing through 0), which happens where Y^T (I + r sum_k c_k B_k) X is singular, is an
 event of its own.
 
-Size: about 460 lines, the results and the analysis of one idea (the stability set along
+Size: about 480 lines, the results and the analysis of one idea (the stability set along
 the ray); the candidates and the root tendency are their own modules.
 """
 
@@ -58,7 +58,7 @@ from .dde import LinearDDE
 from .errors import SpecError
 from .jsonio import jsonable
 from .root_tendency import (Ray, directions, polish_crossing, ray_of, resolved_directions,
-                            tangent_point)
+                            same_point, tangent_point, wrap_phase)
 from .spectrum import ABSCISSA_TOL, ROOT_RESIDUAL_TOL, rightmost_roots
 
 #: The Kronecker-sum method is used (method "auto") when the pencil has at most this size.
@@ -150,8 +150,16 @@ class DelayStability:
         return max(self.ray)
 
     @property
+    def on_axis_at_zero(self) -> bool:
+        """Roots (other than the zero root) on the imaginary axis without delay (r = 0,
+        within the 1e-12 that `stability_intervals` counts as 0): not asymptotically
+        stable there; if they all move left, the first interval is (0, r), open at 0."""
+        return any(c.scale <= 1e-12 and c.omega > 0 for c in self.crossings)
+
+    @property
     def stable_at_zero(self) -> bool:
-        return bool(self.intervals) and self.intervals[0][0] == 0.0
+        """Asymptotically stable without delay (not when a root is on the axis at r = 0)."""
+        return bool(self.intervals) and self.intervals[0][0] == 0.0 and not self.on_axis_at_zero
 
     @property
     def delay_independent(self) -> bool | None:
@@ -172,9 +180,12 @@ class DelayStability:
 
     @property
     def margin_scale(self) -> float | None:
-        """sup { r : stable for every factor in [0, r) } (0 if unstable at r = 0, None if
-        unbounded)."""
-        if not self.stable_at_zero:
+        """sup { r : stable for every factor in (0, r) } (0 if unstable for the small
+        factors, None if unbounded). The factor 0 itself is excluded only when roots are on
+        the axis there and move into the left half-plane (`on_axis_at_zero`): then the
+        system is not asymptotically stable without delay, and the margin is the end of
+        the stability interval (0, r) that follows."""
+        if not (self.intervals and self.intervals[0][0] == 0.0):
             return 0.0
         return self.intervals[0][1]
 
@@ -308,20 +319,27 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
             if not complete:
                 continue
             phi, omega = -phi, -omega
-        if complete:
-            phi = phi % ray.period
-        elif phi < -1e-12:
+        if not complete and phi < -1e-12:
             continue
-        if any(abs(phi - p) <= DUPLICATE_TOL * (1 + abs(phi)) and abs(omega - w) <= DUPLICATE_TOL * (1 + w)
-               for p, w, _ in found):
+        phi = wrap_phase(max(phi, 0.0) if not complete else phi, ray.period)
+        if any(same_point((phi, omega), (p, w), ray.period, DUPLICATE_TOL) for p, w, _ in found):
             continue                           # a tangency is a double solution: Newton stops
         found.append((phi, omega, res))        # about sqrt(eps) from it, on either side
-
-    events: list[Crossing] = []
-    tau_scale = float(ray.c.max())
+    # a tangency located to machine precision (Newton stalls on it); points that meet there
+    # (candidates from either side of it, or from near 0 and near the period) are one
+    points: list[tuple[float, float, float]] = []
     for phi, omega, res in found:
         if phi / omega <= scale_max and any(d == 0 for d, _ in directions(dde, ray, phi / omega, omega)):
             phi, omega = tangent_point(dde, ray, phi, omega)
+            if not complete and wrap_phase(phi, None) < 0:
+                continue                       # the touch is at a negative factor
+            phi = wrap_phase(phi, ray.period)
+        if not any(same_point((phi, omega), (p, w), ray.period, DUPLICATE_TOL) for p, w, _ in points):
+            points.append((phi, omega, res))
+
+    events: list[Crossing] = []
+    tau_scale = float(ray.c.max())
+    for phi, omega, res in points:
         m = 0
         while True:
             r = (phi + (m * ray.period if complete else 0.0)) / omega
@@ -345,7 +363,7 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
             beyond = e
     if beyond is not None:
         kept.append(beyond)
-    freqs = sorted({round(w, 12) for _, w, _ in found})
+    freqs = sorted({round(w, 12) for _, w, _ in points})
     return kept, [float(w) for w in freqs], complete, method
 
 

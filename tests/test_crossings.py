@@ -12,6 +12,7 @@ from delaystab.network import laplacian
 
 from conftest import EXAMPLES
 from strategies import networks
+from touching_ring import assert_touching_ring, touching_ring
 
 BENCH = EXAMPLES / "benchmarks"
 
@@ -164,6 +165,32 @@ def test_tangency_is_a_point_outside_the_stability_set(a, copies, method):
     lo_hi = st_.intervals_tau()
     assert lo_hi[0] == pytest.approx([0.0, pi]) and lo_hi[1] == pytest.approx([pi, 3 * pi])
     assert st_.consistent and all(c.agrees for c in st_.checks)
+
+
+@pytest.mark.parametrize("p, seed, method", [(1, None, "auto"), (1, None, "sweep"), (1, 3, "sweep"),
+                                             (3, None, "auto"), (3, None, "sweep"),
+                                             (3, 1, "kronecker"), (3, 2, "sweep")])
+def test_a_touch_inside_a_larger_system_is_found(p, seed, method):
+    """The touching mode of the ring, alone (p = 1) or among others (p = 3: 6 states), with
+    exact or rounded (rotated) entries, by either method: the roots reach the axis with
+    Re lambda(phi) = -3e-16 instead of 0 in the larger system (once missed by the sweep),
+    and the touch at phi = 0 is the one at the period (once counted twice, 1e-17 apart)."""
+    assert_touching_ring(stability_intervals(touching_ring(p, seed), scale_max=26.0, method=method))
+
+
+def test_a_touch_without_delay_is_at_exactly_zero():
+    """s^2 + s + 1 - s (e^{-s tau_1} + e^{-s tau_2}) / 2, tau_2 = sqrt(2) tau_1
+    (incommensurate): the roots +-j are on the axis at tau = 0 only (both exponentials 1)
+    and move left: a touch at exactly 0, not asymptotically stable there, stable after."""
+    B = np.array([[0.0, 0.0], [0.0, 0.5]])
+    dde = LinearDDE.from_matrices([[0.0, 1.0], [-1.0, -1.0]], [(B, 0.5), (B, 0.5 * math.sqrt(2))])
+    st_ = stability_intervals(dde, scale_max=10.0)
+    assert not st_.complete and st_.touches_tau == [0.0] and st_.crossings[0].omega == pytest.approx(1.0)
+    assert not st_.stable_at_zero and st_.intervals == ((0.0, 10.0),) and st_.consistent
+    ex = delaystab.exact(dde, tau_max=5.0)
+    assert ex.summary().startswith("not asymptotically stable without delay")
+    assert "not asymptotically stable at tau = 0 s" in ex.summary()
+    assert "Stable for largest delay in: (0, 5)" in ex.to_text()
 
 
 def test_tangency_verdict_says_where_the_system_is_not_stable():
