@@ -71,7 +71,7 @@ def _tiny(k: int) -> float:
 class Interval:
     """A real matrix enclosed entrywise: exact in [mid - rad, mid + rad]."""
 
-    __slots__ = ("mid", "rad")
+    __slots__ = ("mid", "rad", "_support")
 
     def __init__(self, mid, rad=None):
         self.mid = np.asarray(mid, dtype=float)
@@ -80,6 +80,15 @@ class Interval:
             raise ValueError("an interval matrix needs 2-D midpoint and radius of one shape")
         if not (np.all(np.isfinite(self.mid)) and np.all(np.isfinite(self.rad))):
             raise ArithmeticError("an interval matrix overflowed or holds a non-finite value")
+        self._support = None
+
+    def support(self):
+        """(rows, columns) that are not identically zero, as boolean masks (computed once:
+        a criterion's constant matrices are used in every evaluation)."""
+        if self._support is None:
+            nz = (self.mid != 0) | (self.rad != 0)
+            self._support = (nz.any(axis=1), nz.any(axis=0))
+        return self._support
 
     @property
     def shape(self):
@@ -136,7 +145,10 @@ class IntervalOps:
                         np.block([[b.rad for b in row] for row in rows]))
 
     def T(self, a: Interval) -> Interval:
-        return Interval(a.mid.T, a.rad.T)
+        out = Interval(a.mid.T, a.rad.T)
+        if a._support is not None:
+            out._support = a._support[::-1]
+        return out
 
     def mul(self, a: Interval, b: Interval) -> Interval:
         """a b, over the rows of a, the columns of b and the inner indices that are not
@@ -144,9 +156,9 @@ class IntervalOps:
         mostly selectors)."""
         if a.mid.size + b.mid.size < SMALL:
             return self._mul(a.mid, a.rad, b.mid, b.rad)
-        nz_a, nz_b = (a.mid != 0) | (a.rad != 0), (b.mid != 0) | (b.rad != 0)
-        rows, cols = np.flatnonzero(nz_a.any(axis=1)), np.flatnonzero(nz_b.any(axis=0))
-        inner = np.flatnonzero(nz_a.any(axis=0) & nz_b.any(axis=1))
+        (rows_a, cols_a), (rows_b, cols_b) = a.support(), b.support()
+        rows, cols, inner = np.flatnonzero(rows_a), np.flatnonzero(cols_b), \
+            np.flatnonzero(cols_a & rows_b)
         mid = np.zeros((a.mid.shape[0], b.mid.shape[1]))
         rad = np.zeros_like(mid)
         if len(inner) == 0 or len(rows) == 0 or len(cols) == 0:
@@ -159,15 +171,36 @@ class IntervalOps:
 
     @staticmethod
     def _mul(am, ar, bm, br) -> Interval:
+        """The product of [am +- ar] and [bm +- br]. Its radius is
+        gamma_k |am| |bm| + |am| br + ar (|bm| + br); for large factors each of these
+        products of non-negative matrices is bounded by Cauchy-Schwarz,
+        (|x| |y|)_ij <= ||x_i,:||_2 ||y_:,j||_2, which costs O(n^2) instead of a matrix
+        product (one matrix product per product, the midpoint's)."""
         k = am.shape[1]
         if k == 0:
             return Interval(np.zeros((am.shape[0], bm.shape[1])))
         g = _gamma(k)
-        abs_a, abs_b = np.abs(am), np.abs(bm)
-        r = abs_a @ (br + g * abs_b)
-        if np.any(ar):
-            r = r + ar @ (abs_b + br)
-        return Interval(am @ bm, _up(r, k + 4) + _tiny(k))
+        mid = am @ bm
+        exact_a, exact_b = not np.any(ar), not np.any(br)
+        if am.size + bm.size < SMALL:
+            abs_a, abs_b = np.abs(am), np.abs(bm)
+            r = abs_a @ (br + g * abs_b)
+            if not exact_a:
+                r = r + ar @ (abs_b + br)
+            return Interval(mid, _up(r, k + 4) + _tiny(k))
+
+        def rows(x):                       # upper bounds of the 2-norms of the rows of x
+            return _up(np.sqrt(np.einsum("ij,ij->i", x, x)), k + 3)
+
+        def cols(y):
+            return _up(np.sqrt(np.einsum("ij,ij->j", y, y)), k + 3)
+        na, nb = rows(am), cols(bm)
+        r = g * np.outer(na, nb)
+        if not exact_b:
+            r = r + np.outer(na, cols(br))
+        if not exact_a:
+            r = r + np.outer(rows(ar), _up(nb + (0.0 if exact_b else cols(br)), 2))
+        return Interval(mid, _up(r, 6) + _tiny(k))
 
     def add(self, a: Interval, b: Interval) -> Interval:
         mid = a.mid + b.mid

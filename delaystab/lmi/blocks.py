@@ -35,9 +35,8 @@ from fractions import Fraction
 import numpy as np
 
 from ..kernel.program import check_blocks, evaluate_blocks, proof_ops
-from .criterion import compile_problem
 from .ops import FloatOps
-from .search import AUTO_SCS_ROWS, Attempt, Certifier
+from .search import Certifier
 from .system import CertSystem
 
 #: Systems with fewer states are certified in one piece (a decomposition gains nothing).
@@ -183,14 +182,8 @@ class BlockCertifier(Certifier):
         self.plan = self.plan or plan_of(self.system)
         self.block_programs = [self.builder(s, FloatOps(), **self.params)
                                for s, _ in self.plan.blocks]
-        self.compiled = compile_problem(self.block_programs, self.npoints, self.objective)
-        self.attempts: list[Attempt] = []
         self._float = self._proof = None
-        rows = max(b.size for p in self.block_programs for b in p.blocks)
-        if self.solver == "auto":
-            self.order = ["scs"] if rows >= AUTO_SCS_ROWS else ["clarabel"]
-        else:
-            self.order = [self.solver]
+        self._setup(self.block_programs)
 
     @property
     def float_program(self):

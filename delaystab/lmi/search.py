@@ -25,6 +25,7 @@ import numpy as np
 
 from ..errors import CertificationError
 from .certificate import builder
+from .conic import ConicProblem, compile_conic
 from .criterion import compile_problem, evaluate_blocks
 from .ops import FloatOps
 from ..kernel.program import check_blocks, proof_ops
@@ -174,18 +175,38 @@ class Certifier:
     def __post_init__(self):
         self.float_program = self.builder(self.system, FloatOps(), **self.params)
         self.proof_program, self.proof_ops = proof_ops(self.builder, self.system, **self.params)
-        self.compiled = compile_problem(self.float_program, self.npoints, self.objective)
+        self._setup(self.float_program)
+
+    def _setup(self, programs) -> None:
+        """The solver order for ``programs`` (a programme, or a list solved as one problem);
+        the problems themselves are compiled on first use (`_problem`)."""
+        self._programs = programs
+        self._compiled: dict = {}
         self.attempts: list[Attempt] = []
-        rows = max(b.size for b in self.float_program.blocks)
+        progs = programs if isinstance(programs, list) else [programs]
+        rows = max(b.size for p in progs for b in p.blocks)
         if self.solver == "auto":
             self.order = ["scs"] if rows >= AUTO_SCS_ROWS else ["clarabel"]
         else:
             self.order = [self.solver]
 
+    def _problem(self, solver: str):
+        """Clarabel with the margin objective: the programme handed to Clarabel directly
+        (`delaystab.lmi.conic`, no cvxpy overhead); otherwise the cvxpy problem."""
+        direct = solver == "clarabel" and self.objective == "margin"
+        if direct not in self._compiled:
+            self._compiled[direct] = (compile_conic(self._programs, self.npoints) if direct else
+                                      compile_problem(self._programs, self.npoints, self.objective))
+        return self._compiled[direct]
+
+    @property
+    def compiled(self):
+        """The cvxpy problem (compiled on first use)."""
+        return self._problem("scs" if self.objective == "margin" else "clarabel")
+
     def attempt(self, points) -> Attempt:
         points = tuple(Fraction(p) for p in points)
         t0 = time.perf_counter()
-        self.compiled.set_points(points)
         a = None
         for solver in self.order:
             a = self._solve(points, solver, t0)
@@ -196,26 +217,32 @@ class Certifier:
 
     def _solve(self, points, solver, t0) -> Attempt:
         self.solves += 1
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                self.compiled.problem.solve(solver=SOLVERS[solver], warm_start=solver == "scs",
-                                            **SOLVER_OPTIONS[solver])
-            status = self.compiled.problem.status
-        except cp.error.SolverError as err:
-            status = f"solver error: {err}"
-        margin = self.compiled.margin.value
+        problem = self._problem(solver)
+        problem.set_points(points)
         values = None
+        if isinstance(problem, ConicProblem):
+            status = problem.solve(**SOLVER_OPTIONS[solver])
+            margin, values = problem.margin, problem.values
+        else:
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    problem.problem.solve(solver=SOLVERS[solver], warm_start=solver == "scs",
+                                          **SOLVER_OPTIONS[solver])
+                status = problem.problem.status
+            except cp.error.SolverError as err:
+                status = f"solver error: {err}"
+            margin = problem.margin.value
+            if margin is not None:
+                values = {k: v.value for k, v in problem.variables.items()}
         verified = False
         failed: tuple[str, ...] = ()
-        if status in ("optimal", "optimal_inaccurate") and margin is not None and margin < 0:
-            values = {k: v.value for k, v in self.compiled.variables.items()}
-            if all(v is not None for v in values.values()):
-                values, failed = self._prove(values, points)
-                verified = not failed
+        if status in ("optimal", "optimal_inaccurate") and margin is not None and margin < 0 \
+                and values is not None and all(v is not None for v in values.values()):
+            values, failed = self._prove(values, points)
+            verified = not failed
         return Attempt(points, None if margin is None else float(margin), status, verified,
                        values if verified else None, failed, time.perf_counter() - t0, solver)
-
 
     def prove(self, attempt: Attempt, points) -> Attempt:
         """``attempt``'s decision matrices proven at other factors ``points`` (a piece they

@@ -66,6 +66,24 @@ def test_operations_enclose_the_exact_result(seed):
     assert _encloses(OPS.mul(OPS.mat(z), B), _exact_product(z, b))
 
 
+@pytest.mark.parametrize("seed", range(2))
+def test_large_products_enclose_the_exact_result(seed):
+    """Products large enough for the Cauchy-Schwarz radius (over `SMALL` entries), with and
+    without radii on either side."""
+    from delaystab.kernel.float_proof import SMALL
+    rng = np.random.default_rng(10 + seed)
+    a, b = _fractions(rng, (40, 60)), _fractions(rng, (60, 45))
+    assert a.size + b.size >= SMALL
+    A, B = OPS.mat(a), OPS.mat(b)
+    assert np.any(A.rad) and np.any(B.rad)
+    ab = _exact_product(a, b)
+    assert _encloses(OPS.mul(A, B), ab)
+    dyadic_a = np.vectorize(lambda q: Fraction(float(q)))(a)
+    assert not np.any(OPS.mat(dyadic_a).rad)
+    assert _encloses(OPS.mul(OPS.mat(dyadic_a), B), _exact_product(dyadic_a, b))
+    assert _encloses(OPS.mul(A, OPS.mat(dyadic_a.T)), _exact_product(a, dyadic_a.T))
+
+
 def test_scale_exp_encloses_the_exponential():
     from flint import arb, ctx
     ctx.prec = 256

@@ -54,11 +54,13 @@ def test_problem_is_dpp_and_compiled_once():
     prog = builder("bessel-legendre")(s, FloatOps(), order=2)
     compiled = compile_problem(prog, 2)
     assert compiled.problem.is_dpp()
+    assert compile_problem([prog, prog], 1).problem.is_dpp()
     c = Certifier(s, builder("bessel-legendre"), 1, params={"order": 2})
-    first = c.compiled.problem
     c.attempt([Fraction(3)])
+    first = c._problem("clarabel")          # Clarabel directly (delaystab.lmi.conic)
     c.attempt([Fraction(5)])
-    assert c.compiled.problem is first and c.solves == 2
+    assert c._problem("clarabel") is first and c.solves == 2
+    assert c.compiled.problem is c.compiled.problem      # the cvxpy one, for SCS, once too
 
 
 def test_delay_independent_criterion():
