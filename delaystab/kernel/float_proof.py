@@ -101,6 +101,20 @@ class Interval:
         return self.mid.shape[1]
 
 
+def _index(mask: np.ndarray):
+    """The indices of a boolean mask: a slice when they are contiguous, None when none."""
+    idx = np.flatnonzero(mask)
+    if len(idx) == 0:
+        return None
+    if idx[-1] - idx[0] + 1 == len(idx):
+        return slice(int(idx[0]), int(idx[-1]) + 1)
+    return idx
+
+
+def _array(index, n: int) -> np.ndarray:
+    return np.arange(n)[index] if isinstance(index, slice) else index
+
+
 def _scalar(c) -> tuple[float, float]:
     """(midpoint, radius) of an exact rational (or float) c: radius 0 for a dyadic rational
     a float holds exactly, else 2 u |fl(c)| + 2 eta (fl rounds to nearest)."""
@@ -157,16 +171,25 @@ class IntervalOps:
         if a.mid.size + b.mid.size < SMALL:
             return self._mul(a.mid, a.rad, b.mid, b.rad)
         (rows_a, cols_a), (rows_b, cols_b) = a.support(), b.support()
-        rows, cols, inner = np.flatnonzero(rows_a), np.flatnonzero(cols_b), \
-            np.flatnonzero(cols_a & rows_b)
+        rows, cols, inner = _index(rows_a), _index(cols_b), _index(cols_a & rows_b)
+        if rows is None or cols is None or inner is None:
+            return Interval(np.zeros((a.mid.shape[0], b.mid.shape[1])))
+        full_rows = isinstance(rows, slice) and rows == slice(0, a.mid.shape[0])
+        full_cols = isinstance(cols, slice) and cols == slice(0, b.mid.shape[1])
+
+        def pick(M, r, c):
+            return M[r][:, c] if not (isinstance(r, slice) and isinstance(c, slice)) else M[r, c]
+        part = self._mul(pick(a.mid, rows, inner), pick(a.rad, rows, inner),
+                         pick(b.mid, inner, cols), pick(b.rad, inner, cols))
+        if full_rows and full_cols:
+            return part
         mid = np.zeros((a.mid.shape[0], b.mid.shape[1]))
         rad = np.zeros_like(mid)
-        if len(inner) == 0 or len(rows) == 0 or len(cols) == 0:
-            return Interval(mid, rad)
-        part = self._mul(a.mid[np.ix_(rows, inner)], a.rad[np.ix_(rows, inner)],
-                         b.mid[np.ix_(inner, cols)], b.rad[np.ix_(inner, cols)])
-        mid[np.ix_(rows, cols)] = part.mid
-        rad[np.ix_(rows, cols)] = part.rad
+        if isinstance(rows, slice) and isinstance(cols, slice):
+            mid[rows, cols], rad[rows, cols] = part.mid, part.rad
+        else:
+            mid[np.ix_(_array(rows, mid.shape[0]), _array(cols, mid.shape[1]))] = part.mid
+            rad[np.ix_(_array(rows, mid.shape[0]), _array(cols, mid.shape[1]))] = part.rad
         return Interval(mid, rad)
 
     @staticmethod

@@ -82,6 +82,14 @@ def test_large_products_enclose_the_exact_result(seed):
     assert not np.any(OPS.mat(dyadic_a).rad)
     assert _encloses(OPS.mul(OPS.mat(dyadic_a), B), _exact_product(dyadic_a, b))
     assert _encloses(OPS.mul(A, OPS.mat(dyadic_a.T)), _exact_product(a, dyadic_a.T))
+    # zero rows and columns, contiguous and scattered: the product over the support only
+    z = a.copy()
+    z[:10, :] = Fraction(0)
+    z[:, [3, 17, 18, 40]] = Fraction(0)
+    y = b.copy()
+    y[:, 20:] = Fraction(0)
+    for left, right in ((z, b), (a, y), (z, y)):
+        assert _encloses(OPS.mul(OPS.mat(left), OPS.mat(right)), _exact_product(left, right))
 
 
 def test_scale_exp_encloses_the_exponential():
