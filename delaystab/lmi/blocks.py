@@ -97,14 +97,7 @@ def _plan(system: CertSystem) -> Plan | None:
     subspace, A_u = S A_W S^-1 (and the B_k alike). A block's columns Q_j of that basis give
     the block's coordinates z_j = Q_j^T S y, so the rebuilt matrices use T_j = S Q_j."""
     from ..decomposition import decompose
-    A, Bs = system.A_float, system.Bs_float
-    S = None
-    if system.reduction == "disagreement" and system.original is not None:
-        W = np.asarray(system.original["W"], dtype=object).astype(float)
-        lam, U = np.linalg.eigh(W.T @ W)
-        S = (U * np.sqrt(lam)) @ U.T
-        S_inv = (U / np.sqrt(lam)) @ U.T
-        A, Bs = S @ A @ S_inv, [S @ B @ S_inv for B in Bs]
+    A, Bs, S = orthogonal_coordinates(system)
     d = decompose(A, Bs)
     if len(d.blocks) == 1:
         return None
@@ -121,6 +114,30 @@ def _plan(system: CertSystem) -> Plan | None:
         cols = tuple(d.blocks[j].columns for j in b.copies)
         out.append((s, cols if S is None else tuple(S @ Q for Q in cols)))
     return Plan(tuple(out), float(d.residual))
+
+
+def orthogonal_coordinates(system: CertSystem):
+    """(A, [B_k], S): the system's float matrices in coordinates u = S y of an orthonormal
+    basis (S = (W^T W)^(1/2) for the disagreement dynamics y of x = W y, else None and the
+    matrices themselves): similar to the system, so the same roots and stability set, and
+    a decomposition there is orthogonal (`_plan`)."""
+    A, Bs = system.A_float, list(system.Bs_float)
+    if system.reduction != "disagreement" or system.original is None:
+        return A, Bs, None
+    W = np.asarray(system.original["W"], dtype=object).astype(float)
+    lam, U = np.linalg.eigh(W.T @ W)
+    S = (U * np.sqrt(lam)) @ U.T
+    S_inv = (U / np.sqrt(lam)) @ U.T
+    return S @ A @ S_inv, [S @ B @ S_inv for B in Bs], S
+
+
+def analysed(system: CertSystem):
+    """The `LinearDDE` whose exact stability set the table compares certificates with: the
+    system in `orthogonal_coordinates` (similar: the same set; it decomposes as finely as
+    the certificates' blocks)."""
+    from ..dde import LinearDDE
+    A, Bs, _ = orthogonal_coordinates(system)
+    return LinearDDE.from_matrices(A, list(zip(Bs, [float(c) for c in system.delays])))
 
 
 def largest_block(system: CertSystem) -> CertSystem:

@@ -34,10 +34,10 @@ import numpy as np
 from ..crossings import stability_intervals
 from ..exact_analysis import stability_set
 from ..errors import CertificationError
-from .blocks import structured
+from .blocks import analysed, structured
 from .hierarchy import embed_certificate, order_of
 from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
-                     explicit_consensus, l2_gain, linear, rate_bound, search_window,
+                     explicit_consensus, l2_gain, rate_bound, search_window,
                      time_varying_rows)
 from .result import (ClaimKind, ConsensusMode, CertifyResult, Row, home_window, row_label,
                      sound_intervals)
@@ -117,7 +117,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
     if tau_max is None:
         tau_max = max(10.0, 10.0 * c_max)
     cap = tau_max / c_max
-    exact = _reusable(exact, system, cap) or stability_set(linear(system), check=False)
+    exact = _reusable(exact, system, cap) or stability_set(analysed(system), check=False)
     file_tv = next((tv for tv in system.time_varying if tv is not None), None)
     if kinds is None:
         kinds = ("range", "point") + (("time-varying",) if file_tv else ())
