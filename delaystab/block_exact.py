@@ -315,7 +315,8 @@ def combined_stability(stabilities, mults, scale_max: float) -> DelayStability:
                           zero_roots=sum(st.zero_roots * m for st, m in zip(stabilities, mults)),
                           intervals=tuple(intersect([st.intervals for st in stabilities])),
                           complete=all(st.complete for st in stabilities),
-                          method="+".join(methods), checks=checks)
+                          method="+".join(methods), checks=checks,
+                          check_seconds=sum(st.check_seconds for st in stabilities))
 
 
 # --------------------------------------------------------------------------- Padé, gains
@@ -341,9 +342,13 @@ def block_gain(blocks, consensus: bool) -> PeakGain:
     output = "disagreement" if consensus else "state"
     best = None
     for b, _ in blocks:
+        if b.consensus_dimension == b.n_states:
+            continue                 # all consensus: no disagreement in this block (gain 0)
         g = peak_gain(b, input="d", output="disagreement" if b.has_consensus_mode else "state")
         if best is None or g.value > best.value or (math.isnan(best.value) and not math.isnan(g.value)):
             best = g
+    if best is None:
+        return PeakGain(0.0, 0.0, "d", output)
     return PeakGain(best.value, best.omega, "d", output)
 
 

@@ -46,6 +46,8 @@ the ray); the candidates and the root tendency are their own modules.
 
 from __future__ import annotations
 
+import time
+
 import math
 from dataclasses import dataclass, field
 
@@ -131,6 +133,7 @@ class DelayStability:
     checks: the spectral abscissa (collocation, independent of the crossings) inside every
         piece of the ray, against the root count.
     method: ``sweep`` or ``kronecker``.
+    check_seconds: wall time [s] of the checks (part of the analysis' time).
     """
 
     ray: tuple[float, ...]
@@ -143,6 +146,7 @@ class DelayStability:
     complete: bool
     method: str
     checks: tuple[Check, ...] = field(default=())
+    check_seconds: float = 0.0
 
     @property
     def tau_scale(self) -> float:
@@ -442,13 +446,14 @@ def stability_intervals(dde: LinearDDE, scale_max: float | None = None, *, metho
             else:
                 intervals.append((lo, hi))
     checks = []
+    t0 = time.perf_counter()
     if check:
         checks = _checks(dde, bounds, counts, scale_max)
     return DelayStability(ray=tuple(float(c) for c in dde.taus), scale_max=float(scale_max),
                           frequencies=tuple(freqs), crossings=tuple(events),
                           unstable_at_zero=n0, zero_roots=dde.consensus_dimension,
                           intervals=tuple(intervals), complete=complete, method=used,
-                          checks=tuple(checks))
+                          checks=tuple(checks), check_seconds=time.perf_counter() - t0)
 
 
 def _checks(dde: LinearDDE, bounds, counts, scale_max, limit: int = 6) -> list[Check]:

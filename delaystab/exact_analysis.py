@@ -391,6 +391,8 @@ def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
         t0 = time.perf_counter()
         stability, per_block = _stability(dde, blocks, scale_max, method, check)
         seconds["crossings"] = time.perf_counter() - t0
+        if check:
+            seconds["cross-check"] = stability.check_seconds      # part of "crossings"
     done("crossings")
     pade_result = ()
     if pade and stability is not None:

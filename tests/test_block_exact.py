@@ -251,6 +251,20 @@ def test_gains_and_pade_agree():
         assert close(a.delay_margin, b.delay_margin, 1e-6), (a, b)
 
 
+def test_gain_with_a_block_that_is_all_consensus():
+    """The self-delayed ring's consensus block (Laplacian eigenvalue 0) has no disagreement:
+    it adds nothing to the gain d -> disagreement (it used to fail on an empty projection)."""
+    from pathlib import Path
+
+    import delaystab
+    dde = delaystab.derive(Path(__file__).resolve().parents[1] / "examples" / "self_delayed_ring.yaml")
+    dec = exact(dde, gains=True)
+    den = exact(dde, gains=True, structure=False)
+    assert dec.structure is not None and dec.structure.block_count > 1
+    assert close(dec.gains[0].value, den.gains[0].value, 1e-6)
+    assert dec.seconds["cross-check"] <= dec.seconds["crossings"]
+
+
 def test_blocks_without_delayed_coupling():
     """The consensus-free mode of a Laplacian has B_i = 0: analysed as delay-free."""
     p = 6

@@ -144,6 +144,14 @@ def test_verbose_prints_the_time_and_exit_code(capsys):
     assert "delaystab derive:" in err and "exit code 0" in err
 
 
+def test_verbose_exact_states_each_part_and_its_share(capsys):
+    assert main(["exact", str(EXAMPLES / "benchmarks" / "gu_p192.yaml"), "-v", "--gains", "-q"]) == 0
+    err = capsys.readouterr().err
+    line = next(l for l in err.splitlines() if "time by part" in l)
+    for part in ("roots", "crossings", "cross-check", "gains"):
+        assert f"{part} " in line and "%)" in line
+
+
 def test_top_level_help_lists_commands_and_exit_codes(capsys):
     with pytest.raises(SystemExit):
         main(["--help"])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, load_numeric, progress, values
 
@@ -71,7 +72,17 @@ def run(args) -> int:
         with threadpool_limits(limits=1, user_api="blas"):     # as the analysis itself
             _plot(args, spec, symbolic, dde, result)
     emit(result, args)
+    if args.verbose:
+        print(timing(result.seconds), file=sys.stderr)
     return EXIT_OK if result.ok else EXIT_NEGATIVE
+
+
+def timing(seconds: dict) -> str:
+    """The analysis' time by part, with each part's share (the cross-check is part of the
+    crossings), for ``--verbose``."""
+    total = sum(v for k, v in seconds.items() if k != "cross-check") or 1e-12
+    parts = [f"{k} {v:.2f} s ({100 * v / total:.0f}%)" for k, v in seconds.items()]
+    return "delaystab exact: time by part: " + ", ".join(parts)
 
 
 def _plot(args, spec, symbolic, dde, result):
