@@ -468,7 +468,8 @@ def _monotone(done: dict, rows: list, method: str, order) -> None:
                  if r.certificate is not None and r.claim is row.claim and r.window == row.window
                  and r.decay is None and order_of(r.method, r.order) is not None
                  and order_of(r.method, r.order) < level
-                 and (mine is None or r.certificate.factors[0] <= mine.factors[0])]
+                 and (mine is None or kind == "point"
+                      or r.certificate.factors[0] <= mine.factors[0])]
         best = max(lower, key=lambda c: c.factors[1], default=None)
         if best is not None and mine is not None and best.factors[1] <= mine.factors[1]:
             best = None

@@ -69,6 +69,13 @@ def test_a_higher_order_that_certified_less_takes_the_embedded_certificate(lower
     assert "embedded" in got.note and got.solves == 7
     (v,) = delaystab.verify(got.certificate.to_json())
     assert v.verified
+    # a lower own point (not None) is replaced too; a range only by one starting no later
+    lower_point = replace(row, method="bessel-legendre", order=3,
+                          certificate=replace(embed_certificate(row.certificate, "bessel-legendre", 3),
+                                              factors=(row.certificate.factors[0] / 2,) * 2))
+    done = {"point": lower_point}
+    _monotone(done, [row], "bessel-legendre", 3)
+    assert done["point"].certificate.factors == row.certificate.factors
     # an own result at least as good is kept
     own = replace(row, method="bessel-legendre", order=3, note="own")
     done = {"point": own}
