@@ -11,16 +11,17 @@ stacked copies of the block's state) give the whole system's
 
 and then every block of the whole programme is the direct sum of the blocks' ones, up to
 the rounding of Q (for the disagreement dynamics of a consensus mode, Q is orthogonal in the
-coordinates of an orthonormal basis of the disagreement subspace: `_plan`). So each distinct block is solved on its own (small programmes: Clarabel,
-milliseconds), the whole system's matrices are rebuilt, and the *whole* programme is proven
-by the kernel, exactly as for a certificate found in one solve: the certificate format and
+coordinates of an orthonormal basis of the disagreement subspace, and the rebuilt matrices
+are a congruence of the direct sum: `_plan`). So each distinct block is solved at its own
+size, the whole system's matrices are rebuilt, and the *whole* programme is proven by the
+kernel, exactly as for a certificate found in one solve: the certificate format and
 its checker do not change, and nothing about the decomposition has to be trusted (a wrong Q
 only makes the proof fail).
 
 `BlockCertifier` is a `search.Certifier` (``attempt``, ``prove``, ``solves``,
 ``float_program``), so every search of `delaystab.lmi.claims` runs on it unchanged; the
-distinct blocks' programmes are one cvxpy problem of many small cones (one margin for all),
-solved once per attempt.
+distinct blocks' programmes are one problem of many small cones (one margin for all,
+`criterion.compile_problem` or `conic.compile_conic` of a list), solved once per attempt.
 `certifier` chooses between the two; `structured` switches the block path off
 (``delaystab certify --no-structure``).
 """
@@ -45,7 +46,10 @@ MIN_STATES = 4
 ZERO = 1e-13
 
 _STRUCTURE = contextvars.ContextVar("delaystab_structure", default=True)
+#: id(A) -> (A, plan) of the systems planned last (A kept: its id is not reused meanwhile)
 _PLANS: dict = {}
+#: how many plans are kept
+PLANS_KEPT = 8
 
 
 @contextlib.contextmanager
@@ -66,14 +70,10 @@ class Plan:
     blocks: tuple            # ((CertSystem, (Q_j, ...)), ...)
     residual: float
 
-    @property
-    def largest(self) -> int:
-        return max(s.n for s, _ in self.blocks)
-
 
 def plan_of(system: CertSystem) -> Plan | None:
-    """The block plan of ``system`` (cached per matrix A; `_plan`), or None when it does not split,
-    is small (< `MIN_STATES`), has no delay, or states an L2-gain problem."""
+    """The block plan of ``system`` (cached per matrix A; `_plan`), or None when it does not
+    split, is small (< `MIN_STATES` states) or has no delay."""
     if system.n < MIN_STATES or not system.Bs:
         return None
     key = id(system.A)
@@ -81,6 +81,8 @@ def plan_of(system: CertSystem) -> Plan | None:
         plan = _PLANS[key][1]
     else:
         plan = _plan(system)
+        if len(_PLANS) >= PLANS_KEPT:
+            _PLANS.pop(next(iter(_PLANS)))
         _PLANS[key] = (system.A, plan)
     if plan is None:
         return None
@@ -156,10 +158,16 @@ def certifier(system, build, npoints: int, solver: str = "auto", params=None,
     plan = plan_of(system) if _STRUCTURE.get() and objective == "margin" \
         and not params.get("l2") else None
     if plan is not None:
-        probe = build(plan.blocks[0][0], FloatOps(), **params)
-        m = plan.blocks[0][0].n
-        if all(v.size % m == 0 for v in probe.variables):
-            return BlockCertifier(system, build, npoints, solver, params, plan=plan)
+        # every decision matrix acts on the same number of stacked copies of the state in
+        # the whole programme and in a block's (what `rebuild` assumes)
+        whole = build(system, FloatOps(), **params)
+        block, m = build(plan.blocks[0][0], FloatOps(), **params), plan.blocks[0][0].n
+        sizes = {v.name: v.size for v in block.variables}
+        if all(v.name in sizes and v.size * m == sizes[v.name] * system.n
+               for v in whole.variables) and len(sizes) == len(whole.variables):
+            out = BlockCertifier(system, build, npoints, solver, params, plan=plan)
+            out._float = whole
+            return out
     return Certifier(system, build, npoints, solver, params, objective=objective)
 
 
