@@ -25,47 +25,42 @@ Run:  python benchmarks/several_delays.py [--systems scalar G4 chain3 osc4 net6]
 (solves "75/9p": 75 solves for a range covered by 9 pieces; "cover": the certified range's
 length over the exact interval's.)
 
-Measured 2026-12-18 (`python benchmarks/several_delays.py --criteria BL1 BL2 BL3 C1 C2 C3
---kinds point range --rtol 1e-4 --budget 150`; a 2-core machine shared with other jobs for
-the 4- and 6-state rows, so wall > cpu there), ratio of the certified upper end to the exact
-one, solves (range: solves/pieces), wall seconds:
+Measured 2026-12-18, second session (`python benchmarks/several_delays.py --criteria BL1 BL2
+BL3 C1 C2 C3 --kinds point range --rtol 1e-4 --budget 150`; the 2-core machine shared with
+test runs for the 3- and 4-state rows), ratio of the certified upper end to the exact one,
+solves (range: solves/pieces), wall seconds. net6 is now solved block by block
+(`delaystab.lmi.blocks`: it splits into blocks of 2 and 4 states), and small programmes go
+to Clarabel directly (`delaystab.lmi.conic`):
 
-  point    BL1            BL2            BL3            C1             C2             C3
-  scalar   0.3076 10 0.1  0.4895 14 0.1  0.5503 16 0.2  0.8385  7 0.1  0.9845  5 0.1  0.9990  9 0.2
-  G4       0.9507  8 0.1  0.9991  8 0.3  0.9999  7 0.5  0.9655  9 0.1  0.9995 10 0.3  0.9999  7 0.6
-  chain3   0.8405 10 0.9  0.9714 20 7.2  0.9985 10 12.9 0.9950 12 0.9  0.9999  8 2.9  0.9999  9 12.1
-  osc4     0.8822 10 0.6  0.9636  7 2.0  0.9661  7 7.1  0.8939 12 4.0  0.9947  9 16.3 0.9687 12 89.5
-  net6     0.8777 11 18.5 0.9491 17 141  > 150 s        0.9019 13 45.9 > 150 s        > 150 s
+  point    BL1             BL2             BL3             C1              C2              C3
+  scalar   0.3076 10 0.0   0.4895 14 0.0   0.5503 16 0.1   0.8385  7 0.0   0.9845  5 0.0   0.9990  9 0.1
+  G4       0.9507  8 0.1   0.9991  8 0.2   0.9999  7 0.5   0.9655  9 0.1   0.9995 10 0.3   0.9999  7 0.5
+  chain3   0.8405 10 0.7   0.9714 20 7.0   0.9985 10 13    0.9950 12 0.8   0.9999  8 2.5   0.9999  9 15
+  osc4     0.8822 10 0.5   0.9636  7 1.6   0.9661  7 6.4   0.8939 12 4.8   0.9947  9 26    0.9687 12 87
+  net6     0.8777 11 20    0.9491 17 124   > 150 s         0.9019 13 16    0.9936 11 144   > 150 s
 
-  range    BL1              BL2             BL3             C1              C2             C3
-  scalar   0.3076 19/6p 0.2 0.4895 22/6p 0.3 0.5502 22/5p 0.3 0.8384 10/3p 0.2 0.9844 5/1p 0.1 0.9989 9/1p 0.2
-  G4       0.9506 37/6p 0.6 0.9990 19/2p 0.7 0.9998 19/2p 1.6 0.9654 25/6p 0.4 0.9994 24/6p 1.0 0.9998 19/2p 1.8
-  chain3   0.8404 16/5p 2.0 0.9713 23/3p 9.7 0.9984 13/3p 27  0.9949 15/3p 1.6 0.9998 8/1p 3.4 0.9998 9/1p 16
-  osc4     0.8821 47/12p 6  0.9635 24/6p 11  0.9660 22/6p 42  0.8938 33/8p 16  0.9946 27/6p 76 > 150 s
-  net6     0.8776 31/8p 71  > 150 s         > 150 s         0.9018 27/8p 137 > 150 s        (not run)
-
-net6 C2 point, measured 2026-12-16 with a 300 s budget: 0.9941, 12 solves, 185.5 s CPU.
+  range    BL1             BL2             BL3             C1              C2              C3
+  scalar   0.3076 19/6p 0.1 0.4895 22/6p 0.1 0.5502 22/5p 0.2 0.8384 10/3p 0.0 0.9844 5/1p 0.0 0.9989 9/1p 0.1
+  G4       0.9506 37/6p 0.3 0.9990 19/2p 0.5 0.9998 19/2p 1.4 0.9654 30/8p 0.3 0.9994 24/6p 0.8 0.9998 19/2p 1.6
+  chain3   0.8404 16/5p 1.7 0.9713 23/3p 9.9 0.9984 13/3p 28  0.9949 15/3p 1.4 0.9998 8/1p 2.8 0.9998 9/1p 15
+  osc4     0.8821 45/12p 1  0.9635 24/6p 1.9 0.9660 22/6p 7.8 0.8938 33/8p 4.6 0.9946 27/6p 6.6 0.9997 25/6p 18
+  net6     0.8776 31/8p 12  0.9491 30/6p 106 > 150 s         0.9018 27/8p 11  0.9950 27/6p 82  > 150 s
 
 The range rows include their own point searches (the lowest and largest certified point of
 the window, one-point solves) and then the covering between them (two-point solves,
 `delaystab.lmi.covering`); ranges stay rtol inside the point limits, hence the ratio one
-unit below the point's in the 4th digit. net6 C1 range on the quiet machine (the same
-command with `--systems net6 --criteria C1 --kinds range`): [1.0036, 4.43361], 0.9018,
-32 solves / 8 pieces, 89.5 s wall, about 23 point solves of 1.5-2 s and 9 two-point solves
-of 4-6 s. Before (2026-12-16, ranges from widened point solutions): 93 solves / 44 pieces,
-524 s wall, 607 s CPU; osc4 C2 range was over 300 s (now 76 s), chain3 BL2 range 34/8p
-44 s CPU (now 23/3p 9.7 s), G4 C2 range 70/19p (now 24/6p).
+unit below the point's in the 4th digit.
 
-What this says: at 6 states and 3 delays coupled N=1 certifies 0.90 of exact as a point in
-under a minute (13 solves) and as a range in 1.5 minutes; the range misses the one-minute
-target: one solve of that 42-row programme takes 1.5-2 s at one delay factor and 4-6 s at
-two (Clarabel; its KKT system is about 2,300 square and effectively dense), and the
-covering needs about 4 pieces at each end of the window, where the pieces are narrow
-(near a criterion's limit one set of matrices holds on a short interval; away from it, on
-the net6 window, one set holds from 1.02 to 3.0 s). Order 2 (60 rows) costs about 15 s a
-solve, so it is not in the default table at this size (`SEVERAL_MAX_ROWS`). osc4's C3 point
-(0.9687) is below its C2 (0.9947): at 64 rows the automatic solver choice is SCS, less
-accurate (issue 14 asks for a hierarchy that never certifies less at a higher order).
+What this says: at 6 states and 3 delays the coupled N=1 criterion certifies 0.90 of exact
+as a point in 16 s (13 solves) and as a range in 11 s (27 solves, 8 pieces), inside the
+one-minute target; N=2 reaches 0.995 as a range in 82 s. Before this session (the first
+measurement of 2026-12-18): N=1 point 45.9 s, range 89.5 s on the quiet machine (524 s on
+2026-12-16), N=2 not finished within 150 s. The 6-state network splits into blocks of 2 and
+4 states, so its programmes have the rows of a 4-state system (N=1 28 rows, N=2 40; 42 and
+60 whole). osc4's C3 point (0.9687) is below its C2 (0.9947) here because this script calls
+the window search directly: its 64-row programme goes to SCS, less accurate; the certify
+table gives a higher order at least a lower order's certificate (`delaystab.lmi.hierarchy`),
+and the C3 range row reaches 0.9997.
 """
 
 from __future__ import annotations
