@@ -80,6 +80,8 @@ class Interval:
             raise ValueError("an interval matrix needs 2-D midpoint and radius of one shape")
         if not (np.all(np.isfinite(self.mid)) and np.all(np.isfinite(self.rad))):
             raise ArithmeticError("an interval matrix overflowed or holds a non-finite value")
+        if np.any(self.rad < 0):
+            raise ValueError("an interval matrix needs a non-negative radius")
         self._support = None
 
     def support(self):
@@ -207,16 +209,22 @@ class IntervalOps:
         exact_a, exact_b = not np.any(ar), not np.any(br)
         if am.size + bm.size < SMALL:
             abs_a, abs_b = np.abs(am), np.abs(bm)
-            r = abs_a @ (br + g * abs_b)
+            # + ETA: g |bm| may underflow (absolute error eta / 2), and is then multiplied by
+            # |am|, which may be huge: the error must be relative to |am|, not absolute
+            r = abs_a @ (br + (g * abs_b + ETA))
             if not exact_a:
                 r = r + ar @ (abs_b + br)
             return Interval(mid, _up(r, k + 4) + _tiny(k))
 
+        # the squares may underflow (k eta / 2 in the sum of squares), which the square root
+        # turns into up to sqrt(k eta / 2), far above REALMIN: allowed for absolutely
+        sq_tiny = 2.0 * math.sqrt(k * ETA)
+
         def rows(x):                       # upper bounds of the 2-norms of the rows of x
-            return _up(np.sqrt(np.einsum("ij,ij->i", x, x)), k + 3)
+            return _up(np.sqrt(np.einsum("ij,ij->i", x, x)), k + 3) + sq_tiny
 
         def cols(y):
-            return _up(np.sqrt(np.einsum("ij,ij->j", y, y)), k + 3)
+            return _up(np.sqrt(np.einsum("ij,ij->j", y, y)), k + 3) + sq_tiny
         na, nb = rows(am), cols(bm)
         r = g * np.outer(na, nb)
         if not exact_b:
@@ -282,6 +290,8 @@ def positive_definite(M: Interval) -> bool:
         return False
     if n == 0:
         return True
+    if not np.all(M.rad >= 0):        # a negative radius would lower rho (row sums)
+        return False
     m_s = (M.mid + M.mid.T) * 0.5
     R = _up((M.rad + M.rad.T) * 0.5 + U * np.abs(m_s), 4) + 2.0 * ETA
     rho = float(_up(np.max(R.sum(axis=1), keepdims=True).reshape(1, 1), n + 2)[0, 0])
