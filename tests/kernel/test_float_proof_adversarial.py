@@ -545,6 +545,17 @@ def _perturbation_never_more_than_balls(system, order, points, nsteps):
                 lo = mid
             else:
                 hi = mid
+        # the float boundary (bisection on the float proof) lies below the ball boundary, and
+        # the last point the float proof accepts is proven by balls
+        flo, fhi = 0.0, 2 * hi
+        for _ in range(40):
+            mid = (flo + fhi) / 2
+            if proven(prog_i, iv, {k: v + mid * D[k] for k, v in attempt.values.items()}):
+                flo = mid
+            else:
+                fhi = mid
+        assert flo <= hi
+        assert proven(prog_b, ball, {k: v + flo * D[k] for k, v in attempt.values.items()})
         # the float proof must reject wherever balls reject (near t* and beyond)
         for t in np.concatenate([np.linspace(0, hi, nsteps), hi * (1 + np.geomspace(1e-14, 1e-3, 6)),
                                  lo * (1 - np.geomspace(1e-14, 1e-3, 6)), [lo, hi]]):
@@ -564,3 +575,21 @@ def test_end_to_end_small_system():
     system = cert_system(dde)
     _perturbation_never_more_than_balls(system, 2, [Fraction(1)], 12)
     _perturbation_never_more_than_balls(system, 1, [Fraction(9, 10)], 8)
+
+
+@pytest.mark.skipif(not __import__("os").environ.get("DELAYSTAB_SLOW_TESTS"),
+                    reason="a 104-row programme: a minute of solving (DELAYSTAB_SLOW_TESTS=1)")
+def test_end_to_end_programme_in_the_float_regime():
+    """A programme large enough for `proof_ops` to choose `IntervalOps` (104 rows): along random
+    directions from the solved decision matrices the float boundary lies below the ball one."""
+    import delaystab
+    from delaystab.kernel.program import FLOAT_PROOF_ROWS
+    from delaystab.lmi.system import cert_system
+    n = 13
+    rng = np.random.default_rng(1)
+    A = -3.0 * np.eye(n) + np.round(rng.standard_normal((n, n)) * 0.3 * 8) / 8
+    B = np.round(rng.standard_normal((n, n)) * 0.2 * 8) / 8
+    system = cert_system(delaystab.LinearDDE.from_matrices(A, [(B, 1.0)]))
+    import delaystab.kernel.bessel_legendre as bl
+    assert max(b.size for b in bl.program(system, OPS, 6).blocks) >= FLOAT_PROOF_ROWS
+    _perturbation_never_more_than_balls(system, 6, [Fraction(1, 2)], 4)
