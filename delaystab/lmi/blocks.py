@@ -228,5 +228,8 @@ class BlockCertifier(Certifier):
         if self._proof is None:
             self._proof = proof_ops(self.builder, self.system, **self.params)
         program, ops = self._proof
-        results = check_blocks(evaluate_blocks(program, values, points, ops), ops)
+        try:
+            results = check_blocks(evaluate_blocks(program, values, points, ops), ops)
+        except (ArithmeticError, ValueError) as err:       # an overflow in float intervals
+            results = [(f"the proof could not be evaluated ({err})", False)]
         return values, tuple(name for name, ok in results if not ok)

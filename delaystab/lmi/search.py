@@ -259,8 +259,11 @@ class Certifier:
             g = float(values["g"][0, 0])
             trials = [dict(values, g=np.array([[g * (1 + f) + 1e-12]])) for f in GAIN_SLACK]
         for trial in trials:
-            results = check_blocks(evaluate_blocks(self.proof_program, trial, points,
-                                                   self.proof_ops), self.proof_ops)
+            try:
+                results = check_blocks(evaluate_blocks(self.proof_program, trial, points,
+                                                       self.proof_ops), self.proof_ops)
+            except (ArithmeticError, ValueError) as err:   # an overflow in float intervals
+                results = [(f"the proof could not be evaluated ({err})", False)]
             failed = tuple(name for name, ok in results if not ok)
             if not failed:
                 break
