@@ -22,37 +22,47 @@ Run:  python benchmarks/scale.py [--sizes 8 16 32 64] [--budget 120] [--certify]
           [--networks ring random path ring1]
 
 Measured 2026-12-18 on the 2-core machine (wall seconds of each command, process start
-included, about 1.5 s):
+included, about 1.5 s). Second session, after certificates were solved block by block
+(`delaystab.lmi.blocks`) and large programmes proven in rigorous float intervals
+(`delaystab.kernel.float_proof`):
+
+  python benchmarks/scale.py --networks ring --sizes 4 8 16 32 64 --certify --budget 120
+  network      states  derive s       blocks   exact s   dense s dense/dec margin diff  certify s certified/exact
+  ring-4            8       1.5        8 (4)       1.7       1.6      0.94     0.0e+00        2.1          1.0000
+  ring-8           16       1.7       16 (6)       1.7       1.7      1.01     4.2e-16        2.5          1.0000
+  ring-16          32       1.5      32 (10)       1.7       2.2      1.30     1.4e-16        4.3          1.0000
+  ring-32          64       1.5      64 (18)       1.8       3.7      2.08     5.7e-16        3.7          1.0000
+  ring-64         128       1.8     128 (34)       2.2      11.7      5.41     2.8e-16        7.4          1.0000
+
+  python benchmarks/scale.py --networks path random --sizes 8 32 --certify --budget 150
+  path-8           24       1.3        whole       1.6       1.5      0.99    both inf        1.7     every delay
+  path-32          96       1.9        whole       4.2       4.3      1.04    both inf        4.6     every delay
+  random-8         24       2.0        3 (3)       1.7       1.6      0.95    both inf        1.9     every delay
+  random-32        96       1.7        3 (3)       2.1       3.3      1.60    both inf        3.3     every delay
+
+  python benchmarks/scale.py --networks ring1 --sizes 100 --certify --budget 300
+  ring1-100       100       1.9     100 (51)       2.6       9.5      3.73     9.9e-16        6.9          1.0000
+
+First session (the same day, before the block-by-block certificates), for the sizes not run
+again:
 
   python benchmarks/scale.py --networks path random --sizes 8 32 100 --certify --budget 150
-  network    states  derive s  blocks   exact s  dense s  dense/dec  margin diff  certify s  certified
-  path-8         24       1.5  whole        1.7      1.7       0.96  both inf           2.0  every delay
-  path-32        96       1.8  whole        4.4      4.4       1.00  both inf           4.2  every delay
   path-100      300       3.4  whole       85.2     99.5       1.17  both inf          76.8  every delay
-  random-8       24       1.9  3 (3)        1.9      1.7       0.89  both inf           1.8  every delay
-  random-32      96       1.8  3 (3)        2.2      3.4       1.55  both inf           2.6  every delay
   random-100    300       3.0  3 (3)        9.3     39.4       4.24  both inf          12.5  every delay
-
-  python benchmarks/scale.py --networks ring --sizes 4 8 64 --certify --budget 60
-  ring-4          8       2.0  8 (4)        2.6      2.4       0.93  0.0e+00            8.1  1.0000
-  ring-8         16       2.0  16 (6)       2.5      2.7       1.07  4.2e-16         > 60 s  -
-  ring-64       128       3.5  128 (34)     4.0     11.4       2.81  2.8e-16         > 60 s  -
-
   python benchmarks/scale.py --networks ring1 --sizes 100 1000 --budget 180
-  ring1-100     100       1.9  100 (51)     2.2     10.5       4.76  9.9e-16
   ring1-1000   1000      25.8  1000 (501)  23.1   > 180 s         -  -
+  (ring-8 and ring-64 certify: > 60 s then.)
 
-  (and without --certify, --sizes 16 32 64: ring-64 2.5 s decomposed, 9.3 s dense; the
-  exact margins of the two paths agree to 1e-15 wherever both ran.)
-
-Read against issue 14's table: the random graph of 100 three-DOF arms (300 states) takes
-9.3 + 12.5 s (exact + certify; target < 60 s); the pinned path of 32 arms with a full SPD
-weight per edge (96 states, no structure) 4.4 s exact (target < 30 s) and a verified
-certificate of every constant delay in 4.2 s (the explicit certificate; target >= 0.9 x exact
-in < 10 min). Not met: the self-delayed ring (no explicit certificate) certifies nothing
-within a minute from 16 states on (the LMIs are not yet solved per block; target for 128
-states: exact + certify < 10 s). The ring of 1,000 one-DOF agents: exact 23.1 s (target
-< 60 s), its certify not run.
+Read against issue 14's table: the self-delayed ring of 64 two-DOF arms (128 states) takes
+2.2 + 7.4 = 9.6 s (exact + certify; target < 10 s), certified 1.0000 of exact (target >=
+0.999); the random graph of 100 three-DOF arms (300 states) 9.3 + 12.5 s (target < 60 s); the
+pinned path of 32 arms with a full SPD weight per edge (96 states, no structure) 4.2 s exact
+(target < 30 s) and a verified certificate of every constant delay in 4.6 s (the explicit
+certificate; target >= 0.9 x exact in < 10 min); the ring of 1,000 one-DOF agents 23.1 s exact
+(target < 60 s). Not met: certify of the 1,000-agent ring (target < 5 min) was not run: the
+whole-system proof of a 999-state programme (about 4,000 rows, dense rebuilt matrices) costs
+O(n^3) per proof, minutes each; the blocks solve in seconds, the proof of the whole is what
+does not scale there (ring1-100: 6.9 s).
 """
 
 from __future__ import annotations
