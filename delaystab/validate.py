@@ -138,6 +138,31 @@ def _constant_reference(setup):
                                disturbances=Disturbances())
 
 
+
+def unstable_delay(exact) -> float | None:
+    """A delay [s] at which the exact analysis finds the system unstable (a root strictly
+    right of the axis, not only touching it): 1.15 times the end of the first stability
+    window when that lies in no window, else the middle of the first gap between windows or
+    past the last one (up to tau_max); None when there is none (windows that meet at
+    touching points only)."""
+    windows = exact.intervals_tau()
+    if not windows or windows[0][1] is None:
+        return None
+    top = exact.scale_max * exact.tau_scale
+
+    def stable(t):
+        return any(lo < t and (hi is None or t < hi) for lo, hi in windows)
+    first = 1.15 * windows[0][1]
+    if first <= top and not stable(first):
+        return first
+    for (_, end), (start, _) in zip(windows, windows[1:]):
+        if end is not None and start > end * (1 + 1e-9):
+            return 0.5 * (end + start)
+    end = windows[-1][1]
+    if end is not None and end < top * (1 - 1e-9):
+        return min(1.15 * end, 0.5 * (end + top))
+    return None
+
 def validate(source, *, values: dict | None = None, certify_method=("wirtinger", None),
              progress=None, exact=None, certificate=None) -> Validation:
     """Validate a network file or spec (see the module docstring).
@@ -192,10 +217,12 @@ def validate(source, *, values: dict | None = None, certify_method=("wirtinger",
             top = hi if hi is not None else 10 * nominal
             points.append((0.5 * (lo + top), "exactly stable"))
             break
-    if exact.delay_margin is not None and exact.stable_at_zero:
-        points.append((1.15 * exact.delay_margin, "unstable"))
+    unstable = unstable_delay(exact)
+    if unstable is not None:
+        points.append((unstable, "unstable"))
     elif exact.intervals and exact.intervals[0][1] is not None:
-        points.append((1.15 * exact.intervals_tau()[0][1], "unstable"))
+        notes.append("no unstable delay to test up to tau_max: the stability windows meet at "
+                     "delays where a root touches the imaginary axis and returns")
     if exact.delay_independent:
         points.append((10 * nominal, "exactly stable"))
         notes.append("stable for every delay: tested at ten times the nominal delay too")

@@ -44,3 +44,29 @@ def test_disagreement_exits_1(monkeypatch, capsys):
 def test_validate_refuses_several_delays(capsys):
     assert main(["validate", str(EXAMPLES / "mixed_weights_pinned.yaml")]) == 2
     assert "validate handles one delay" in capsys.readouterr().err
+
+
+def test_the_unstable_test_delay_is_unstable_or_absent():
+    """The delay validate tests as "unstable" lies outside every exact window; windows that
+    meet at touching points only (the touching ring) give none, not a stable delay."""
+    from pathlib import Path
+
+    import delaystab
+    from delaystab.crossings import stability_intervals
+    from delaystab.validate import unstable_delay
+    data = Path(__file__).resolve().parent / "data"
+    for path, expect in ((EXAMPLES / "benchmarks" / "gu_p192.yaml", "beyond"),
+                         (data / "stability_switches.yaml", "gap"),
+                         (data / "ring_touch.yaml", None)):
+        dde = delaystab.derive(path).numeric()
+        st = stability_intervals(dde, 20.0 / max(dde.taus), check=False)
+        t = unstable_delay(st)
+        windows = st.intervals_tau()
+        if expect is None:
+            assert t is None
+            continue
+        assert t is not None and not any(lo < t and (hi is None or t < hi) for lo, hi in windows)
+        if expect == "beyond":
+            assert t == pytest.approx(1.15 * st.delay_margin)
+        else:
+            assert windows[0][1] < t < windows[-1][0]
