@@ -22,7 +22,7 @@ from .certificate import Certificate, Piece, builder
 from .result import ClaimKind, Row, home_window, sound_intervals
 from .blocks import certifier
 from .covering import cover
-from .search import (Certifier, rational_up, check_sound, float_down, fmt_down, fmt_exact,
+from .search import (Attempt, Certifier, rational_up, check_sound, float_down, fmt_down, fmt_exact,
                      fmt_up, largest, rational)
 from .system import CertSystem, to_fraction
 
@@ -278,19 +278,28 @@ def _seed(attempt_at, lo: float, top: float):
     return None
 
 
-def _point_search(cert, lo_bound: float, top: float, open_top: bool, rtol: float):
+def _point_search(cert, lo_bound: float, top: float, open_top: bool, rtol: float,
+                  start=None):
     """(the largest certified factor's attempt, the smallest's or None) of the one-point
     `Certifier` ``cert`` in the window (lo_bound, top): from 0 upwards when the window starts
     at 0, else upwards and downwards from a certified point inside it (`_seed`), both by
-    `largest`. (None, None) when nothing is certified."""
+    `largest`. ``start``: a proven attempt of ``cert`` inside the window to search from (a
+    lower order's certificate embedded, `_embedded`). (None, None) when nothing is
+    certified."""
     def at(r):
         return cert.attempt([rational(r)])
     top_r = top * (1 - 1e-9) if open_top else top
+    if start is not None and not lo_bound < float(start.points[0]) < top_r \
+            and not (lo_bound == 0 and 0 < float(start.points[0]) < top_r):
+        start = None                          # not inside this window
     if lo_bound == 0:
+        if start is not None:
+            return largest(at, top_r, lo=float(start.points[0]), rtol=rtol, open_top=open_top,
+                           lo_attempt=start), None
         return largest(at, top_r, rtol=rtol, open_top=open_top), None
     # a window away from 0: search upwards from a certified point inside it (the search
     # from the top down would leave the window)
-    seed = _seed(at, lo_bound, top)
+    seed = (float(start.points[0]), start) if start is not None else _seed(at, lo_bound, top)
     if seed is None:
         return None, None
     best = largest(at, top_r, lo=seed[0], rtol=rtol, open_top=open_top, lo_attempt=seed[1])
@@ -307,8 +316,24 @@ def _point_search(cert, lo_bound: float, top: float, open_top: bool, rtol: float
     return best, low
 
 
+def _embedded(cert, method, order, start):
+    """``start`` (a lower Bessel–Legendre order's point `Certificate`) embedded as decision
+    matrices of (``method``, ``order``) and proven by the one-point certifier ``cert`` at
+    its factor (`delaystab.lmi.hierarchy`): an attempt to search from, or None."""
+    from .hierarchy import embed, order_of
+    low, high = (None, None) if start is None else (order_of(start.method, start.order),
+                                                    order_of(method, order))
+    if low is None or high is None or low >= high or start.kind != "point" \
+            or start.system.decay is not None:
+        return None
+    piece = start.pieces[0]
+    values = embed(piece.matrices, cert.system.n, len(cert.system.delays), low, high)
+    a = cert.prove(Attempt(piece.points, piece.margin, "embedded", False, values), piece.points)
+    return a if a.verified else None
+
+
 def search_window(system, method, order, kind, exact, cap, solver, rtol, window=None,
-                  ends=None):
+                  ends=None, start=None):
     """The best certificate of one criterion and kind inside one exact stability window of
     ray factors (default: the nominal delay's, `home_window`). ``kind``: ``range`` or
     ``point``. For a point in a window away from 0, returns (the point row, the row of the
@@ -318,7 +343,9 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
 
     A range is covered from 0 (or the lowest point raised by the relative tolerance rtol)
     to the largest point lowered by rtol (a piece ending at a criterion's limit has no
-    width), by two-point pieces (`delaystab.lmi.covering.cover`)."""
+    width), by two-point pieces (`delaystab.lmi.covering.cover`). ``start``: a lower
+    Bessel–Legendre order's point certificate in the window, embedded to start the point
+    search from (a higher order certifies at least as much, `delaystab.lmi.hierarchy`)."""
     claim = ClaimKind(kind)
     t0 = time.perf_counter()
     params = {} if order is None else {"order": order}
@@ -339,7 +366,8 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
     point = certifier(system, build, 1, solver, params) if kind == "point" or ends is None \
         else None
     if kind == "point":
-        best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol)
+        best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol,
+                                  _embedded(point, method, order, start))
         if best is None:
             return row(None, time.perf_counter() - t0, point.solves, "not certified")
         r = best.points[0]
@@ -365,7 +393,8 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
         return found if lowest is None else (found, lowest)
     # range: the point limits first (cheap one-point solves), then pieces between them
     if ends is None:
-        best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol)
+        best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol,
+                                  _embedded(point, method, order, start))
         ends = (None if low is None else low.points[0],
                 None if best is None else best.points[0])
     lowest, largest_r = ends

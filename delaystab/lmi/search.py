@@ -305,17 +305,18 @@ def largest(attempt_at, hi: float, lo: float | None = None, rtol: float = RTOL,
         else:
             best = None
     # from the top down: a good criterion certifies most of the way, a poor one little
+    # (above a known certified lo only: a lower order's point, say)
     fractions = (0.95, 0.7, 0.35) if open_top else ()
     r = hi
     for fraction in fractions:
-        if best is not None:
+        if best is not None and fraction * hi <= r_lo:
             break
         r = fraction * hi
         a = attempt_at(r)
         if a.verified:
             best, r_lo = a, r
-        else:
-            r_hi, f_hi = r, _f(a)
+            break
+        r_hi, f_hi = r, _f(a)
     while best is None:
         r = r / 2
         if r < hi * 1e-6:

@@ -188,7 +188,8 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
             if kind not in asked:
                 finished.append(1)
                 tight.append(f"{row_label(method, order)} ({kind})")
-        done = window_rows(system, method, order, asked, exact, cap, solver, rtol)
+        done = window_rows(system, method, order, asked, exact, cap, solver, rtol,
+                           start=_lower_point(rows, method, order))
         _monotone(done, rows, method, order)
         for kind in asked:
             add([done[kind]] + ([done["lowest"]] if kind == "point" and "lowest" in done else []))
@@ -296,14 +297,27 @@ def _escalate(system, exact, cap, solver, rtol, kinds) -> list[Row]:
     return out
 
 
-def window_rows(system, method, order, kinds, exact, cap, solver, rtol) -> dict:
+def _lower_point(rows, method, order):
+    """The largest point certificate of a lower Bessel–Legendre order in the nominal delay's
+    window (the point search of a higher order starts from it), or None."""
+    level = order_of(method, order)
+    if level is None:
+        return None
+    lower = [r.certificate for r in rows if r.claim is ClaimKind.POINT and r.certificate
+             is not None and r.decay is None and order_of(r.method, r.order) is not None
+             and order_of(r.method, r.order) < level]
+    return max(lower, key=lambda c: c.factors[1], default=None)
+
+
+def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=None) -> dict:
     """{kind: row} of one criterion in the nominal delay's window for the kinds ``range``
     and ``point`` asked (and ``lowest``: the lowest point certificate's row, when there is
     one). The point search runs first, and the range is covered between the point limits
     it found (`search_window`'s ``ends``), so that those limits are searched once."""
     done = {}
     if "point" in kinds:
-        row = search_window(system, method, order, "point", exact, cap, solver, rtol)
+        row = search_window(system, method, order, "point", exact, cap, solver, rtol,
+                            start=start)
         if isinstance(row, tuple):
             row, done["lowest"] = row
         done["point"] = row
