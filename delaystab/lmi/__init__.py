@@ -1,13 +1,17 @@
 """Lyapunov–Krasovskii certificates of delay margins, proven without trusting the solver.
 
 - `system`: the exact rational system (and its exact reduction to the disagreement);
-- `ops`, `criterion`: the shared program form, in floats for cvxpy and in balls for proofs;
+- `ops`, `criterion`: the shared program form, in floats for the solvers and in balls (or
+  rigorous float intervals, `delaystab.kernel.float_proof`) for proofs; `conic`: the margin
+  problem handed to Clarabel directly;
 - the criteria are defined in the trusted kernel (`delaystab.kernel`: `delay_independent`,
   `bessel_legendre` (Jensen is its order 0, Wirtinger its order 1), `multiple_delay`,
   `time_varying`), which checks certificates without any of this package; `consensus` is
   the explicit certificate of a cross-coupled network;
 - `search`: solving and proving at chosen delays (the proofs are the kernel's), the largest
   certified delay; `covering`: a range's pieces, two-point solves laid from its ends inwards;
+  `blocks`: a decomposable system solved block by block, proven whole; `hierarchy`: a lower
+  Bessel–Legendre order's certificate as one of a higher order;
 - `certificate`: the JSON certificate (docs/certificate-format.md);
 - `table`: ``delaystab certify``'s table (`certify`: the plan of rows, escalation, windows,
   the verdict); `claims`: the search for each kind of claim; `result`: the `Row`,

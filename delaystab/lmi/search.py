@@ -1,11 +1,12 @@
 """Finding the largest certified delay: solve a compiled criterion at chosen factors, prove
 the result, and search.
 
-An attempt at the factors ``points`` solves the criterion's SDP (Clarabel by default) for
-the smallest margin t, and counts as certified only when t < 0 *and* the ball-arithmetic
-proof of the kernel (`delaystab.kernel.program.check_blocks`) accepts the returned matrices (whatever status the solver
-reported: "optimal_inaccurate" matrices are often fine, and "optimal" ones sometimes are
-not). The margin t(r) is a continuous function of the factor that changes sign at the
+An attempt at the factors ``points`` solves the criterion's SDP (Clarabel by default,
+called directly: `delaystab.lmi.conic`; SCS through cvxpy) for the smallest margin t, and
+counts as certified only when t < 0 *and* the kernel's proof
+(`delaystab.kernel.program.check_blocks`: balls, or rigorous float intervals for large
+programmes, `proof_ops`) accepts the returned matrices (whatever status the solver reported:
+"optimal_inaccurate" matrices are often fine, and "optimal" ones sometimes are not). The margin t(r) is a continuous function of the factor that changes sign at the
 criterion's limit, so the search brackets that sign change and closes it by regula falsi
 with the Illinois modification (falling back to bisection when it stalls): fewer solves
 than bisection for the same relative tolerance.
