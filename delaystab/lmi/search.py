@@ -37,6 +37,9 @@ SOLVERS = {"clarabel": "CLARABEL", "scs": "SCS"}
 #: 20-state system at order 1 (search to 1e-4): Clarabel 309 s and SCS at 1e-9 216 s, SCS at
 #: 1e-7 20 s certifying 3.77330 (Clarabel 3.77366, exact 3.77696).
 AUTO_SCS_ROWS = 48
+#: Programmes with fewer rows in their largest block go to Clarabel directly
+#: (`delaystab.lmi.conic`); larger ones through cvxpy.
+CONIC_MAX_ROWS = AUTO_SCS_ROWS
 #: Solver settings: Clarabel pushed to tight tolerances (near a criterion's limit the
 #: margin is 1e-9..1e-11 and looser solutions fail the proof); SCS is first-order and
 #: cannot get there; it is the faster choice for large programs (`AUTO_SCS_ROWS`).
@@ -185,16 +188,18 @@ class Certifier:
         self._compiled: dict = {}
         self.attempts: list[Attempt] = []
         progs = programs if isinstance(programs, list) else [programs]
-        rows = max(b.size for p in progs for b in p.blocks)
+        rows = self._rows = max(b.size for p in progs for b in p.blocks)
         if self.solver == "auto":
             self.order = ["scs"] if rows >= AUTO_SCS_ROWS else ["clarabel"]
         else:
             self.order = [self.solver]
 
     def _problem(self, solver: str):
-        """Clarabel with the margin objective: the programme handed to Clarabel directly
-        (`delaystab.lmi.conic`, no cvxpy overhead); otherwise the cvxpy problem."""
-        direct = solver == "clarabel" and self.objective == "margin"
+        """Clarabel with the margin objective on programmes below `CONIC_MAX_ROWS` rows: the
+        programme handed to Clarabel directly (`delaystab.lmi.conic`, no cvxpy overhead);
+        otherwise the cvxpy problem (for large programmes the solve dominates, and the direct
+        form's assembly grows like rows^4 in memory)."""
+        direct = solver == "clarabel" and self.objective == "margin" and self._rows < CONIC_MAX_ROWS
         if direct not in self._compiled:
             self._compiled[direct] = (compile_conic(self._programs, self.npoints) if direct else
                                       compile_problem(self._programs, self.npoints, self.objective))
