@@ -164,6 +164,7 @@ s = cert_system(random_system(N, N))
 params = {{"order": order}}
 t0 = time.perf_counter()
 c = Certifier(s, builder("bessel-legendre"), 1, "clarabel", params)
+c._problem("clarabel")                 # compiled on first use: here, outside the solves
 t_build = time.perf_counter() - t0
 times = []
 for k in range(reps):
@@ -177,6 +178,7 @@ for k in range(baseline):
     cp_.problem.solve(solver="CLARABEL", **SOLVER_OPTIONS["clarabel"])
     base.append(time.perf_counter() - t0)
 scs = Certifier(s, builder("bessel-legendre"), 1, "scs", params)
+scs._problem("scs")
 t0 = time.perf_counter(); b = scs.attempt([Fraction(1, 2)]); t_scs = time.perf_counter() - t0
 times.sort(); base.sort()
 print(json.dumps({{"solve": times[len(times) // 2], "first": t_build, "baseline": base[len(base) // 2] if base else None,
