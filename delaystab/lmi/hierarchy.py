@@ -11,7 +11,9 @@ complement gives Phi_M < 0 from Phi_N < 0; A. Seuret, F. Gouaisbaut, Systems & C
 Letters 81, 2015, the hierarchy property). So a higher order never has to certify less: when
 its search ends below a lower order's certificate (a solver's inaccuracy near the limit,
 SCS on a large programme), the lower order's certificate is embedded (`embed_certificate`)
-and proven by the kernel as a certificate of the higher order.
+and proven by the kernel as a certificate of the higher order (`monotone`, for the certify
+table's rows); and a higher order's point search starts from the embedded lower certificate
+(`lower_point`, `delaystab.lmi.claims.search_window`'s ``start``).
 """
 
 from __future__ import annotations
@@ -20,7 +22,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .certificate import Certificate, Piece, check_data
+from .certificate import Certificate, check_data
+from .result import ClaimKind, row_label
 
 #: criterion -> its order in the hierarchy
 ORDER = {"jensen": 0, "wirtinger": 1}
@@ -70,4 +73,47 @@ def embed_certificate(cert: Certificate, method: str, order) -> Certificate | No
     return out if check_data(out.to_json()).proven else None
 
 
-__all__ = ["Piece", "embed", "embed_certificate", "order_of"]
+def lower_point(rows, method, order):
+    """The largest point certificate of a lower Bessel–Legendre order in the nominal delay's
+    window (the point search of a higher order starts from it), or None."""
+    level = order_of(method, order)
+    if level is None:
+        return None
+    lower = [r.certificate for r in rows if r.claim is ClaimKind.POINT and r.certificate
+             is not None and r.decay is None and order_of(r.method, r.order) is not None
+             and order_of(r.method, r.order) < level]
+    return max(lower, key=lambda c: c.factors[1], default=None)
+
+
+def monotone(done: dict, rows: list, method: str, order) -> None:
+    """A row of the Bessel–Legendre family that certifies less than a lower order's row of
+    the same kind in the same window takes that row's certificate, embedded as one of its
+    own order and proven (`delaystab.lmi.hierarchy`): a higher order never certifies less."""
+    if order_of(method, order) is None:
+        return
+    for kind in ("point", "range"):
+        row = done.get(kind)
+        if row is None:
+            continue
+        mine, level = row.certificate, order_of(method, order)
+        lower = [r.certificate for r in rows
+                 if r.certificate is not None and r.claim is row.claim and r.window == row.window
+                 and r.decay is None and order_of(r.method, r.order) is not None
+                 and order_of(r.method, r.order) < level
+                 and (mine is None or kind == "point"
+                      or r.certificate.factors[0] <= mine.factors[0])]
+        best = max(lower, key=lambda c: c.factors[1], default=None)
+        if best is not None and mine is not None and best.factors[1] <= mine.factors[1]:
+            best = None
+        if best is None:
+            continue
+        embedded = embed_certificate(best, method, order)
+        if embedded is not None:
+            low = row_label(best.method, best.order)
+            done[kind] = replace(row, certificate=replace(embedded, seconds=row.seconds,
+                                                          solves=row.solves),
+                                 note=f"{low}'s certificate embedded as one of this order (its "
+                                      "own search ended lower; the hierarchy is monotone)")
+
+
+__all__ = ["embed", "embed_certificate", "lower_point", "monotone", "order_of"]

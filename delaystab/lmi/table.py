@@ -18,7 +18,7 @@ consensus mode's own analysis, and the verdict on the nominal delay.
 Every certified number is checked against the exact analysis: a certificate beyond the
 exact stability set is a bug and raises `CertificationError` instead of being reported.
 
-Size: about 490 lines: the plan of the table (`certify`) is a third of it, the rest the
+Size: about 500 lines: the plan of the table (`certify`) is a third of it, the rest the
 small steps it uses (a criterion's window rows, escalation, other windows, the verdict's
 covering, the consensus mode).
 """
@@ -35,7 +35,7 @@ from ..crossings import stability_intervals
 from ..exact_analysis import stability_set
 from ..errors import CertificationError
 from .blocks import analysed, structured
-from .hierarchy import embed_certificate, order_of
+from .hierarchy import lower_point, monotone
 from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
                      explicit_consensus, l2_gain, rate_bound, search_window,
                      time_varying_rows)
@@ -189,8 +189,8 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
                 finished.append(1)
                 tight.append(f"{row_label(method, order)} ({kind})")
         done = window_rows(system, method, order, asked, exact, cap, solver, rtol,
-                           start=_lower_point(rows, method, order))
-        _monotone(done, rows, method, order)
+                           start=lower_point(rows, method, order))
+        monotone(done, rows, method, order)
         for kind in asked:
             add([done[kind]] + ([done["lowest"]] if kind == "point" and "lowest" in done else []))
         _merge_lowest(done, rows)
@@ -295,18 +295,6 @@ def _escalate(system, exact, cap, solver, rtol, kinds) -> list[Row]:
         if _covering([done[k] for k in asked], None, full=False) is not None:
             return out
     return out
-
-
-def _lower_point(rows, method, order):
-    """The largest point certificate of a lower Bessel–Legendre order in the nominal delay's
-    window (the point search of a higher order starts from it), or None."""
-    level = order_of(method, order)
-    if level is None:
-        return None
-    lower = [r.certificate for r in rows if r.claim is ClaimKind.POINT and r.certificate
-             is not None and r.decay is None and order_of(r.method, r.order) is not None
-             and order_of(r.method, r.order) < level]
-    return max(lower, key=lambda c: c.factors[1], default=None)
 
 
 def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=None) -> dict:
@@ -465,37 +453,6 @@ def _tight_already(rows, kind: str, exact, tau_scale: float) -> bool:
                and r.window is not None and r.window[0] == lo
                and r.tau_certified is not None and r.tau_certified >= (1 - TIGHT) * hi
                for r in rows)
-
-
-def _monotone(done: dict, rows: list, method: str, order) -> None:
-    """A row of the Bessel–Legendre family that certifies less than a lower order's row of
-    the same kind in the same window takes that row's certificate, embedded as one of its
-    own order and proven (`delaystab.lmi.hierarchy`): a higher order never certifies less."""
-    if order_of(method, order) is None:
-        return
-    for kind in ("point", "range"):
-        row = done.get(kind)
-        if row is None:
-            continue
-        mine, level = row.certificate, order_of(method, order)
-        lower = [r.certificate for r in rows
-                 if r.certificate is not None and r.claim is row.claim and r.window == row.window
-                 and r.decay is None and order_of(r.method, r.order) is not None
-                 and order_of(r.method, r.order) < level
-                 and (mine is None or kind == "point"
-                      or r.certificate.factors[0] <= mine.factors[0])]
-        best = max(lower, key=lambda c: c.factors[1], default=None)
-        if best is not None and mine is not None and best.factors[1] <= mine.factors[1]:
-            best = None
-        if best is None:
-            continue
-        embedded = embed_certificate(best, method, order)
-        if embedded is not None:
-            low = row_label(best.method, best.order)
-            done[kind] = replace(row, certificate=replace(embedded, seconds=row.seconds,
-                                                          solves=row.solves),
-                                 note=f"{low}'s certificate embedded as one of this order (its "
-                                      "own search ended lower; the hierarchy is monotone)")
 
 
 def _merge_lowest(done: dict, rows: list) -> None:

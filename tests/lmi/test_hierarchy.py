@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import delaystab
-from delaystab.lmi.hierarchy import embed, embed_certificate
+from delaystab.lmi.hierarchy import embed, embed_certificate, monotone
 from delaystab.lmi.result import ClaimKind, Row
-from delaystab.lmi.table import _monotone, certify
+from delaystab.lmi.table import certify
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -62,7 +62,7 @@ def test_a_higher_order_that_certified_less_takes_the_embedded_certificate(lower
     worse = Row("bessel-legendre", 3, ClaimKind.POINT, None, 1.0, 7, "not certified",
                 window=row.window)
     done = {"point": worse}
-    _monotone(done, [row], "bessel-legendre", 3)
+    monotone(done, [row], "bessel-legendre", 3)
     got = done["point"]
     assert got.certificate is not None and got.certificate.order == 3
     assert got.certificate.factors == row.certificate.factors
@@ -74,10 +74,10 @@ def test_a_higher_order_that_certified_less_takes_the_embedded_certificate(lower
                           certificate=replace(embed_certificate(row.certificate, "bessel-legendre", 3),
                                               factors=(row.certificate.factors[0] / 2,) * 2))
     done = {"point": lower_point}
-    _monotone(done, [row], "bessel-legendre", 3)
+    monotone(done, [row], "bessel-legendre", 3)
     assert done["point"].certificate.factors == row.certificate.factors
     # an own result at least as good is kept
     own = replace(row, method="bessel-legendre", order=3, note="own")
     done = {"point": own}
-    _monotone(done, [row], "bessel-legendre", 3)
+    monotone(done, [row], "bessel-legendre", 3)
     assert done["point"] is own
