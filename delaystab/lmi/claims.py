@@ -289,8 +289,7 @@ def _point_search(cert, lo_bound: float, top: float, open_top: bool, rtol: float
     def at(r):
         return cert.attempt([rational(r)])
     top_r = top * (1 - 1e-9) if open_top else top
-    if start is not None and not lo_bound < float(start.points[0]) < top_r \
-            and not (lo_bound == 0 and 0 < float(start.points[0]) < top_r):
+    if start is not None and not lo_bound < float(start.points[0]) < top_r:
         start = None                          # not inside this window
     if lo_bound == 0:
         if start is not None:
@@ -324,7 +323,8 @@ def _embedded(cert, method, order, start):
     low, high = (None, None) if start is None else (order_of(start.method, start.order),
                                                     order_of(method, order))
     if low is None or high is None or low >= high or start.kind != "point" \
-            or start.system.decay is not None:
+            or start.system.decay is not None or start.system.n != cert.system.n \
+            or start.system.delays != cert.system.delays:
         return None
     piece = start.pieces[0]
     values = embed(piece.matrices, cert.system.n, len(cert.system.delays), low, high)
