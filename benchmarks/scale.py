@@ -42,6 +42,10 @@ included, about 1.5 s). Second session, after certificates were solved block by 
 
   python benchmarks/scale.py --networks ring1 --sizes 100 --certify --budget 300
   ring1-100       100       1.9     100 (51)       2.6       9.5      3.73     9.9e-16        6.9          1.0000
+  python benchmarks/scale.py --networks ring1 --sizes 300 --certify --budget 240
+  ring1-300       300       3.5    300 (151)       4.3     112.6     25.91     1.1e-15       34.2          1.0000
+  python benchmarks/scale.py --networks ring1 --sizes 1000 --certify --budget 300
+  ring1-1000     1000      22.9   1000 (501)      23.8   > 300 s         -           -    > 300 s               -
 
 First session (the same day, before the block-by-block certificates), for the sizes not run
 again:
@@ -59,10 +63,10 @@ Read against issue 14's table: the self-delayed ring of 64 two-DOF arms (128 sta
 pinned path of 32 arms with a full SPD weight per edge (96 states, no structure) 4.2 s exact
 (target < 30 s) and a verified certificate of every constant delay in 4.6 s (the explicit
 certificate; target >= 0.9 x exact in < 10 min); the ring of 1,000 one-DOF agents 23.1 s exact
-(target < 60 s). Not met: certify of the 1,000-agent ring (target < 5 min) was not run: the
-whole-system proof of a 999-state programme (about 4,000 rows, dense rebuilt matrices) costs
-O(n^3) per proof, minutes each; the blocks solve in seconds, the proof of the whole is what
-does not scale there (ring1-100: 6.9 s).
+(target < 60 s). Not met: certify of the 1,000-agent ring (target < 5 min) stopped at the
+300 s budget (300 agents: 34.2 s): the whole-system proof of a 999-state programme (about
+4,000 rows, dense rebuilt matrices) costs O(n^3) per proof; the blocks solve in seconds, the
+proof of the whole is what does not scale there.
 """
 
 from __future__ import annotations
