@@ -204,7 +204,6 @@ def theorem(c: Claim) -> dict:
     """The theorem the claim states, in words and as data."""
     m = c.model
     taus = [t for t, _, _ in m.delays]
-    K = len(taus)
     dim = (m.n - c.W.shape[1]) if c.W is not None else None
     if c.method == "consensus-explicit":
         # ker(A + sum B_k) = {0} (a pinned network): the same argument gives every solution
@@ -306,10 +305,15 @@ def _coverage(c: Claim) -> tuple[str, bool]:
     return "one piece, at the claimed factor", pts == [(c.factors[1],)]
 
 
-def _prove_piece(c: Claim, system: CertSystem, k: int, points, mats) -> list:
+def _prove_piece(c: Claim, system: CertSystem, k: int, points, mats, built: dict) -> list:
+    """The checks of piece k; ``built`` keeps the programmes already built (one for every
+    piece, or one per proven point with a decay rate, whose matrices depend on it)."""
     if c.alpha is not None:
         system = replace(system, decay=(c.alpha, points[-1]))   # the point it is proven at
-    program, ops = _program(c, system)
+    key = None if c.alpha is None else points[-1]
+    if key not in built:
+        built[key] = _program(c, system)
+    program, ops = built[key]
     shapes = {v.name: (v.size, v.size) for v in program.variables}
     if {k_: M.shape for k_, M in mats.items()} != shapes:
         return [(f"piece {k}: the decision matrices are those of the criterion {shapes}", False)]
@@ -355,9 +359,10 @@ def check(data) -> Result:
     cover = _coverage(c)
     checks.append(cover)
     if cover[1]:
+        built: dict = {}
         for k, (points, mats) in enumerate(c.pieces):
             try:
-                checks += _prove_piece(c, system, k, points, mats)
+                checks += _prove_piece(c, system, k, points, mats, built)
             except (ArithmeticError, ValueError) as err:
                 checks.append((f"piece {k}: the criterion could not be evaluated ({err})", False))
     return Result(all(ok for _, ok in checks), thm, tuple(checks), c.model)

@@ -42,8 +42,6 @@ from .system import CertSystem
 
 #: Systems with fewer states are certified in one piece (a decomposition gains nothing).
 MIN_STATES = 4
-#: Block entries below this times the system's scale are rounding of Q (set to 0).
-ZERO = 1e-13
 
 _STRUCTURE = contextvars.ContextVar("delaystab_structure", default=True)
 #: id(A) -> (A, plan) of the systems planned last (A kept: its id is not reused meanwhile)
@@ -98,6 +96,7 @@ def _plan(system: CertSystem) -> Plan | None:
     S = (W^T W)^(1/2) are the coordinates of an orthonormal basis W S^-1 of the same
     subspace, A_u = S A_W S^-1 (and the B_k alike). A block's columns Q_j of that basis give
     the block's coordinates z_j = Q_j^T S y, so the rebuilt matrices use T_j = S Q_j."""
+    from ..block_exact import ZERO
     from ..decomposition import decompose
     A, Bs, S = orthogonal_coordinates(system)
     d = decompose(A, Bs)
@@ -165,9 +164,8 @@ def certifier(system, build, npoints: int, solver: str = "auto", params=None,
         sizes = {v.name: v.size for v in block.variables}
         if all(v.name in sizes and v.size * m == sizes[v.name] * system.n
                for v in whole.variables) and len(sizes) == len(whole.variables):
-            out = BlockCertifier(system, build, npoints, solver, params, plan=plan)
-            out._float = whole
-            return out
+            return BlockCertifier(system, build, npoints, solver, params, plan=plan,
+                                  whole=whole)
     return Certifier(system, build, npoints, solver, params, objective=objective)
 
 
@@ -202,12 +200,14 @@ class BlockCertifier(Certifier):
     and proven by the kernel on the whole system's programme."""
 
     plan: Plan | None = None
+    #: the whole system's float programme when the caller built it already
+    whole: object = None
 
     def __post_init__(self):
         self.plan = self.plan or plan_of(self.system)
         self.block_programs = [self.builder(s, FloatOps(), **self.params)
                                for s, _ in self.plan.blocks]
-        self._float = self._proof = None
+        self._float, self._proof = self.whole, None
         self._setup(self.block_programs)
 
     @property

@@ -22,6 +22,7 @@ from .certificate import Certificate, Piece, builder
 from .result import ClaimKind, Row, home_window, sound_intervals
 from .blocks import certifier
 from .covering import cover
+from .hierarchy import embed, order_of
 from .search import (Attempt, Certifier, rational_up, check_sound, float_down, fmt_down, fmt_exact,
                      fmt_up, largest, rational)
 from .system import CertSystem, to_fraction
@@ -319,7 +320,6 @@ def _embedded(cert, method, order, start):
     """``start`` (a lower Bessel–Legendre order's point `Certificate`) embedded as decision
     matrices of (``method``, ``order``) and proven by the one-point certifier ``cert`` at
     its factor (`delaystab.lmi.hierarchy`): an attempt to search from, or None."""
-    from .hierarchy import embed, order_of
     low, high = (None, None) if start is None else (order_of(start.method, start.order),
                                                     order_of(method, order))
     if low is None or high is None or low >= high or start.kind != "point" \

@@ -330,12 +330,10 @@ class ConicProblem:
         return self.status
 
 
-def compile_conic(program, npoints: int, objective: str = "margin") -> ConicProblem:
+def compile_conic(program, npoints: int) -> ConicProblem:
     """The margin problem of ``program`` (a `Program` built with `FloatOps`, or a list of
     them sharing one margin, their variables keyed (index, name)) at ``npoints`` factors.
-    ``objective="gain"`` is left to `delaystab.lmi.criterion.compile_problem`."""
-    if objective != "margin":
-        raise NotImplementedError(f"objective {objective!r}: use criterion.compile_problem")
+    The gain objective is `delaystab.lmi.criterion.compile_problem`'s (through cvxpy)."""
     if isinstance(program, Program):
         return ConicProblem([program], npoints, keyed=False)
     return ConicProblem(list(program), npoints, keyed=True)

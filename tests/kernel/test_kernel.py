@@ -353,7 +353,7 @@ def _code_lines(path):
 def test_the_kernel_is_small():
     files = list((ROOT / "delaystab" / "kernel").glob("*.py"))
     code = sum(_code_lines(p) for p in files)
-    # README: "What verify proves" (1,263 with the coupled criterion of several delays and
+    # README: "What verify proves" (1,266 with the coupled criterion of several delays and
     # the rigorous float proof of large programmes)
     assert code < 1300, code
 

@@ -203,7 +203,8 @@ def test_list_of_two_programmes(points):
 
 
 def test_gain_objective_is_left_to_cvxpy():
-    with pytest.raises(NotImplementedError):
+    """The direct form states the margin problem only: it takes no objective."""
+    with pytest.raises(TypeError):
         compile_conic(bl(0)(PURE, FloatOps()), 1, objective="gain")
 
 
