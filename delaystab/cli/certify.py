@@ -27,7 +27,8 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
     p.add_argument("--method", choices=["delay-independent", "jensen", "wirtinger",
                                         "bessel-legendre", "coupled-bessel-legendre"],
-                   help="one criterion (default: the hierarchy up to Bessel-Legendre N=3; "
+                   help="one criterion (default: the hierarchy up to Bessel-Legendre N=3, cut to "
+                        "the affordable criteria unless --thorough; "
                         "coupled-bessel-legendre: several commensurate delays, one functional "
                         "over the stacked history)")
     p.add_argument("--order", type=int, metavar="N", help="Bessel-Legendre order (default 2)")
@@ -54,6 +55,11 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--no-structure", action="store_true",
                    help="solve the system whole (no block-by-block solve of a system that "
                         "decomposes; the certificates are of the whole system either way)")
+    p.add_argument("--thorough", action="store_true",
+                   help="the whole hierarchy up to Bessel-Legendre N=3 (and higher orders for "
+                        "a far stability window), whatever it costs (default: the criteria "
+                        "whose matrix inequalities are small enough to take seconds; a note "
+                        "names the ones left out)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 
@@ -95,7 +101,8 @@ def run(args) -> int:
     try:
         report = certify(symbolic, methods=methods, kinds=kinds, solver=args.solver,
                          tau_max=args.tau_max, rate=rate, decay=args.decay, l2=args.l2,
-                         progress=bar, structure=not args.no_structure)
+                         progress=bar, structure=not args.no_structure,
+                         thorough=args.thorough)
     finally:
         closing(bar)
     if args.out:

@@ -31,6 +31,9 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                    help="the PDF's paper size (default: a4)")
     p.add_argument("--quick", action="store_true",
                    help="skip the long simulations (nonlinear arms and validation)")
+    p.add_argument("--thorough", action="store_true",
+                   help="certify with the whole LMI hierarchy whatever it costs (see "
+                        "delaystab certify --thorough)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
     p.add_argument("--json", action="store_true",
                    help='print {"ok", "file", "out", "pdf", "verdict", "verdict_ok", "seconds", "bytes"}')
@@ -50,6 +53,7 @@ def run(args) -> int:
     set_values = values(args.set)
     shown = " ".join(["delaystab report", args.file, "-o", args.out]
                      + (["--quick"] if args.quick else [])
+                     + (["--thorough"] if args.thorough else [])
                      + [f"--set {s}" for s in (args.set or [])]
                      + (["--pdf", args.pdf] if args.pdf else [])
                      + (["--paper", args.paper] if args.pdf and args.paper != "a4" else []))
@@ -63,7 +67,7 @@ def run(args) -> int:
 
     try:
         data = build(args.file, values=set_values, quick=args.quick, progress=report_progress,
-                     command=shown)
+                     command=shown, thorough=args.thorough)
     finally:
         closing(bar)
     html_text = render(data)

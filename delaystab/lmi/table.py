@@ -41,27 +41,14 @@ from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exa
                      time_varying_rows)
 from .result import (ClaimKind, ConsensusMode, CertifyResult, Row, home_window, row_label,
                      sound_intervals)
-from .search import AUTO_SCS_ROWS, RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
-from ..kernel import multiple_delay
+from .default_table import (DEFAULT, DEFAULT_SEVERAL, QUICK_ROWS, affordable, default_methods,
+                            left_out_note)
+from .search import RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
 from .system import CertSystem, cert_system, consensus_block
 
-__all__ = ["certify", "DEFAULT", "TIGHT", "ESCALATION", "MAX_OTHER_WINDOWS"]
+__all__ = ["certify", "DEFAULT", "DEFAULT_SEVERAL", "QUICK_ROWS", "default_methods", "TIGHT",
+           "ESCALATION", "MAX_OTHER_WINDOWS"]
 
-#: The default table: (method, order).
-DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
-           ("bessel-legendre", 2), ("bessel-legendre", 3))
-#: The default table for several commensurate delays (at most `multiple_delay.MAX_PIECES`
-#: pieces of their common divisor): the coupled criterion (one Bessel-Legendre functional of
-#: the stacked history) is as tight or tighter than the partitioned Bessel-Legendre orders
-#: 1-3 on every system of `benchmarks/several_delays.py`, and mostly cheaper.
-DEFAULT_SEVERAL = (("delay-independent", None), ("jensen", None),
-                   ("coupled-bessel-legendre", 1), ("coupled-bessel-legendre", 2),
-                   ("coupled-bessel-legendre", 3))
-#: The default table for several delays runs a (method, order) only while its largest matrix
-#: inequality has at most this many rows (`search.AUTO_SCS_ROWS`, Clarabel's range): one
-#: solve of the coupled criterion at 6 states, 3 pieces and order 1 (42 rows) takes about
-#: 3 s, at order 2 (60 rows) about 15 s, and a table needs dozens (benchmarks/several_delays.py).
-SEVERAL_MAX_ROWS = AUTO_SCS_ROWS
 #: The default table stops raising the order for a kind of claim once a certificate of that
 #: kind is within this (relative) of the exact margin.
 TIGHT = 1e-4
@@ -72,12 +59,14 @@ MAX_OTHER_WINDOWS = 3
 def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
             rate="file", l2: bool = False, progress=None, exact=None,
-            structure: bool = True) -> CertifyResult:
+            structure: bool = True, thorough: bool = False) -> CertifyResult:
     """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
 
     Parameters
     ----------
-    methods: [(method, order)] (default `DEFAULT`).
+    methods: [(method, order)] (default: `default_table.default_methods`, the hierarchy
+        `DEFAULT` cut to the criteria whose matrix inequalities have at most `QUICK_ROWS`
+        rows, or all of it when ``thorough``).
     kinds: the claims to search for: ``range``, ``point``, ``time-varying`` (default range and
         point, and time-varying too when the file's delay is time-varying).
     rate: the bound mu on the delay's rate for time-varying claims: a number, None (unknown
@@ -98,13 +87,17 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         no reduction to the disagreement, examined at least up to the search cap).
     structure: solve a system that decomposes block by block (`delaystab.lmi.blocks`; the
         certificates still prove the whole system); False: one programme for the whole.
+    thorough: the default table runs the whole hierarchy, and raises Bessel-Legendre orders
+        for a far window, whatever the programmes' size (default: cheap criteria only,
+        `default_table`).
     """
     with structured(structure):
         return _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2,
-                        progress, exact)
+                        progress, exact, thorough)
 
 
-def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, progress, exact):
+def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, progress, exact,
+             thorough):
     t_start = time.perf_counter()
     explicit = explicit_consensus(source)
     try:
@@ -126,7 +119,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
     default = methods is None
     too_large = []
     if methods is None:
-        methods, too_large = default_methods(system)
+        methods, too_large = default_methods(system, thorough)
     skipped, tight = [], []
     rows = [] if explicit is None else [explicit]
     delay_dependent = [(m, o) for m, o in methods if m != "delay-independent"]
@@ -195,7 +188,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
             add([done[kind]] + ([done["lowest"]] if kind == "point" and "lowest" in done else []))
         _merge_lowest(done, rows)
     if default and file_tv is None and kinds and _covering(rows, file_tv, full=False) is None:
-        escalated = _escalate(system, exact, cap, solver, rtol, kinds)
+        escalated = _escalate(system, exact, cap, solver, rtol, kinds, thorough, too_large)
         for row in escalated:
             add([row])
         if escalated:
@@ -209,7 +202,12 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
     bl_like = [(m, o) for m, o in delay_dependent if m in ("jensen", "wirtinger", "bessel-legendre")]
     if l2:
         method, order = bl_like[-1] if bl_like else ("bessel-legendre", 2)
-        add([l2_gain(system, method, order, solver)])
+        if default and not thorough and not affordable(system, method, order):
+            finished.append(1)
+            notes.append(f"L2-gain row not computed by default ({row_label(method, order)}: "
+                         f"matrix inequalities over {QUICK_ROWS} rows); ask with --thorough")
+        else:
+            add([l2_gain(system, method, order, solver)])
     if with_decay:
         method, order = _decay_criterion(delay_dependent)
         best = best_decay(system, method, order, solver, rtol)
@@ -237,10 +235,11 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
         notes.append(rate_note)
     if decay_note:
         notes.append(decay_note)
-    if too_large:
-        notes.append(f"{', '.join(row_label(m, o) for m, o in too_large)}: not run by default "
-                     f"(matrix inequalities over {SEVERAL_MAX_ROWS} rows: minutes per solve "
-                     "with several delays); ask for one with --method")
+    if too_large and skipped and any(r.claim is ClaimKind.DELAY_INDEPENDENT and
+                                     r.certificate is not None for r in rows):
+        skipped += [row_label(m, o) for m, o in too_large]   # every delay certified anyway
+    elif too_large:
+        notes.append(left_out_note([row_label(m, o) for m, o in too_large]))
     if tight:
         notes.append(f"{', '.join(tight)}: not searched, since a lower order already "
                      f"certifies within {TIGHT:g} (relative) of the exact margin; ask for it "
@@ -279,15 +278,20 @@ def _decay_criterion(delay_dependent):
 ESCALATION, ESCALATION_SIZE = (4, 6, 8), 40
 
 
-def _escalate(system, exact, cap, solver, rtol, kinds) -> list[Row]:
+def _escalate(system, exact, cap, solver, rtol, kinds, thorough, too_large) -> list[Row]:
     """Rows of higher Bessel-Legendre orders for the nominal delay's window, up to the first
-    that certifies the nominal delay (a range covering it, else a point there)."""
+    that certifies the nominal delay (a range covering it, else a point there); unless
+    ``thorough``, up to the first order the default table cannot afford (added to
+    ``too_large``)."""
     home = home_window(exact)
     if home is None or not (home[0] <= 1 and (home[1] is None or 1 < home[1])):
         return []                  # the nominal delay is not stable: nothing to certify
     out = []
     for order in ESCALATION:
         if system.n * (1 + len(system.delays) * order) > ESCALATION_SIZE:
+            break
+        if not thorough and not affordable(system, "bessel-legendre", order):
+            too_large.append(("bessel-legendre", order))
             break
         asked = [k for k in ("range", "point") if k in kinds]
         done = window_rows(system, "bessel-legendre", order, asked, exact, cap, solver, rtol)
@@ -337,18 +341,6 @@ def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
     windows.sort(key=lambda w: abs(w[0] - home[0]))
     return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w)
             for w in windows[:MAX_OTHER_WINDOWS]]
-
-
-def default_methods(system: CertSystem):
-    """(methods, left out): the default table for ``system`` (`DEFAULT`, or
-    `DEFAULT_SEVERAL` for several commensurate delays, whose (method, order) pairs with
-    programmes over `SEVERAL_MAX_ROWS` rows are left out)."""
-    several = len(system.delays) > 1 and multiple_delay.pieces(system) is not None
-    if not several:
-        return DEFAULT, []
-    too_large = [(m, o) for m, o in DEFAULT_SEVERAL
-                 if program_rows(system, m, o) > SEVERAL_MAX_ROWS]
-    return tuple(mo for mo in DEFAULT_SEVERAL if mo not in too_large), too_large
 
 
 def _reusable(exact, system: CertSystem, cap: float):

@@ -92,13 +92,14 @@ def _matrices_mathml(dde) -> list[tuple[str, str]]:
 
 
 def build(source, *, values: dict | None = None, quick: bool = False, progress=None,
-          command: str | None = None) -> ReportData:
+          command: str | None = None, thorough: bool = False) -> ReportData:
     """Run every stage for a network file (path) and collect the report's content.
 
     Parameters
     ----------
     values: parameter values (``--set``).
     quick: skip the long simulations (the nonlinear runs and the validation).
+    thorough: certify with the whole LMI hierarchy (`delaystab.lmi.certify`'s ``thorough``).
     progress: called with (stage name, fraction done) as the stages run.
     """
     from .. import spec as specs
@@ -163,7 +164,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     t0 = time.perf_counter()
     best_range = None
     try:
-        report = certify(dde, l2=True, exact=analysis)
+        report = certify(dde, l2=True, exact=analysis, thorough=thorough)
         best_range = _widest_range(report)
         rows = []
         for r in report.table():

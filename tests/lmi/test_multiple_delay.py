@@ -320,12 +320,13 @@ def test_literature_g4_and_scalar_cases():
 
 def test_default_table_leaves_out_programmes_too_large():
     """Several delays: the default table runs the coupled orders whose largest LMI has at
-    most SEVERAL_MAX_ROWS rows, and says which it left out (the 6-state, three-delay network
-    of benchmarks/several_delays.py: whole, order 1 has 42 rows, order 2 60, order 3 78; it
-    splits into blocks of 2 and 4 states, solved block by block: 28, 40, 52 rows)."""
+    most QUICK_ROWS rows, says which it left out, and runs them all when thorough (the
+    6-state, three-delay network of benchmarks/several_delays.py: whole, order 1 has 42 rows,
+    order 2 60, order 3 78; it splits into blocks of 2 and 4 states, solved block by block:
+    28, 40, 52 rows)."""
     from delaystab.lmi.blocks import structured
     from delaystab.lmi.search import program_rows
-    from delaystab.lmi.table import DEFAULT_SEVERAL, SEVERAL_MAX_ROWS, default_methods
+    from delaystab.lmi.table import DEFAULT_SEVERAL, QUICK_ROWS, default_methods
     A0 = np.array([[0.0, 1.0], [-2.0, 0.1]])
     C = np.array([[0.0, 0.0], [1.0, 0.0]])
     ring = np.roll(np.eye(3), 1, axis=1)
@@ -333,14 +334,19 @@ def test_default_table_leaves_out_programmes_too_large():
                                   [(np.kron(np.eye(3), C), 1.0), (0.2 * np.kron(ring, C), 2.0),
                                    (-0.1 * np.kron(ring.T, C), 3.0)])
     system = cert_system(dde)
-    for structure, expected, kept in ((False, {1: 42, 2: 60, 3: 78}, 1), (True, {1: 28, 2: 40, 3: 52}, 2)):
+    for structure, expected in ((False, {1: 42, 2: 60, 3: 78}), (True, {1: 28, 2: 40, 3: 52})):
         with structured(structure):
             rows = {o: program_rows(system, "coupled-bessel-legendre", o) for o in (1, 2, 3)}
             assert rows == expected
             methods, left_out = default_methods(system)
-            assert ("coupled-bessel-legendre", kept) in methods
-            assert left_out == [("coupled-bessel-legendre", o) for o in range(kept + 1, 4)]
-            assert all(program_rows(system, m, o) <= SEVERAL_MAX_ROWS for m, o in methods)
+            kept = [("coupled-bessel-legendre", o) for o in (1, 2, 3) if rows[o] <= QUICK_ROWS]
+            assert [mo for mo in methods if mo[0] == "coupled-bessel-legendre"] == kept
+            assert [mo for mo in left_out if mo[0] == "coupled-bessel-legendre"] == \
+                [("coupled-bessel-legendre", o) for o in (1, 2, 3) if rows[o] > QUICK_ROWS]
+            assert all(program_rows(system, m, o) <= QUICK_ROWS for m, o in methods)
+            assert set(methods) | set(left_out) == set(DEFAULT_SEVERAL)
+            assert default_methods(system, thorough=True) == (DEFAULT_SEVERAL, [])
+        assert structure or not kept          # whole, even order 1 is over the bound
     # a small system keeps the whole table
     small = cert_system(LinearDDE.from_matrices(np.array([[-2.0]]), [(np.array([[1.0]]), 1.0),
                                                                       (np.array([[-2.0]]), 2.0)]))

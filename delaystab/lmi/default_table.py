@@ -1,0 +1,69 @@
+"""Which criteria ``delaystab certify`` runs when none is asked for: cheap first, thorough on
+request.
+
+The full hierarchy (`DEFAULT`: delay-independent, Jensen, Wirtinger, Bessel–Legendre orders 2
+and 3; `DEFAULT_SEVERAL` for several commensurate delays) costs what its largest matrix
+inequality costs: an interior-point solve grows like rows^5 to rows^6, and a table is dozens
+of solves. Measured on the 12-state pinned ring of benchmarks/data/pinned_ring_mixed.yaml
+(2 cores, Clarabel, 2026-12-18; ``delaystab certify FILE --method M --json``): Jensen (24
+rows) 18 solves in 2.7 s, Wirtinger (36 rows) 12 solves in 8.8 s, Bessel–Legendre N=2 (48
+rows) 3.6-6 s per solve and 90 s for the point search alone. So by default a criterion runs
+only while its largest inequality (of the largest distinct block, when the system is solved
+block by block: `delaystab.lmi.blocks`) has at most `QUICK_ROWS` rows; the ones left out are
+named in a note, and ``--thorough`` (``thorough=True``) runs the whole hierarchy whatever it
+costs. The rule depends on the programme's size only, never on the clock: the same file gives
+the same table on every machine.
+"""
+
+from __future__ import annotations
+
+from ..kernel import multiple_delay
+from .search import program_rows
+from .system import CertSystem
+
+__all__ = ["DEFAULT", "DEFAULT_SEVERAL", "QUICK_ROWS", "default_methods", "left_out_note"]
+
+#: The hierarchy for one delay: (method, order).
+DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
+           ("bessel-legendre", 2), ("bessel-legendre", 3))
+#: The hierarchy for several commensurate delays (at most `multiple_delay.MAX_PIECES` pieces
+#: of their common divisor): the coupled criterion (one Bessel-Legendre functional of the
+#: stacked history) is as tight or tighter than the partitioned Bessel-Legendre orders 1-3 on
+#: every system of `benchmarks/several_delays.py`, and mostly cheaper.
+DEFAULT_SEVERAL = (("delay-independent", None), ("jensen", None),
+                   ("coupled-bessel-legendre", 1), ("coupled-bessel-legendre", 2),
+                   ("coupled-bessel-legendre", 3))
+#: The default table runs a (method, order) only while its largest matrix inequality has at
+#: most this many rows (about 0.7 s per solve at 36 rows, 4-6 s at 48: see the module's
+#: docstring); ``--thorough`` lifts the bound.
+QUICK_ROWS = 36
+
+
+def hierarchy(system: CertSystem) -> tuple:
+    """The whole hierarchy for ``system``: `DEFAULT_SEVERAL` for several commensurate delays
+    (`multiple_delay.pieces`), else `DEFAULT`."""
+    several = len(system.delays) > 1 and multiple_delay.pieces(system) is not None
+    return DEFAULT_SEVERAL if several else DEFAULT
+
+
+def default_methods(system: CertSystem, thorough: bool = False):
+    """(methods, left out): the criteria of `hierarchy` that the default table runs on
+    ``system`` (all of them when ``thorough``; else those whose largest inequality has at most
+    `QUICK_ROWS` rows, `search.program_rows`) and those it leaves out."""
+    methods = hierarchy(system)
+    if thorough:
+        return methods, []
+    too_large = [(m, o) for m, o in methods if program_rows(system, m, o) > QUICK_ROWS]
+    return tuple(mo for mo in methods if mo not in too_large), too_large
+
+
+def affordable(system: CertSystem, method: str, order) -> bool:
+    """Whether the default table may run (method, order) on ``system`` (`QUICK_ROWS`)."""
+    return program_rows(system, method, order) <= QUICK_ROWS
+
+
+def left_out_note(labels: list[str]) -> str:
+    """The note naming the criteria the default table did not run."""
+    return (f"{', '.join(labels)}: not run by default (matrix inequalities over {QUICK_ROWS} "
+            "rows: seconds to minutes per solve); run the whole hierarchy with --thorough, "
+            "or one criterion with --method")
