@@ -35,9 +35,10 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..kernel.program import check_blocks, evaluate_blocks, proof_ops
+from ..kernel.float_proof import IntervalOps
+from ..kernel.program import FLOAT_PROOF_ROWS, check_blocks, evaluate_blocks, proof_ops
 from .ops import FloatOps
-from .search import Certifier
+from .search import Attempt, Certifier
 from .system import CertSystem
 
 #: Systems with fewer states are certified in one piece (a decomposition gains nothing).
@@ -196,8 +197,12 @@ def rebuild(values: list, plan: Plan, n: int) -> dict:
 class BlockCertifier(Certifier):
     """`search.Certifier` for a decomposed system: the distinct blocks' programmes compiled
     into one problem (one margin, `criterion.compile_problem` of a list: many small cones,
-    one solve per attempt), the whole system's matrices rebuilt from the blocks' (`rebuild`)
-    and proven by the kernel on the whole system's programme."""
+    one solve per attempt). An attempt is proven block by block (each distinct block's
+    programme by the kernel, at the block's size: cheap) and is *provisional*: the whole
+    system's matrices are rebuilt from the blocks' (`rebuild`), and `confirm` proves them
+    on the whole system's programme, once for the certificate a search settles on instead
+    of once per attempt (at 1,000 states that proof costs seconds, the blocks' milliseconds).
+    """
 
     plan: Plan | None = None
     #: the whole system's float programme when the caller built it already
@@ -207,7 +212,8 @@ class BlockCertifier(Certifier):
         self.plan = self.plan or plan_of(self.system)
         self.block_programs = [self.builder(s, FloatOps(), **self.params)
                                for s, _ in self.plan.blocks]
-        self._float, self._proof = self.whole, None
+        self._float, self._proof, self._block_proofs = self.whole, None, None
+        self._parts = None
         self._setup(self.block_programs)
 
     @property
@@ -217,19 +223,86 @@ class BlockCertifier(Certifier):
             self._float = self.builder(self.system, FloatOps(), **self.params)
         return self._float
 
+    def _solve(self, points, solver, t0) -> Attempt:
+        self._parts = None
+        a = super()._solve(points, solver, t0)
+        if a.verified and self._parts is not None:
+            a = replace(a, provisional=True, parts=self._parts)
+        return a
+
+    def prove(self, attempt: Attempt, points) -> Attempt:
+        """``attempt`` proven at other factors: block by block when it has the blocks'
+        matrices (provisional, like an attempt), else on the whole programme."""
+        if attempt.parts is None:
+            return super().prove(attempt, points)
+        points = tuple(Fraction(p) for p in points)
+        failed = self._prove_blocks(attempt.parts, points)
+        return replace(attempt, points=points, verified=not failed, failed=failed,
+                       values=attempt.values if not failed else None, seconds=0.0,
+                       provisional=not failed, parts=attempt.parts if not failed else None)
+
+    def confirm(self, attempt: Attempt | None) -> Attempt | None:
+        """A provisional ``attempt`` proven on the whole system's programme (the attempt,
+        no longer provisional, or a failed one naming the blocks that failed)."""
+        if attempt is None or not attempt.provisional:
+            return attempt
+        failed = self._prove_whole(attempt.values, attempt.points)
+        if failed:
+            return replace(attempt, verified=False, failed=failed, values=None,
+                           provisional=False, parts=None)
+        return replace(attempt, provisional=False, parts=None)
+
     def _prove(self, values, points):
-        """The blocks' solution (keys (block, name)) rebuilt, or whole-system matrices as
-        they are, proven on the whole system's programme: (values, failed blocks)."""
+        """The blocks' solution (keys (block, name)) proven block by block and rebuilt
+        (kept for `_solve` as the attempt's parts), or whole-system matrices proven on the
+        whole programme: (values, failed blocks)."""
         if values and isinstance(next(iter(values)), tuple):
             per_block = [{} for _ in self.plan.blocks]
             for (i, name), v in values.items():
                 per_block[i][name] = v
-            values = rebuild(per_block, self.plan, self.system.n)
+            failed = self._prove_blocks(values, points)
+            if failed:
+                return values, failed
+            self._parts = values
+            return rebuild(per_block, self.plan, self.system.n), ()
+        return values, self._prove_whole(values, points)
+
+    def _prove_blocks(self, parts, points) -> tuple:
+        """The failed blocks when each distinct block's programme is proven with its own
+        matrices ``parts`` (keys (block, name))."""
+        if self._block_proofs is None:
+            self._block_proofs = [self._block_proof(s) for s, _ in self.plan.blocks]
+        failed = []
+        for i, (program, ops) in enumerate(self._block_proofs):
+            values = {name: v for (j, name), v in parts.items() if j == i}
+            failed += [f"block {i + 1}: {name}" for name, ok in _checked(program, values, points, ops)
+                       if not ok]
+        return tuple(failed)
+
+    def _block_proof(self, block: CertSystem):
+        """(programme, ops) proving ``block``: in float intervals when the whole system's
+        proof is (`FLOAT_PROOF_ROWS`; the same backend as the confirming proof, and
+        thousands of small ball programmes cost minutes), else as `proof_ops` chooses."""
+        if max(b.size for b in self.float_program.blocks) >= FLOAT_PROOF_ROWS:
+            ops = IntervalOps()
+            try:
+                return self.builder(block, ops, **self.params), ops
+            except ArithmeticError:       # an overflow in floats: balls do not overflow
+                pass
+        return proof_ops(self.builder, block, **self.params)
+
+    def _prove_whole(self, values, points) -> tuple:
+        """The failed blocks of the whole system's programme at ``values``."""
         if self._proof is None:
             self._proof = proof_ops(self.builder, self.system, **self.params)
         program, ops = self._proof
-        try:
-            results = check_blocks(evaluate_blocks(program, values, points, ops), ops)
-        except (ArithmeticError, ValueError) as err:       # an overflow in float intervals
-            results = [(f"the proof could not be evaluated ({err})", False)]
-        return values, tuple(name for name, ok in results if not ok)
+        return tuple(name for name, ok in _checked(program, values, points, ops) if not ok)
+
+
+def _checked(program, values, points, ops):
+    """[(block name, proven)] of ``program`` at ``values``; an overflow in float intervals is
+    a failed proof."""
+    try:
+        return check_blocks(evaluate_blocks(program, values, points, ops), ops)
+    except (ArithmeticError, ValueError) as err:
+        return [(f"the proof could not be evaluated ({err})", False)]

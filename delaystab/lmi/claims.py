@@ -5,8 +5,9 @@
 (`l2_gain`), every constant delay (`delay_independent_row`) and the explicit consensus
 certificate (`explicit_consensus`). Every solve goes through `search.Certifier`; every
 certified number is checked against the exact analysis (a certificate beyond it raises
-`CertificationError`). (About 400 lines: one search per kind of claim, each short; the
-range/point search in a window, `search_window`, is a third of it.)
+`CertificationError`). Size: about 450 lines: one search per kind of claim, each short; the
+range/point search in a window, `search_window`, is a third of it; the certificates of a
+system solved block by block are proven whole once a search settles, `_confirmed`.
 """
 
 from __future__ import annotations
@@ -88,11 +89,11 @@ def time_varying_rows(system, rate, exact, cap, solver, rtol, file_tv) -> list[R
             continue
         top = cap if home[1] is None else home[1] * (1 - 1e-9)
         cert = certifier(system, builder(method), 1, solver, {"rate": rate})
-        best = largest(lambda r: cert.attempt([rational(r)]), top, rtol=rtol,
-                       open_top=home[1] is not None)
-        if best is None:
+        best = cert.confirm(largest(lambda r: cert.attempt([rational(r)]), top, rtol=rtol,
+                                    open_top=home[1] is not None))
+        if best is None or not best.verified:
             rows.append(Row(method, None, ClaimKind.TIME_VARYING, None, time.perf_counter() - t0,
-                            cert.solves, "not certified", rate=rate))
+                            cert.solves, _not_certified(best), rate=rate))
             continue
         r = best.points[0]
         check_sound(method, 0.0, float(r), sound)      # it covers every constant delay too
@@ -195,15 +196,17 @@ def best_decay(system, method, order, solver, rtol) -> Row:
     def at(alpha):
         cert, a = _decay_certificate(system, method, order, rational(alpha), Fraction(1), solver)
         solves[0] += 1
-        kept[id(a)] = cert.system
+        kept[id(a)] = cert
         return a
     if rate <= 0:
         return Row(method, order, ClaimKind.DECAY_RATE, None, 0.0, 0, "no decay rate: not stable at the nominal delay")
     best = largest(at, rate * (1 - 1e-9), rtol=max(rtol, DECAY_RTOL), open_top=True)
-    if best is None:
+    view = None if best is None else kept[id(best)].system
+    best = None if best is None else kept[id(best)].confirm(best)
+    if best is None or not best.verified:
         return Row(method, order, ClaimKind.DECAY_RATE, None, time.perf_counter() - t0, solves[0],
-                   "no decay rate certified at the nominal delay")
-    view = kept[id(best)]
+                   "no decay rate certified at the nominal delay" +
+                   ("" if best is None else f" ({_not_certified(best)})"))
     alpha = float_down(view.decay[0])         # never above the certified rate
     if alpha > rate:
         raise CertificationError(f"soundness violation: decay rate {alpha} certified above the "
@@ -226,18 +229,20 @@ def decay_delay(system, method, order, alpha, cap, solver, rtol) -> Row:
     def at(r):
         cert, a = _decay_certificate(system, method, order, alpha, rational(r), solver)
         solves[0] += 1
-        kept[id(a)] = cert.system
+        kept[id(a)] = cert
         return a
     best = largest(at, cap, rtol=max(rtol, DECAY_RTOL))
-    if best is None:
+    view = None if best is None else kept[id(best)].system
+    best = None if best is None else kept[id(best)].confirm(best)
+    if best is None or not best.verified:
         return Row(method, order, ClaimKind.DECAY, None, time.perf_counter() - t0, solves[0],
-                   f"decay rate {alpha:g} 1/s certified at no delay", decay=alpha)
+                   f"decay rate {alpha:g} 1/s certified at no delay" +
+                   ("" if best is None else f" ({_not_certified(best)})"), decay=alpha)
     r = best.points[0]
     rate = exact_rate(system, r)
     if rate < alpha:
         raise CertificationError(f"soundness violation: decay {alpha} certified at factor {r} "
                                  f"where the exact rate is {rate}; a bug in {method}")
-    view = kept[id(best)]
     c = Certificate(view, method, order, "point", (r, r), (Piece(best.points, best.values,
                                                                    best.margin, best.solver),),
                     True, solver, time.perf_counter() - t0, solves[0])
@@ -256,7 +261,7 @@ def linear(system: CertSystem):
 def delay_independent_row(system, solver) -> Row:
     t0 = time.perf_counter()
     cert = certifier(system, builder("delay-independent"), 1, solver)
-    a = cert.attempt([Fraction(1)])
+    a = cert.confirm(cert.attempt([Fraction(1)]))
     c = None
     if a.verified:
         c = Certificate(system, "delay-independent", None, "delay-independent",
@@ -264,6 +269,27 @@ def delay_independent_row(system, solver) -> Row:
                         solver, time.perf_counter() - t0, cert.solves)
     return Row("delay-independent", None, ClaimKind.DELAY_INDEPENDENT, c, time.perf_counter() - t0,
                cert.solves, "" if c else "not certified")
+
+
+def _not_certified(attempt) -> str:
+    """The note of a row whose search found nothing, or whose certificate, proven block by
+    block, failed the whole system's proof (`search.Certifier.confirm`)."""
+    if attempt is None or not attempt.failed:
+        return "not certified"
+    return ("not certified: the blocks' certificate failed the whole system's proof (" +
+            ", ".join(attempt.failed[:3]) + ")")
+
+
+def _confirmed(cert, pieces) -> list:
+    """The contiguous pieces from the first upwards that `Certifier.confirm` proves for the
+    whole system (all of them unless one fails)."""
+    out = []
+    for p in pieces:
+        p = cert.confirm(p)
+        if not p.verified:
+            break
+        out.append(p)
+    return out
 
 
 def _seed(attempt_at, lo: float, top: float):
@@ -368,8 +394,11 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
     if kind == "point":
         best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol,
                                   _embedded(point, method, order, start))
-        if best is None:
-            return row(None, time.perf_counter() - t0, point.solves, "not certified")
+        best, low = point.confirm(best), point.confirm(low)
+        if low is not None and not low.verified:
+            low = None
+        if best is None or not best.verified:
+            return row(None, time.perf_counter() - t0, point.solves, _not_certified(best))
         r = best.points[0]
         check_sound(label, float(r), float(r), sound)
         lowest = None
@@ -409,6 +438,7 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
     two = certifier(system, build, 2, solver, params)
     pieces = cover(two, lo, hi, (lo_bound > 0, not capped), rtol)[0] if lo < hi else []
     solves = two.solves + point_solves
+    pieces = _confirmed(two, pieces)
     pieces = [Piece(p.points, p.values, p.margin, p.solver) for p in pieces]
     if not pieces:
         return row(None, time.perf_counter() - t0, solves, "not certified")

@@ -152,6 +152,11 @@ class Attempt:
     failed: tuple[str, ...] = ()
     seconds: float = 0.0
     solver: str = ""
+    #: proven block by block only (`delaystab.lmi.blocks.BlockCertifier`): a certificate
+    #: needs `Certifier.confirm` first, which proves the whole system's programme
+    provisional: bool = False
+    #: the blocks' own decision matrices, keyed (block, name), when ``provisional``
+    parts: dict | None = None
 
 
 #: ``gain`` objective: the relative slack added to the solver's gain g before the proof (a
@@ -249,6 +254,11 @@ class Certifier:
             verified = not failed
         return Attempt(points, None if margin is None else float(margin), status, verified,
                        values if verified else None, failed, time.perf_counter() - t0, solver)
+
+    def confirm(self, attempt: Attempt | None) -> Attempt | None:
+        """``attempt`` as a proof for the whole system, or a failed attempt when that proof
+        fails: here attempts are proven whole already, so ``attempt`` itself."""
+        return attempt
 
     def prove(self, attempt: Attempt, points) -> Attempt:
         """``attempt``'s decision matrices proven at other factors ``points`` (a piece they

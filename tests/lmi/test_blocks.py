@@ -148,8 +148,9 @@ def test_decay_and_time_varying_rows_through_blocks():
 
 def test_a_wrong_decomposition_only_fails_the_proof():
     """Blocks solved for the wrong matrices (every block's delayed term dropped): near the
-    limit their solutions, rebuilt, do not solve the whole programme, and the attempt is not
-    verified: the kernel proves the whole system, the decomposition is not trusted."""
+    limit their solutions, rebuilt, do not solve the whole programme. The attempt is proven
+    block by block (for the wrong blocks) and only provisional; confirming it fails: the
+    kernel proves the whole system, the decomposition is not trusted."""
     from delaystab.lmi.search import largest
     system = cert_system(_ring(5))
     plan = plan_of(system)
@@ -162,7 +163,13 @@ def test_a_wrong_decomposition_only_fails_the_proof():
     wrong = BlockCertifier(system, builder("jensen"), 1, plan=bad)
     a = wrong.attempt([r])
     assert a.margin is not None and a.margin < 0       # the wrong blocks solve...
-    assert not a.verified and a.failed                 # ...but nothing is proven
+    assert a.provisional and a.parts                   # ...and are proven as blocks...
+    c = wrong.confirm(a)
+    assert not c.verified and c.failed and c.values is None   # ...but not the whole system
+    assert not c.provisional
+    # the right blocks' attempt confirms, and confirming twice is a no-op
+    g = good.confirm(good.attempt([r]))
+    assert g.verified and not g.provisional and good.confirm(g) is g
 
 
 def test_structure_off_uses_one_programme():
