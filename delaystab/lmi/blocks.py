@@ -35,8 +35,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..kernel.float_proof import IntervalOps
-from ..kernel.program import FLOAT_PROOF_ROWS, check_blocks, evaluate_blocks, proof_ops
+from ..kernel.program import check_blocks, evaluate_blocks, proof_ops
 from .ops import FloatOps
 from .search import Attempt, Certifier
 from .system import CertSystem
@@ -271,25 +270,14 @@ class BlockCertifier(Certifier):
         """The failed blocks when each distinct block's programme is proven with its own
         matrices ``parts`` (keys (block, name))."""
         if self._block_proofs is None:
-            self._block_proofs = [self._block_proof(s) for s, _ in self.plan.blocks]
+            self._block_proofs = [proof_ops(self.builder, s, **self.params)
+                                  for s, _ in self.plan.blocks]
         failed = []
         for i, (program, ops) in enumerate(self._block_proofs):
             values = {name: v for (j, name), v in parts.items() if j == i}
             failed += [f"block {i + 1}: {name}" for name, ok in _checked(program, values, points, ops)
                        if not ok]
         return tuple(failed)
-
-    def _block_proof(self, block: CertSystem):
-        """(programme, ops) proving ``block``: in float intervals when the whole system's
-        proof is (`FLOAT_PROOF_ROWS`; the same backend as the confirming proof, and
-        thousands of small ball programmes cost minutes), else as `proof_ops` chooses."""
-        if max(b.size for b in self.float_program.blocks) >= FLOAT_PROOF_ROWS:
-            ops = IntervalOps()
-            try:
-                return self.builder(block, ops, **self.params), ops
-            except ArithmeticError:       # an overflow in floats: balls do not overflow
-                pass
-        return proof_ops(self.builder, block, **self.params)
 
     def _prove_whole(self, values, points) -> tuple:
         """The failed blocks of the whole system's programme at ``values``."""
