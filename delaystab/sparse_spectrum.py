@@ -37,8 +37,7 @@ Every Ritz value is polished by Newton's method on the exact Delta(s) v = 0, c^H
 iteration of `spectrum.polish`, with sparse LU of the bordered matrix) and kept when the
 relative residual (`spectrum.residual`'s definition) is below `ROOT_RESIDUAL_TOL`.
 
-Margin. `delay_margin_sparse` scans the ray tau_k = r c_k with the sparse abscissa and
-solves the first crossing by bordered Newton on (omega, r, v) (see its docstring).
+The delay margin from these spectra: `delaystab.sparse_margin`.
 
 Scale: the `LinearDDE` itself holds dense matrices and finds its consensus subspace by one
 dense SVD when built; given (A, [(B, tau), ...]) with scipy.sparse matrices instead, nothing
@@ -47,6 +46,7 @@ dense larger than n x (a few) is formed here.
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from dataclasses import dataclass
@@ -60,7 +60,7 @@ from threadpoolctl import threadpool_limits
 from .dde import LinearDDE
 from .errors import SpecError
 from .jsonio import jsonable
-from .spectrum import (ABSCISSA_TOL, ROOT_RESIDUAL_TOL, Spectrum, chebyshev_differentiation,
+from .spectrum import (ROOT_RESIDUAL_TOL, Spectrum, chebyshev_differentiation,
                        lagrange_row, trusted_radius, zero_root_semisimple)
 
 #: Most shifts (sparse LU + Arnoldi runs) one spectrum may use; most collocation intervals.
@@ -106,18 +106,29 @@ class SparseSystem:
         self.nA, self.nB = _norm2(self.A), [_norm2(B) for B in self.Bs]
         self.mu, self.skew = _norm2(self.A, "mu"), _norm2(self.A, "skew")
         self.scale = max(1.0, self.nA + sum(self.nB))
-        S = self.A + sum(self.Bs, sp.csc_matrix((self.n, self.n)))
-        if isinstance(dde, LinearDDE):
-            self.c, self.semisimple = dde.consensus_dimension, zero_root_semisimple(dde, self.taus)
+        self.dde = dde if isinstance(dde, LinearDDE) else None
+        if self.dde is not None:
+            self.c = dde.consensus_dimension
         else:
-            X = _null_basis(S, self.scale)
-            self.c = X.shape[1]
-            self.semisimple = None
-            if self.c:
-                Y = _null_basis(S.T.tocsc(), self.scale)
-                dD = self.I + sum((t * B for B, t in zip(self.Bs, self.taus)), 0 * self.I)
-                T = Y.conj().T @ (dD @ X) if Y.shape[1] == self.c else np.zeros((1, 1))
-                self.semisimple = bool(np.linalg.svd(T, compute_uv=False).min() > 1e-10 * self.scale)
+            S = self.A + sum(self.Bs, sp.csc_matrix((self.n, self.n)))
+            self.X = _null_basis(S, self.scale)
+            self.Y = _null_basis(S.T.tocsc(), self.scale) if self.X.shape[1] else self.X
+            self.c = self.X.shape[1]
+        self.with_taus(self.taus, _self=True)
+
+    def with_taus(self, taus, _self=False) -> "SparseSystem":
+        """The same system at the delays ``taus`` [s] (norms and kernel reused)."""
+        out = self if _self else copy.copy(self)
+        out.taus = tuple(float(t) for t in taus)
+        if out.dde is not None:
+            out.semisimple = zero_root_semisimple(out.dde, out.taus)
+        elif not out.c:
+            out.semisimple = None
+        else:                                   # Y^H Delta'(0) X nonsingular (spectrum's test)
+            dD = out.I + sum((t * B for B, t in zip(out.Bs, out.taus)), 0 * out.I)
+            T = out.Y.conj().T @ (dD @ out.X) if out.Y.shape[1] == out.c else np.zeros((1, 1))
+            out.semisimple = bool(np.linalg.svd(T, compute_uv=False).min() > 1e-10 * out.scale)
+        return out
 
     def delta(self, s: complex, taus=None):
         """Delta(s) = s I - A - sum B_k e^{-s tau_k} (CSC) and Delta'(s) = I + sum tau_k B_k e^{-s tau_k}."""
@@ -134,11 +145,12 @@ class SparseSystem:
         tail = sum(nb * math.exp(min(700.0, -x * t)) for nb, t in zip(self.nB, self.taus))
         return {"re": self.mu, "im": self.skew, "abs": self.nA}[kind] + tail
 
-    def residual(self, s: complex, v: np.ndarray) -> float:
+    def residual(self, s: complex, v: np.ndarray, taus=None) -> float:
         """||Delta(s) v|| / (||v|| (|s| + ||A|| + sum ||B_k|| |e^{-s tau_k}|)) (`spectrum.residual`)."""
-        D, _ = self.delta(s)
+        taus = self.taus if taus is None else taus
+        D, _ = self.delta(s, taus)
         den = np.linalg.norm(v) * (abs(s) + self.nA + sum(nb * abs(np.exp(-s * t))
-                                                          for nb, t in zip(self.nB, self.taus)))
+                                                          for nb, t in zip(self.nB, taus)))
         num = np.linalg.norm(D @ v)
         return 0.0 if num == 0 and den == 0 else float(num / den)
 
@@ -248,8 +260,8 @@ def _near(S: SparseSystem, M: int, sigma: complex, nev: int):
         Lop = spla.LinearOperator((size, size), matvec=op, dtype=complex)
         v0 = np.random.default_rng(3).standard_normal(size).astype(complex)
         try:
-            mu, V = spla.eigs(Lop, k=k, which="LM", ncv=min(size, 2 * k + 1), tol=1e-9, v0=v0,
-                              maxiter=50 * size)
+            mu, V = spla.eigs(Lop, k=k, which="LM", ncv=min(size - 1, max(3 * k, 30)), tol=1e-7,
+                              v0=v0, maxiter=100)
             full = True
         except spla.ArpackNoConvergence as e:
             mu, V, full = e.eigenvalues, e.eigenvectors, False
@@ -308,14 +320,19 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
     edge = right                               # everything right of edge is covered
     width = max(S.bound(right, "im"), 1.0 / tau_max if tau_max else 1.0, 1e-3 * S.scale) / 4
 
-    def take(lam, V, M):
+    seen: dict[int, list[complex]] = {}
+
+    def take(lam, V, M, x_left):
+        """Polish the Ritz values right of (about) the column's edge not seen before."""
         nonlocal unresolved
         R = trusted_radius(M, tau_max) if M else math.inf
         for s0, v0 in zip(lam, V.T):
-            if s0.imag < -1e-9 * S.scale or abs(s0) > R:
+            if s0.imag < -1e-9 * S.scale or abs(s0) > R or s0.real < x_left - 0.01 * (1 + abs(s0)):
                 continue
-            if any(abs(s0 - r) <= 1e-6 * (1 + abs(r)) for r, _, _ in found):
+            if any(abs(s0 - r) <= 1e-6 * (1 + abs(r)) for r, _, _ in found) or \
+                    any(abs(s0 - r) <= 1e-7 * (1 + abs(r)) for r in seen.get(M, ())):
                 continue
+            seen.setdefault(M, []).append(s0)
             s, v, res = _polish(S, s0, v0)
             if not np.isfinite(s) or res > ROOT_RESIDUAL_TOL or abs(s - s0) > 0.05 * (1 + abs(s0)):
                 unresolved = max(unresolved, s0.real + 1e-6 * (1 + abs(s0)))
@@ -339,23 +356,27 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
             break
         Mmax = max(Mmax, M)
         height = S.bound(x_left, "im")
-        cells = [(x_left, y0, width, 0) for y0 in np.arange(0.0, height + 1e-300, width)] or \
-            [(x_left, 0.0, width, 0)]
+        cells = [(x_left, y0, width, 0, nev) for y0 in np.arange(0.0, height, width)] or \
+            [(x_left, 0.0, width, 0, nev)]
         while cells:
-            x0, y0, h, depth = cells.pop()
+            x0, y0, h, depth, m = cells.pop()
             if shifts >= max_shifts:
                 exhausted = True
                 break
             sigma = complex(x0 + 0.5 * h + 1e-3 * h * 0.37, y0 + 0.5 * h + 1e-3 * h * 0.21)
-            lam, V, radius = _near(S, M, sigma, nev)
+            lam, V, radius = _near(S, M, sigma, m)
             shifts += 1
-            take(lam, V, M)
-            if radius < 0.5 * math.sqrt(2) * h * 1.001:
-                if depth >= MAX_DEPTH:
+            take(lam, V, M, x_left)
+            if radius < 0.5 * math.sqrt(2) * h * 1.001:       # not covered: more eigenvalues
+                if m < 4 * nev:                                # at this shift, then 4 cells
+                    cells.append((x0, y0, h, depth, 2 * m))
+                elif depth < MAX_DEPTH:
+                    h2 = 0.5 * h
+                    cells += [(x0 + a * h2, y0 + b * h2, h2, depth + 1, nev)
+                              for a in (0, 1) for b in (0, 1)]
+                else:
                     exhausted = True
                     break
-                h2 = 0.5 * h
-                cells += [(x0 + a * h2, y0 + b * h2, h2, depth + 1) for a in (0, 1) for b in (0, 1)]
         if exhausted:
             break
         edge = x_left
@@ -363,7 +384,8 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
                                                           not math.isfinite(complete_to)):
             break
         if M == 0 and (count_right(-math.inf) >= S.n - S.c or edge < -S.scale):
-            break                              # no delay: every eigenvalue is right of -scale
+            edge = -math.inf                   # no delay: every eigenvalue found (all have
+            break                              # |s| <= ||A + sum B_k|| <= scale)
         width = max(width, S.bound(edge, "im") / 4)
     found.sort(key=lambda t: (-t[0].real, abs(t[0].imag)))
     roots = []
