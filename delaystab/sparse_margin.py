@@ -169,3 +169,68 @@ def _crossing(S: SparseSystem, c, omega: float, r: float, v: np.ndarray, iterati
         if abs(d[2 * n]) <= 4e-16 * (1 + abs(omega)) and abs(d[2 * n + 1]) <= 4e-16 * (1 + abs(r)):
             break
     return omega, r, S.residual(1j * omega, v, r * c)
+
+
+# --------------------------------------------------------------------------- the CLI's result
+
+@dataclass(frozen=True, eq=False)
+class SparseExact:
+    """What ``delaystab exact FILE --sparse`` prints: the sparse rightmost roots at the
+    nominal delays (`rightmost_roots_sparse`) and the sparse margin (`delay_margin_sparse`)."""
+
+    name: str
+    states: int
+    spectrum: object                      # sparse_spectrum.SparseSpectrum
+    margin: SparseMargin
+
+    @property
+    def ok(self) -> bool:
+        """Asymptotically stable at the nominal delays (the exit code 0, as ``exact``)."""
+        return bool(self.spectrum.stable)
+
+    def to_json(self) -> dict:
+        return jsonable({"name": self.name, "states": self.states, "ok": self.ok,
+                         "method": "sparse", "spectrum": self.spectrum.to_json(),
+                         "delay_margin": self.margin.margin, "margin": self.margin.to_json()})
+
+    def to_text(self) -> str:
+        from .exact_analysis import _fmt, _roots_text
+
+        sp0, m = self.spectrum, self.margin
+        taus = ", ".join(_fmt(t, 6) for t in sp0.taus)
+        lines = [self.name, f"  {self.states} states, delays [s]: {taus}",
+                 f"  sparse path: shift-invert Arnoldi, {sp0.shifts} shifts, at most "
+                 f"{sp0.nodes} collocation intervals", "",
+                 f"At the delays {taus} s: {sp0.verdict}",
+                 f"  spectral abscissa {sp0.spectral_abscissa:.8g} 1/s"]
+        if sp0.zero_roots:
+            lines.append(f"  zero root of multiplicity {sp0.zero_roots} (the consensus mode)")
+        complete = f" (complete to the right of Re s = {sp0.complete_above:.4g})" \
+            if math.isfinite(sp0.complete_above) else " (completeness not established)"
+        lines += [f"  rightmost roots{complete}:", *_roots_text(sp0), ""]
+        if m.undecided is not None:
+            lines.append(f"Delay margin: undecided (no complete spectrum at ray factor {m.undecided:.6g})")
+        elif not m.stable_at_zero:
+            lines.append("Delay margin: 0 s (not stable without delay)")
+        elif m.margin is None:
+            lines.append(f"Delay margin: no crossing up to tau_max = {_fmt(m.tau_max, 6)} s "
+                         f"(scan step {m.step * max(m.ray):.4g} s; a narrower window may be missed)")
+        else:
+            lines.append(f"Delay margin (largest delay): {_fmt(m.margin)} s, crossing at omega = "
+                         f"{_fmt(m.omega)} rad/s, residual {m.residual:.1e} (scan step "
+                         f"{m.step * max(m.ray):.4g} s, {m.scanned} spectra)")
+        return "\n".join(lines)
+
+
+def exact_sparse(dde, tau: float | None = None, roots: int = 6,
+                 tau_max: float | None = None) -> SparseExact:
+    """Sparse roots at the nominal delays (or with the largest delay ``tau`` [s], all scaled
+    together) and the sparse margin up to ``tau_max`` [s] (default: max(10, 10 x nominal))."""
+    from .sparse_spectrum import rightmost_roots_sparse
+
+    c = np.array(dde.taus)
+    taus = None if tau is None else tau / c.max() * c
+    tau_max = max(10.0, 10.0 * c.max()) if tau_max is None else tau_max
+    return SparseExact(getattr(dde, "name", "") or "system", dde.n_states,
+                       rightmost_roots_sparse(dde, k=roots, taus=taus),
+                       delay_margin_sparse(dde, tau_max))

@@ -318,7 +318,8 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
         lo, hi = (mid, hi) if S.bound(mid, "re") > mid else (lo, mid)
     right = hi + 1e-6 * (1 + abs(hi))
     edge = right                               # everything right of edge is covered
-    width = max(S.bound(right, "im"), 1.0 / tau_max if tau_max else 1.0, 1e-3 * S.scale) / 4
+    cap = 1.0 / tau_max if tau_max else math.inf
+    width = min(max(S.bound(right, "im"), cap if tau_max else 1.0, 1e-3 * S.scale) / 4, cap)
 
     seen: dict[int, list[complex]] = {}
 
@@ -349,8 +350,12 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
 
     exhausted = False
     while True:
-        x_left = edge - width
-        M = 0 if tau_max == 0 else int(math.ceil(1.05 * S.bound(x_left, "abs") * tau_max)) + 2
+        while True:                            # a narrower column if its M would be too large
+            x_left = edge - width
+            M = 0 if tau_max == 0 else int(math.ceil(1.05 * S.bound(x_left, "abs") * tau_max)) + 2
+            if M <= MAX_NODES or width < 1e-3 / tau_max:
+                break
+            width *= 0.5
         if M > MAX_NODES:
             exhausted = True
             break
@@ -386,7 +391,9 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
         if M == 0 and (count_right(-math.inf) >= S.n - S.c or edge < -S.scale):
             edge = -math.inf                   # no delay: every eigenvalue found (all have
             break                              # |s| <= ||A + sum B_k|| <= scale)
-        width = max(width, S.bound(edge, "im") / 4)
+        # cells of a quarter of the height, columns of at most 1/tau_max: rho grows by at
+        # most a factor e from one column to the next
+        width = max(width, min(S.bound(edge, "im") / 4, cap))
     found.sort(key=lambda t: (-t[0].real, abs(t[0].imag)))
     roots = []
     for s, res, v in found:

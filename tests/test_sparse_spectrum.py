@@ -129,6 +129,14 @@ def test_rightmost_roots_agree_with_the_dense_path(name):
     assert sparse.to_json()["method"] == "sparse shift-invert Arnoldi"
 
 
+@pytest.mark.parametrize("name", ["scalar", "gu_p192"])
+def test_more_roots_sweep_further_left(name):
+    """k = 12: the sweep goes on until twelve roots lie right of the covered edge (roots
+    far left need columns whose collocation has more nodes)."""
+    dde = SYSTEMS[name]()
+    assert_roots_agree(rightmost_roots(dde, k=12), rightmost_roots_sparse(dde, k=12), 12)
+
+
 def test_sparse_matrices_give_the_same_roots_and_find_the_zero_root():
     """Given as scipy.sparse (no LinearDDE), the consensus kernel is found by sparse inverse
     iteration: the same zero root multiplicity and semisimplicity, the same roots."""

@@ -40,6 +40,10 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--no-check", action="store_true", help="skip the cross-check")
     p.add_argument("--no-structure", action="store_true",
                    help="analyse the system whole (no block decomposition first)")
+    p.add_argument("--sparse", action="store_true",
+                   help="the sparse path for large unstructured systems: rightmost roots by "
+                        "shift-invert Arnoldi and the first crossing by a scan (uses --tau, "
+                        "--roots, --tau-max, --json only)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 
@@ -60,6 +64,11 @@ def run(args) -> int:
             raise SpecError(f"the file has no parameter {name!r} (its parameters: "
                             f"{', '.join(symbolic.parameters) or 'none'}; or give LO:HI to scale "
                             "all coupling weights)", key="--gain-range")
+    if args.sparse:
+        from ..sparse_margin import exact_sparse
+        result = exact_sparse(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max)
+        emit(result, args)
+        return EXIT_OK if result.ok else EXIT_NEGATIVE
     bar = progress(args, "exact")
     try:
         result = exact(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max, pade=args.pade,
