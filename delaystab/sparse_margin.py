@@ -88,7 +88,7 @@ def delay_margin_sparse(dde, tau_max: float, step: float | None = None, max_step
 
         def spectrum(r):
             scanned[0] += 1
-            sp0 = _rightmost(S.with_taus(r * c), 2, 0.0, nev, MAX_SHIFTS)
+            sp0 = _rightmost(S.with_taus(r * c), None, 0.0, nev, MAX_SHIFTS)   # roots right of 0
             unstable = sp0.zero_root_semisimple is False or sp0.spectral_abscissa > -tol
             if not unstable and sp0.complete_above > 0:
                 raise Undecided(r)
@@ -118,7 +118,8 @@ def _scan(S, c, r_max, h, tol, spectrum, result):
             lo, sp_lo = hi, sp_hi
             continue
         for _ in range(60):                 # the crossing in (lo, hi]
-            a_lo, a_hi = sp_lo.spectral_abscissa, max(sp_hi.spectral_abscissa, 0.0)
+            a_lo = min(sp_lo.spectral_abscissa if sp_lo.roots.size else sp_lo.complete_above, -tol)
+            a_hi = max(sp_hi.spectral_abscissa, 0.0)
             r0 = lo + (hi - lo) * (-a_lo / (a_hi - a_lo) if a_hi > a_lo else 1.0)
             best = None
             for s, v in zip(sp_hi.roots, sp_hi.vectors):

@@ -296,7 +296,7 @@ def rightmost_roots_sparse(dde, k: int = 6, taus=None, complete_to: float = -mat
 
     ``dde``: a `LinearDDE`, or (A, [(B, tau), ...]) with dense or scipy.sparse matrices.
     ``complete_to``: sweep at least down to this real part [1/s] (0: enough to decide
-    stability). ``complete_above`` in the result: every root right of it was found (up to
+    stability); ``k=None``: every root right of ``complete_to`` (finite), however many. ``complete_above`` in the result: every root right of it was found (up to
     ARPACK's convergence; +inf when the shift budget ran out before any column was covered).
     One BLAS thread, as `spectrum.rightmost_roots`."""
     with threadpool_limits(limits=1, user_api="blas"):
@@ -352,6 +352,8 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
     while True:
         while True:                            # a narrower column if its M would be too large
             x_left = edge - width
+            if edge > complete_to >= x_left:   # the last column ends just past complete_to
+                x_left = complete_to - 1e-3 * width
             M = 0 if tau_max == 0 else int(math.ceil(1.05 * S.bound(x_left, "abs") * tau_max)) + 2
             if M <= MAX_NODES or width < 1e-3 / tau_max:
                 break
@@ -385,8 +387,8 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
         if exhausted:
             break
         edge = x_left
-        if count_right(max(edge, unresolved)) >= k and (edge <= complete_to or
-                                                          not math.isfinite(complete_to)):
+        enough = k is None or count_right(max(edge, unresolved)) >= k
+        if enough and (edge <= complete_to or not math.isfinite(complete_to)):
             break
         if M == 0 and (count_right(-math.inf) >= S.n - S.c or edge < -S.scale):
             edge = -math.inf                   # no delay: every eigenvalue found (all have
@@ -395,6 +397,8 @@ def _rightmost(S: SparseSystem, k, complete_to, nev, max_shifts) -> SparseSpectr
         # most a factor e from one column to the next
         width = max(width, min(S.bound(edge, "im") / 4, cap))
     found.sort(key=lambda t: (-t[0].real, abs(t[0].imag)))
+    if k is None:                              # every root right of the covered edge
+        k = count_right(max(edge, unresolved))
     roots = []
     for s, res, v in found:
         roots.append((s, res, v))
