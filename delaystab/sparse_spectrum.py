@@ -296,8 +296,9 @@ def rightmost_roots_sparse(dde, k: int = 6, taus=None, complete_to: float = -mat
 
     ``dde``: a `LinearDDE`, or (A, [(B, tau), ...]) with dense or scipy.sparse matrices.
     ``complete_to``: sweep at least down to this real part [1/s] (0: enough to decide
-    stability); ``k=None``: every root right of ``complete_to`` (finite), however many. ``complete_above`` in the result: every root right of it was found (up to
-    ARPACK's convergence; +inf when the shift budget ran out before any column was covered).
+    stability); ``k=None``: every root right of ``complete_to`` (finite), however many.
+    ``complete_above`` in the result: every root right of it was found (up to ARPACK's
+    convergence; +inf when the shift budget ran out before any column was covered).
     One BLAS thread, as `spectrum.rightmost_roots`."""
     with threadpool_limits(limits=1, user_api="blas"):
         return _rightmost(SparseSystem(dde, taus), k, complete_to, nev, max_shifts)

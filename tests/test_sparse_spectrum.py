@@ -183,6 +183,19 @@ def test_margins_agree_with_the_dense_path(name):
     assert m.to_json()["margin"] == m.margin
 
 
+def test_consensus_margin_of_the_self_delayed_network():
+    """x' = -L x(t - tau), L the matrix-weighted Laplacian of the non-regular graph (zero
+    root of multiplicity 2 for every delay): consensus iff tau < pi / (2 lambda_max(L))
+    (Olfati-Saber & Murray 2004), the zero root left out of the abscissa."""
+    L = laplacian(5, EDGES, 2, seed=4)
+    dde = LinearDDE.from_matrices(np.zeros_like(L), [(-L, 0.05)])
+    expected = math.pi / (2 * np.linalg.eigvalsh(L).max())
+    m = delay_margin_sparse(dde, tau_max=1.0)
+    assert dde.consensus_dimension == 2 and m.stable_at_zero
+    assert abs(m.margin - expected) <= 1e-9 * expected
+    assert abs(m.omega - np.linalg.eigvalsh(L).max()) <= 1e-9 * m.omega
+
+
 def test_unstable_without_delay_and_no_crossing_before_tau_max():
     unstable = LinearDDE.from_matrices([[0.5]], [([[-0.2]], 1.0)])
     m = delay_margin_sparse(unstable, tau_max=5.0)
