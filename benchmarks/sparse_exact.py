@@ -14,13 +14,29 @@ matrices, the dense one the `LinearDDE` of the same matrices.
 For each P: the k = 6 rightmost roots at tau and the margin, sparse (margin scanned up to
 ``--tau-max``) and dense (``crossings.delay_margin``, check=False; in a child process killed
 after ``--budget`` seconds); wall seconds, dense / sparse, and the relative differences of
-the margins and of the rightmost roots.
+the margins and of the rightmost roots; ``complete >``: the sparse roots' `complete_above`
+(every root right of it was found; a positive value means the sweep did not establish the
+list's completeness).
 
 Run:  python benchmarks/sparse_exact.py [--sizes 8 32 100 300] [--budget 300] [--tau-max 1]
 
-Measured 2026-12-18 on the 2-core machine (shared; wall seconds, in-process):
+Measured 2026-12-18 on the 2-core machine, shared with other jobs (load average about 4
+during the last row); wall seconds in-process, sparse = k = 6 roots + margin, dense =
+rightmost_roots + delay_margin(check=False):
 
-  (filled in below by the run)
+  python benchmarks/sparse_exact.py --sizes 8 32 100 --budget 300
+  network    states  sparse s shifts   dense s    d/s     margin [s]     omega margin diff roots diff
+  path-8         24       1.2     12       0.4   0.37   0.2129033643    7.6627     0.0e+00    9.7e-16
+  path-32        96       4.6     14      10.8   2.36   0.1847323328    8.7515     0.0e+00    4.9e-16
+  path-100      300      22.3     31     289.2  12.98   0.1823655319    8.8487     0.0e+00    6.0e-16
+
+  python benchmarks/sparse_exact.py --sizes 300 --budget 300
+  path-300      900     173.4     42     > 300      -   0.1696151776    9.5011           -          -
+
+(shifts: those of the roots at tau = 0.1 s; the margin's spectra use their own.) The dense
+path's collocation matrix has N (M + 1) rows with M >= 10, an O((11 N)^3) eigenvalue
+problem (about 3,300 rows at N = 300), and its crossing sweep an N x N eigenproblem per
+phase point; the sparse path factors one N x N sparse matrix per shift.
 """
 
 from __future__ import annotations
@@ -95,7 +111,8 @@ def main(argv=None):
     ap.add_argument("--tau-max", type=float, default=1.0, help="sparse margin scanned up to [s]")
     args = ap.parse_args(argv)
     print(f"{'network':<10} {'states':>6} {'sparse s':>9} {'shifts':>6} {'dense s':>9} "
-          f"{'d/s':>6} {'margin [s]':>14} {'omega':>9} {'margin diff':>11} {'roots diff':>10}")
+          f"{'d/s':>6} {'margin [s]':>14} {'omega':>9} {'margin diff':>11} {'roots diff':>10} "
+          f"{'complete >':>10}")
     for P in args.sizes:
         A, B = network(P)
         t0 = time.perf_counter()
@@ -114,7 +131,8 @@ def main(argv=None):
             a, b = sorted_roots(droots), sorted_roots(spec.roots)
             rdiff = f"{np.max(np.abs(a - b) / np.abs(a)):.1e}" if len(a) == len(b) else "count"
         print(f"{'path-' + str(P):<10} {3 * P:>6} {ts:>9.1f} {spec.shifts:>6} {dd:>9} {ratio:>6} "
-              f"{m.margin:>14.10g} {m.omega:>9.5g} {mdiff:>11} {rdiff:>10}", flush=True)
+              f"{m.margin:>14.10g} {m.omega:>9.5g} {mdiff:>11} {rdiff:>10} "
+              f"{spec.complete_above:>10.4g}", flush=True)
 
 
 if __name__ == "__main__":

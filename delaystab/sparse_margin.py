@@ -66,9 +66,9 @@ def delay_margin_sparse(dde, tau_max: float, step: float | None = None, max_step
 
     What the scan may miss: a root that enters the right half-plane and leaves it again
     within one step (a window narrower than h), and a touch of the axis without crossing.
-    The step: h = pi / (4 rho c_max), rho = ||A|| + sum ||B_k|| >= |omega| of any crossing, so
-    the delay phase omega r c_k of every possible crossing advances by at most pi/4 per step
-    (a heuristic, not a proof); at most ``max_steps`` steps (h grows if needed); or ``step``
+    The step: h = pi / (4 rho c_max), rho = max(1, ||A|| + sum ||B_k||) >= |omega| of any
+    crossing, so the delay phase omega r c_k of every possible crossing advances by at most
+    pi/4 per step (a heuristic, not a proof); at most ``max_steps`` steps (h grows if needed); or ``step``
     as given. Not stable at r = 0 (a root right of or on the axis without delay, or a
     non-semisimple zero root): margin 0. Roots through s = 0 (a consensus mode changing
     multiplicity) are not solved for (omega = 0 is returned from the bracket's end)."""
@@ -95,8 +95,9 @@ def delay_margin_sparse(dde, tau_max: float, step: float | None = None, max_step
             return sp0, unstable
 
         def result(r, omega=None, res=None, undecided=None):
-            return SparseMargin(tuple(float(x) for x in S.taus), undecided is not None or r is None
-                                or r > 0, None if r is None else float(r * c.max()),
+            stable0 = (r is None or r > 0) and undecided != 0.0
+            return SparseMargin(tuple(float(x) for x in S.taus), stable0,
+                                None if r is None else float(r * c.max()),
                                 None if r is None else float(r), omega, res, float(tau_max),
                                 float(h), scanned[0], time.perf_counter() - t0, undecided)
 

@@ -1,5 +1,5 @@
-"""Rightmost characteristic roots and the delay margin of x' = A x + sum_k B_k x(t - tau_k)
-for large systems without exploitable structure, without forming the dense generator.
+"""Rightmost characteristic roots of x' = A x + sum_k B_k x(t - tau_k) for large systems
+without exploitable structure, without forming the dense generator (issue 14, item 3a).
 
 Roots. The Chebyshev collocation matrix G_M of the infinitesimal generator (Breda, Maset &
 Vermiglio, SIAM J. Sci. Comput. 27, 2005; `delaystab.spectrum.generator_matrix`, state
@@ -31,7 +31,16 @@ eigenvalues of G_M nearest to it, and the cell is covered when the disc reaching
 farthest of them contains it (else it is split in four). The sweep stops when k roots lie
 right of the covered edge (and that edge is at most ``complete_to``): every eigenvalue of
 G_M in the swept box was then returned, up to ARPACK's convergence (not a certificate).
-Each column uses M = `spectrum.nodes_for` its left edge, so its box is in the trusted disc.
+Columns are at most 1/tau_max wide [1/s]; each uses M = ceil(1.05 rho(x) tau_max) + 2
+collocation intervals at its left edge x (rho = `spectrum.root_modulus_bound`, the rule
+of `spectrum.nodes_for`), so the roots in its box are in the trusted disc |s| <= M / tau_max.
+
+Limits. A cell is covered only when at most 4 ``nev`` eigenvalues of G_M lie nearer its
+centre than its corners, after at most `MAX_DEPTH` splits, within `MAX_SHIFTS` shifts. A
+dense cluster at a column's left edge (the hundreds of slow, nearly real roots of a large
+network) stops the sweep there: ``complete_above`` is then that column's right edge, which
+may be positive (no completeness established; the listed roots are still exact roots, with
+their residuals). Measured in `benchmarks/sparse_exact.py`.
 
 Every Ritz value is polished by Newton's method on the exact Delta(s) v = 0, c^H v = 1 (the
 iteration of `spectrum.polish`, with sparse LU of the bordered matrix) and kept when the
