@@ -20,18 +20,24 @@ list's completeness).
 
 Run:  python benchmarks/sparse_exact.py [--sizes 8 32 100 300] [--budget 300] [--tau-max 1]
 
-Measured 2026-12-18 on the 2-core machine, shared with other jobs (load average about 4
-during the last row); wall seconds in-process, sparse = k = 6 roots + margin, dense =
-rightmost_roots + delay_margin(check=False):
+Measured 2026-12-18 on the 2-core machine, shared with other jobs (load average about 4);
+wall seconds in-process, sparse = k = 6 roots + margin, dense = rightmost_roots +
+delay_margin(check=False), one run:
 
-  python benchmarks/sparse_exact.py --sizes 8 32 100 --budget 300
-  network    states  sparse s shifts   dense s    d/s     margin [s]     omega margin diff roots diff
-  path-8         24       1.2     12       0.4   0.37   0.2129033643    7.6627     0.0e+00    9.7e-16
-  path-32        96       4.6     14      10.8   2.36   0.1847323328    8.7515     0.0e+00    4.9e-16
-  path-100      300      22.3     31     289.2  12.98   0.1823655319    8.8487     0.0e+00    6.0e-16
+  python benchmarks/sparse_exact.py --sizes 8 32 100 300 --budget 300
+  network    states  sparse s shifts   dense s    d/s     margin [s]     omega margin diff roots diff complete >
+  path-8         24       1.0     12       0.4   0.42   0.2129033643    7.6627     0.0e+00    9.7e-16     -1.748
+  path-32        96       4.8     14      10.7   2.24   0.1847323328    8.7515     0.0e+00    4.9e-16    -0.4662
+  path-100      300      23.8     31     252.4  10.60   0.1823655319    8.8487     0.0e+00    6.0e-16    -0.3978
+  path-300      900     137.8     43     > 300      -   0.1696151776    9.5011           -          -     0.3633
 
-  python benchmarks/sparse_exact.py --sizes 300 --budget 300
-  path-300      900     173.4     42     > 300      -   0.1696151776    9.5011           -          -
+At 900 states the margin is decided (its spectra need only the right half-plane) but the
+six rightmost roots are not established complete (complete > 0.36): they sit at the right
+end of a dense cluster of slow real roots (at 300 states the six lie in [-0.397, -0.356]),
+and the sweep column reaching into it was not covered by discs of at most 48 eigenvalues
+at 4 splits (`delaystab.sparse_spectrum`, "Limits"); the listed roots are exact roots
+(residuals below 1e-11) all the same, but maybe not the six rightmost.
+Nothing compares them at that size: the dense path did not finish within 300 s.
 
 (shifts: those of the roots at tau = 0.1 s; the margin's spectra use their own.) The dense
 path's collocation matrix has N (M + 1) rows with M >= 10, an O((11 N)^3) eigenvalue
