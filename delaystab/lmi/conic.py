@@ -32,6 +32,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..kernel.program import Program, role_points
+from . import sparsity
 
 __all__ = ["ConicProblem", "compile_conic", "svec", "smat", "STATUS_MAP"]
 
@@ -142,7 +143,7 @@ def _constant_svec(term):
 class _BlockMap:
     """svec(M) = sum_p c_p (G_p x + g_p) for one block: G_p as triplets, g_p dense."""
 
-    def __init__(self, block, columns, coords):
+    def __init__(self, block, columns, coords, masks=None):
         m = block.size
         self.size = m
         self.sense = block.sense
@@ -154,7 +155,12 @@ class _BlockMap:
             if term.var is None:
                 self.const[term.power] += _constant_svec(term)
                 continue
-            t = _term_triplets(term, m, coords[term.var], columns[term.var])
+            mask = None if masks is None else masks[term.var]
+            if mask is None:
+                t = _term_triplets(term, m, coords[term.var], columns[term.var])
+            else:                              # a restricted variable: its pattern's entries
+                t = sparsity.term_triplets(term, m, masks.var(term.var), mask,
+                                           columns[term.var])
             if t is not None:
                 for acc, arr in zip(parts[term.power], t):
                     acc.append(arr)
@@ -179,13 +185,16 @@ class ConicProblem:
     (float or None) and ``values`` (name -> matrix, or (index, name) -> matrix for a list;
     None when the solver has no solution)."""
 
-    def __init__(self, programs, npoints: int, keyed: bool):
+    def __init__(self, programs, npoints: int, keyed: bool, patterns=None):
         self.programs = programs
         self.npoints = npoints
         self.keyed = keyed
-        # the decision vector: the variables that appear in a block, then t
+        # the decision vector: the variables that appear in a block, then t (with a
+        # pattern, `delaystab.lmi.sparsity`: only their coordinates inside it, ``_keep``)
         columns, coords, self._vars = {}, {}, []
         offset = 0
+        pmasks = sparsity.masks(programs, patterns) if patterns is not None else None
+        keep = []
         for k, program in enumerate(programs):
             used = {t.var for b in program.blocks for t in b.terms if t.var is not None}
             cols_k, coords_k = {}, {}
@@ -195,13 +204,16 @@ class ConicProblem:
                     coords_k[v.name] = _var_coords(v)
                     self._vars.append((k, v, offset))
                     offset += _dim(v)
+                    keep.append(sparsity.free_coordinates(v, None if pmasks is None
+                                                          else pmasks[k][v.name]))
                 else:
                     self._vars.append((k, v, None))
             columns[k], coords[k] = cols_k, coords_k
         self.t_index = offset
-        self.n = offset + 1
-        maps = [(k, _BlockMap(b, columns[k], coords[k])) for k, program in enumerate(programs)
-                for b in program.blocks]
+        self._keep = np.concatenate(keep + [np.ones(1, bool)])
+        maps = [(k, _BlockMap(b, columns[k], coords[k],
+                              None if pmasks is None else _Masks(pmasks[k], program)))
+                for k, program in enumerate(programs) for b in program.blocks]
         # rows: the trace row (zero cone), then one cone per block instance
         rows, cols, vals, facs = [], [], [], []   # facs: the factor index of each entry
         self._consts = []                         # (row slice start, block map, point, sign)
@@ -246,6 +258,13 @@ class ConicProblem:
             vals.append(np.concatenate(trace_v))
             facs.append(np.concatenate(trace_f))
         rows, cols = np.concatenate(rows).astype(np.int64), np.concatenate(cols).astype(np.int64)
+        # the decision vector's coordinates outside a pattern dropped (none reached by the
+        # restricted maps; without a pattern every coordinate is kept)
+        if not self._keep[cols].all():
+            raise AssertionError("internal: a block reaches a coordinate outside the pattern")
+        cols = (np.cumsum(self._keep) - 1)[cols]
+        self.n = int(self._keep.sum())
+        self.t_index = self.n - 1
         self._vals = np.concatenate(vals)
         self._facs = np.concatenate(facs).astype(np.int64)
         # the fixed sparsity pattern and where each triplet lands in its data
@@ -313,8 +332,9 @@ class ConicProblem:
         self.solution = sol
         self.status = STATUS_MAP.get(str(sol.status), "solver_error")
         if self.status in SOLUTION_PRESENT:
-            x = np.asarray(sol.x)
-            self.margin = float(x[self.t_index])
+            x = np.zeros(len(self._keep))
+            x[self._keep] = np.asarray(sol.x)
+            self.margin = float(x[-1])
             self.values = {}
             for k, v, off in self._vars:
                 if off is None:
@@ -330,10 +350,23 @@ class ConicProblem:
         return self.status
 
 
-def compile_conic(program, npoints: int) -> ConicProblem:
+def compile_conic(program, npoints: int, sparsity=None) -> ConicProblem:
     """The margin problem of ``program`` (a `Program` built with `FloatOps`, or a list of
     them sharing one margin, their variables keyed (index, name)) at ``npoints`` factors.
-    The gain objective is `delaystab.lmi.criterion.compile_problem`'s (through cvxpy)."""
+    The gain objective is `delaystab.lmi.criterion.compile_problem`'s (through cvxpy).
+    ``sparsity``: a pattern of the decision matrices (`delaystab.lmi.sparsity.AgentBlocks`):
+    only their entries inside it are decision variables, the others are 0."""
     if isinstance(program, Program):
-        return ConicProblem([program], npoints, keyed=False)
-    return ConicProblem(list(program), npoints, keyed=True)
+        return ConicProblem([program], npoints, keyed=False, patterns=sparsity)
+    return ConicProblem(list(program), npoints, keyed=True, patterns=sparsity)
+
+
+class _Masks(dict):
+    """A programme's {name: mask or None}, with its `Var` by name (`_BlockMap`)."""
+
+    def __init__(self, masks, program):
+        super().__init__(masks)
+        self._vars = {v.name: v for v in program.variables}
+
+    def var(self, name):
+        return self._vars[name]

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..kernel.program import Block, Program, Term, Var, evaluate_blocks, role_points
 from .ops import BallOps, FloatOps
+from .sparsity import free_variable, masks
 
 __all__ = ["Block", "Program", "Term", "Var", "evaluate_blocks", "compile_problem", "build",
            "CompiledProblem", "GAIN_STRICTNESS"]
@@ -65,7 +66,8 @@ class CompiledProblem:
 GAIN_STRICTNESS = 1e-7
 
 
-def compile_problem(program, npoints: int, objective: str = "margin") -> CompiledProblem:
+def compile_problem(program, npoints: int, objective: str = "margin",
+                    sparsity=None) -> CompiledProblem:
     """The cvxpy problem of ``program`` (built with `FloatOps`) at ``npoints`` factors (the
     last is the largest). Set the factors with `CompiledProblem.set_points`.
 
@@ -75,15 +77,22 @@ def compile_problem(program, npoints: int, objective: str = "margin") -> Compile
     strictly feasible; its variables are keyed (index, name).
 
     ``objective="gain"``: minimise the decision variable g (an L2 gain squared) with every
-    negative block <= -eps I and positive block >= eps I instead of the margin."""
+    negative block <= -eps I and positive block >= eps I instead of the margin.
+
+    ``sparsity``: a pattern of the decision matrices (`delaystab.lmi.sparsity.AgentBlocks`):
+    each restricted variable is built from its free entries (``variables`` then holds
+    expressions, their ``value`` zero outside the pattern)."""
     programs = [program] if isinstance(program, Program) else list(program)
     keyed = not isinstance(program, Program)
     X = {}
-    for i, prog in enumerate(programs):
+    for i, (prog, pmasks) in enumerate(zip(programs, masks(programs, sparsity))):
         for v in prog.variables:
             key = (i, v.name) if keyed else v.name
-            X[key] = cp.Variable((v.size, v.size), symmetric=v.symmetric,
-                                 name=f"{v.name}_{i}" if keyed else v.name)
+            name = f"{v.name}_{i}" if keyed else v.name
+            if pmasks[v.name] is not None:
+                X[key] = free_variable(cp, v, pmasks[v.name], name)
+            else:
+                X[key] = cp.Variable((v.size, v.size), symmetric=v.symmetric, name=name)
     t = cp.Variable(name="margin")
     factors = [{1: cp.Parameter(nonneg=True), 2: cp.Parameter(nonneg=True),
                 -1: cp.Parameter(nonneg=True)} for _ in range(npoints)]

@@ -166,6 +166,12 @@ class Certifier:
     ``objective``: ``margin`` (the default: strict feasibility, the margin t < 0) or ``gain``
     (the smallest gain g of an ``l2`` program, `criterion.compile_problem`; the proof is of g
     raised by the first of `GAIN_SLACK` that proves, and the attempt's ``values`` hold that g).
+
+    ``sparsity``: a pattern of the decision matrices (`delaystab.lmi.sparsity.AgentBlocks`)
+    imposed on the solving side only (the proof is the criterion's own, of the returned full
+    matrices with their zeros). With a pattern, ``auto`` solves with Clarabel, called
+    directly at every size (its chordal decomposition splits the sparse cones; the direct
+    form is assembled from the nonzeros, `sparsity.term_triplets`).
     """
 
     system: object
@@ -175,6 +181,7 @@ class Certifier:
     params: dict = field(default_factory=dict)
     solves: int = 0
     objective: str = "margin"
+    sparsity: object = None
 
     def __post_init__(self):
         self.float_program = self.builder(self.system, FloatOps(), **self.params)
@@ -190,7 +197,8 @@ class Certifier:
         progs = programs if isinstance(programs, list) else [programs]
         rows = self._rows = max(b.size for p in progs for b in p.blocks)
         if self.solver == "auto":
-            self.order = ["scs"] if rows >= AUTO_SCS_ROWS else ["clarabel"]
+            self.order = ["scs"] if rows >= AUTO_SCS_ROWS and self.sparsity is None \
+                else ["clarabel"]
         else:
             self.order = [self.solver]
 
@@ -199,10 +207,12 @@ class Certifier:
         programme handed to Clarabel directly (`delaystab.lmi.conic`, no cvxpy overhead);
         otherwise the cvxpy problem (for large programmes the solve dominates, and the direct
         form's assembly grows like rows^4 in memory)."""
-        direct = solver == "clarabel" and self.objective == "margin" and self._rows < CONIC_MAX_ROWS
+        direct = solver == "clarabel" and self.objective == "margin" and \
+            (self._rows < CONIC_MAX_ROWS or self.sparsity is not None)
         if direct not in self._compiled:
-            self._compiled[direct] = (compile_conic(self._programs, self.npoints) if direct else
-                                      compile_problem(self._programs, self.npoints, self.objective))
+            self._compiled[direct] = (
+                compile_conic(self._programs, self.npoints, self.sparsity) if direct else
+                compile_problem(self._programs, self.npoints, self.objective, self.sparsity))
         return self._compiled[direct]
 
     @property
