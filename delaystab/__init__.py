@@ -76,7 +76,8 @@ def exact(dde, *, tau=None, roots=10, tau_max=None, pade=False, gains=False, met
 
 
 def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rtol=1e-6,
-            decay=None, rate="file", l2=False, progress=None, exact=None, structure=True):
+            decay=None, rate="file", l2=False, progress=None, exact=None, structure=True,
+            sparsity=None):
     """Lyapunov–Krasovskii certificates of the delay margin beside the exact margin: what
     ``delaystab certify`` prints (cvxpy is imported on first use).
 
@@ -106,11 +107,14 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
         of computing the exact stability set again (default None).
     structure: solve a system that decomposes into independent blocks block by block (default
         True; the certificates prove the whole system either way, `delaystab.lmi.blocks`).
+    sparsity: ``"agent"``: the decision matrices of the range and point rows restricted to
+        one block per agent (a network file's full state, one criterion in ``methods``;
+        sound, more conservative, scales with the graph: `delaystab.lmi.sparsity`).
     """
     from .lmi import certify as run
     return run(source, methods=methods, kinds=kinds, solver=solver, tau_max=tau_max,
                rtol=rtol, decay=decay, rate=rate, l2=l2, progress=progress, exact=exact,
-               structure=structure)
+               structure=structure, sparsity=sparsity)
 
 
 def verify(certificate):

@@ -54,6 +54,10 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--no-structure", action="store_true",
                    help="solve the system whole (no block-by-block solve of a system that "
                         "decomposes; the certificates are of the whole system either way)")
+    p.add_argument("--sparsity", choices=["agent"],
+                   help="restrict the decision matrices to one block per agent (with --method: "
+                        "the network's full state; sound, more conservative, and the solver "
+                        "decomposes the matrix inequalities along the graph: large networks)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 
@@ -95,7 +99,8 @@ def run(args) -> int:
     try:
         report = certify(symbolic, methods=methods, kinds=kinds, solver=args.solver,
                          tau_max=args.tau_max, rate=rate, decay=args.decay, l2=args.l2,
-                         progress=bar, structure=not args.no_structure)
+                         progress=bar, structure=not args.no_structure,
+                         sparsity=args.sparsity)
     finally:
         closing(bar)
     if args.out:

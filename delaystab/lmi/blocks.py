@@ -149,11 +149,15 @@ def largest_block(system: CertSystem) -> CertSystem:
 
 
 def certifier(system, build, npoints: int, solver: str = "auto", params=None,
-              objective: str = "margin"):
+              objective: str = "margin", sparsity=None):
     """A `BlockCertifier` when ``system`` decomposes and the criterion's decision matrices
     all act on stacked copies of the state (and the objective is the margin), else a
-    `search.Certifier`."""
+    `search.Certifier`. ``sparsity`` (a pattern of the decision matrices in the system's own
+    coordinates, `delaystab.lmi.sparsity`): always a `search.Certifier` with it."""
     params = params or {}
+    if sparsity is not None:
+        return Certifier(system, build, npoints, solver, params, objective=objective,
+                         sparsity=sparsity)
     plan = plan_of(system) if _STRUCTURE.get() and objective == "margin" \
         and not params.get("l2") else None
     if plan is not None:

@@ -333,7 +333,7 @@ def _embedded(cert, method, order, start):
 
 
 def search_window(system, method, order, kind, exact, cap, solver, rtol, window=None,
-                  ends=None, start=None):
+                  ends=None, start=None, sparsity=None):
     """The best certificate of one criterion and kind inside one exact stability window of
     ray factors (default: the nominal delay's, `home_window`). ``kind``: ``range`` or
     ``point``. For a point in a window away from 0, returns (the point row, the row of the
@@ -345,7 +345,9 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
     to the largest point lowered by rtol (a piece ending at a criterion's limit has no
     width), by two-point pieces (`delaystab.lmi.covering.cover`). ``start``: a lower
     Bessel–Legendre order's point certificate in the window, embedded to start the point
-    search from (a higher order certifies at least as much, `delaystab.lmi.hierarchy`)."""
+    search from (a higher order certifies at least as much, `delaystab.lmi.hierarchy`).
+    ``sparsity``: the decision matrices restricted to a pattern (`delaystab.lmi.sparsity`;
+    the row is labelled with it)."""
     claim = ClaimKind(kind)
     t0 = time.perf_counter()
     params = {} if order is None else {"order": order}
@@ -359,12 +361,14 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
     c_max = float(system.tau_max)
     shown = (lo_bound * c_max, None if hi_bound is None else hi_bound * c_max)
 
+    tag = None if sparsity is None else sparsity.label
+
     def row(*args, claim=claim, **kw):
-        return Row(method, order, claim, *args, window=shown, **kw)
+        return Row(method, order, claim, *args, window=shown, sparsity=tag, **kw)
     top = cap if hi_bound is None else hi_bound
     label = f"{method}{'' if order is None else f' N={order}'}"
-    point = certifier(system, build, 1, solver, params) if kind == "point" or ends is None \
-        else None
+    point = certifier(system, build, 1, solver, params, sparsity=sparsity) \
+        if kind == "point" or ends is None else None
     if kind == "point":
         best, low = _point_search(point, lo_bound, top, hi_bound is not None, rtol,
                                   _embedded(point, method, order, start))
@@ -406,7 +410,7 @@ def search_window(system, method, order, kind, exact, cap, solver, rtol, window=
     capped = hi_bound is None and float(largest_r) >= top * (1 - 1e-6)
     hi = Fraction(largest_r) if capped else rational(float(largest_r) * (1 - rtol))
     lo = Fraction(0) if lo_bound == 0 else rational_up(float(lowest) * (1 + rtol))
-    two = certifier(system, build, 2, solver, params)
+    two = certifier(system, build, 2, solver, params, sparsity=sparsity)
     pieces = cover(two, lo, hi, (lo_bound > 0, not capped), rtol)[0] if lo < hi else []
     solves = two.solves + point_solves
     pieces = [Piece(p.points, p.values, p.margin, p.solver) for p in pieces]

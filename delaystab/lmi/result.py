@@ -60,8 +60,10 @@ class ClaimKind(str, Enum):
         return self.value
 
 
-def row_label(method: str, order: int | None) -> str:
-    """A criterion's name as printed."""
+def row_label(method: str, order: int | None, sparsity: str | None = None) -> str:
+    """A criterion's name as printed (with its decision matrices' pattern, if any)."""
+    if sparsity is not None:
+        return f"{row_label(method, order)} ({sparsity}-sparse)"
     if method.startswith("tv-"):
         return {"tv-jensen": "Jensen + RCC", "tv-wirtinger": "Wirtinger + RCC",
                 "tv-wirtinger-split": "Wirtinger + RCC, split"}[method]
@@ -103,6 +105,8 @@ class Row:
     #: a ``lowest-point`` row's own delay, or on a point row the lower end of the range
     #: certificate that proves it (rounded up, still inside the range); None otherwise
     lowest: str | None = None
+    #: the decision matrices' pattern (`delaystab.lmi.sparsity`, e.g. ``agent``), if any
+    sparsity: str | None = None
 
     @property
     def kind(self) -> str:
@@ -111,7 +115,7 @@ class Row:
 
     @property
     def label(self) -> str:
-        return row_label(self.method, self.order)
+        return row_label(self.method, self.order, self.sparsity)
 
     @property
     def tau_certified(self) -> float | None:
@@ -146,7 +150,8 @@ class Row:
                 "applies_to_file": self.applies,
                 "window": None if self.window is None else list(self.window),
                 "decay": self.decay, "verified": c is not None and c.verified,
-                "seconds": self.seconds, "solves": self.solves, "note": self.note})
+                "seconds": self.seconds, "solves": self.solves, "note": self.note,
+                **({} if self.sparsity is None else {"sparsity": self.sparsity})})
 
 
 @dataclass(frozen=True, eq=False)

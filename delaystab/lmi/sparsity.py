@@ -151,3 +151,39 @@ def free_variable(cp, var, mask, name):
     S = sp.csc_matrix((np.ones(len(rows)), (rows, cols)), shape=(n * n, len(i)))
     v = cp.Variable(len(i), name=name)
     return cp.reshape(S @ v, (n, n), order="F")
+
+
+def table_pattern(sparsity, source, system, methods, kinds, l2, decay):
+    """The `AgentBlocks` the table (`delaystab.lmi.table.certify`) restricts its range and
+    point rows to: ``sparsity`` given as one (checked against ``system``) or as ``"agent"``
+    (the agents and degrees of freedom of ``source``'s network file); None for None.
+
+    Refused (`SpecError`): without one criterion asked for (``methods``), with the
+    time-varying, L2-gain or decay claims (their searches are not restricted), and for a
+    system reduced to its disagreement (a consensus mode: its coordinates y, x = W y, mix
+    the agents, so the pattern would be an arbitrary restriction there)."""
+    from ..errors import SpecError
+    if sparsity is None:
+        return None
+    if sparsity == "agent":
+        spec = getattr(source, "spec", None)
+        if not hasattr(spec, "agents") or not hasattr(spec, "dof"):
+            raise SpecError("the agent pattern needs a network file (agents and dof)",
+                            key="--sparsity")
+        sparsity = AgentBlocks(len(spec.agents), int(spec.dof))
+    if not isinstance(sparsity, AgentBlocks):
+        raise SpecError(f"unknown sparsity {sparsity!r} (known: agent)", key="--sparsity")
+    if system.reduction != "none":
+        raise SpecError("the agent pattern applies to the full state; this system is "
+                        "certified in the coordinates of its disagreement (a consensus mode), "
+                        "which mix the agents", key="--sparsity")
+    if sparsity.n != system.n:
+        raise SpecError(f"{sparsity.agents} agents of {sparsity.states} states do not make "
+                        f"the system's {system.n} states", key="--sparsity")
+    if methods is None:
+        raise SpecError("applies to one criterion: give --method (and --order)",
+                        key="--sparsity")
+    if l2 or decay is not None or (kinds is not None and "time-varying" in kinds):
+        raise SpecError("applies to the range and point claims only (not --l2, --decay or "
+                        "time-varying)", key="--sparsity")
+    return sparsity

@@ -41,6 +41,7 @@ from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exa
                      time_varying_rows)
 from .result import (ClaimKind, ConsensusMode, CertifyResult, Row, home_window, row_label,
                      sound_intervals)
+from .sparsity import table_pattern
 from .search import AUTO_SCS_ROWS, RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
 from ..kernel import multiple_delay
 from .system import CertSystem, cert_system, consensus_block
@@ -72,7 +73,7 @@ MAX_OTHER_WINDOWS = 3
 def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
             rate="file", l2: bool = False, progress=None, exact=None,
-            structure: bool = True) -> CertifyResult:
+            structure: bool = True, sparsity=None) -> CertifyResult:
     """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
 
     Parameters
@@ -98,13 +99,17 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         no reduction to the disagreement, examined at least up to the search cap).
     structure: solve a system that decomposes block by block (`delaystab.lmi.blocks`; the
         certificates still prove the whole system); False: one programme for the whole.
+    sparsity: ``"agent"`` (or a `delaystab.lmi.sparsity.AgentBlocks`): the range and point
+        rows' decision matrices restricted to one block per agent (a network file's full
+        state; `delaystab.lmi.sparsity.table_pattern` says when it applies).
     """
     with structured(structure):
         return _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2,
-                        progress, exact)
+                        progress, exact, sparsity)
 
 
-def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, progress, exact):
+def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, progress, exact,
+             sparsity=None):
     t_start = time.perf_counter()
     explicit = explicit_consensus(source)
     try:
@@ -113,6 +118,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
         if explicit is None:
             raise
         return _lasalle_only(source, explicit, t_start)
+    sparsity = table_pattern(sparsity, source, system, methods, kinds, l2, decay)
     c_max = float(system.tau_max)
     if tau_max is None:
         tau_max = max(10.0, 10.0 * c_max)
@@ -130,7 +136,8 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
     skipped, tight = [], []
     rows = [] if explicit is None else [explicit]
     delay_dependent = [(m, o) for m, o in methods if m != "delay-independent"]
-    with_decay = bool(delay_dependent) and (decay is not None or exact.delay_independent)
+    with_decay = bool(delay_dependent) and (decay is not None or exact.delay_independent) \
+        and sparsity is None
     decay_note = None
     if with_decay and decay is None and len(system.delays) > 1:
         # the automatic decay rows: with several delays each search takes minutes
@@ -189,7 +196,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
                 finished.append(1)
                 tight.append(f"{row_label(method, order)} ({kind})")
         done = window_rows(system, method, order, asked, exact, cap, solver, rtol,
-                           start=lower_point(rows, method, order))
+                           start=lower_point(rows, method, order), sparsity=sparsity)
         monotone(done, rows, method, order)
         for kind in asked:
             add([done[kind]] + ([done["lowest"]] if kind == "point" and "lowest" in done else []))
@@ -203,7 +210,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
                          "not certify: Bessel-Legendre orders raised to "
                          f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while "
                          f"n (1 + K N) <= {ESCALATION_SIZE} for n states and K delays)")
-    add(_other_windows(system, rows, exact, cap, solver, rtol, kinds))
+    add(_other_windows(system, rows, exact, cap, solver, rtol, kinds, sparsity))
     # the L2 and decay rows are Bessel-Legendre's (the kernel checks those claims for the
     # Bessel-Legendre family only; the coupled criterion has no L2 variant)
     bl_like = [(m, o) for m, o in delay_dependent if m in ("jensen", "wirtinger", "bessel-legendre")]
@@ -297,7 +304,8 @@ def _escalate(system, exact, cap, solver, rtol, kinds) -> list[Row]:
     return out
 
 
-def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=None) -> dict:
+def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=None,
+                sparsity=None) -> dict:
     """{kind: row} of one criterion in the nominal delay's window for the kinds ``range``
     and ``point`` asked (and ``lowest``: the lowest point certificate's row, when there is
     one). The point search runs first, and the range is covered between the point limits
@@ -305,7 +313,7 @@ def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=No
     done = {}
     if "point" in kinds:
         row = search_window(system, method, order, "point", exact, cap, solver, rtol,
-                            start=start)
+                            start=start, sparsity=sparsity)
         if isinstance(row, tuple):
             row, done["lowest"] = row
         done["point"] = row
@@ -316,11 +324,11 @@ def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=No
             ends = (None if low is None else low.certificate.factors[0],
                     None if top is None else top.factors[1])
         done["range"] = search_window(system, method, order, "range", exact, cap, solver, rtol,
-                                      ends=ends)
+                                      ends=ends, sparsity=sparsity)
     return done
 
 
-def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
+def _other_windows(system, rows, exact, cap, solver, rtol, kinds, sparsity=None) -> list[Row]:
     """A range certificate inside each exact stability window other than the nominal
     delay's (at most `MAX_OTHER_WINDOWS`, nearest first), by the strongest delay-dependent
     criterion the table ran: the stability set is a union of windows, and each is certified
@@ -335,8 +343,8 @@ def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
     method, order = max(ran, key=lambda mo: (mo[0] == "bessel-legendre", mo[0] == "wirtinger",
                                              mo[1] or 0))
     windows.sort(key=lambda w: abs(w[0] - home[0]))
-    return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w)
-            for w in windows[:MAX_OTHER_WINDOWS]]
+    return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w,
+                          sparsity=sparsity) for w in windows[:MAX_OTHER_WINDOWS]]
 
 
 def default_methods(system: CertSystem):
