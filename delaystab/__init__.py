@@ -108,8 +108,9 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
     structure: solve a system that decomposes into independent blocks block by block (default
         True; the certificates prove the whole system either way, `delaystab.lmi.blocks`).
     sparsity: ``"agent"``: the decision matrices of the range and point rows restricted to
-        one block per agent (a network file's full state, one criterion in ``methods``;
-        sound, more conservative, scales with the graph: `delaystab.lmi.sparsity`).
+        one block per agent (``"neighbour"``: and the blocks of neighbouring agents), for a
+        network file's full state and one criterion in ``methods``; sound, more
+        conservative, scales with the graph (`delaystab.lmi.sparsity`).
     """
     from .lmi import certify as run
     return run(source, methods=methods, kinds=kinds, solver=solver, tau_max=tau_max,

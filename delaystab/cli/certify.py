@@ -54,10 +54,11 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--no-structure", action="store_true",
                    help="solve the system whole (no block-by-block solve of a system that "
                         "decomposes; the certificates are of the whole system either way)")
-    p.add_argument("--sparsity", choices=["agent"],
-                   help="restrict the decision matrices to one block per agent (with --method: "
-                        "the network's full state; sound, more conservative, and the solver "
-                        "decomposes the matrix inequalities along the graph: large networks)")
+    p.add_argument("--sparsity", choices=["agent", "neighbour"],
+                   help="restrict the decision matrices to one block per agent (agent), or to "
+                        "the blocks of an agent and its neighbours (neighbour), with --method, "
+                        "for a network's full state: sound, more conservative, and the solver "
+                        "decomposes the matrix inequalities along the graph (large networks)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 

@@ -39,14 +39,27 @@ SQRT2 = math.sqrt(2.0)
 @dataclass(frozen=True)
 class AgentBlocks:
     """The agent pattern of a state of ``agents`` agents with ``states`` states each,
-    agent-major."""
+    agent-major. ``neighbours`` (pairs of agent indices, the graph's edges): the
+    *neighbour* pattern, which also keeps the blocks X[(a,i,.),(b,j,.)] of neighbouring
+    agents i ~ j (tighter; the blocks then have the sparsity of the graph's cube)."""
 
     agents: int
     states: int
+    neighbours: tuple | None = None
 
     def __post_init__(self):
         if self.agents < 1 or self.states < 1:
             raise ValueError("agents and states per agent must be positive")
+        if self.neighbours is not None and not all(
+                0 <= i < self.agents and 0 <= j < self.agents for i, j in self.neighbours):
+            raise ValueError("a neighbour pair outside the agents")
+
+    def agent_graph(self) -> np.ndarray:
+        """The agents' boolean pattern: the identity (agent), with the edges (neighbour)."""
+        G = np.eye(self.agents, dtype=bool)
+        for i, j in self.neighbours or ():
+            G[i, j] = G[j, i] = True
+        return G
 
     @property
     def n(self) -> int:
@@ -59,12 +72,12 @@ class AgentBlocks:
         if size % self.n:
             return None
         m = size // self.n
-        agent = np.kron(np.eye(self.agents, dtype=bool), np.ones((self.states,) * 2, bool))
+        agent = np.kron(self.agent_graph(), np.ones((self.states,) * 2, bool))
         return np.kron(np.ones((m, m), bool), agent)
 
     @property
     def label(self) -> str:
-        return "agent"
+        return "agent" if self.neighbours is None else "neighbour"
 
 
 def masks(programs, pattern) -> list[dict]:
@@ -156,7 +169,8 @@ def free_variable(cp, var, mask, name):
 def table_pattern(sparsity, source, system, methods, kinds, l2, decay):
     """The `AgentBlocks` the table (`delaystab.lmi.table.certify`) restricts its range and
     point rows to: ``sparsity`` given as one (checked against ``system``) or as ``"agent"``
-    (the agents and degrees of freedom of ``source``'s network file); None for None.
+    or ``"neighbour"`` (the agents, degrees of freedom and edges of ``source``'s network
+    file); None for None.
 
     Refused (`SpecError`): without one criterion asked for (``methods``), with the
     time-varying, L2-gain or decay claims (their searches are not restricted), and for a
@@ -165,14 +179,18 @@ def table_pattern(sparsity, source, system, methods, kinds, l2, decay):
     from ..errors import SpecError
     if sparsity is None:
         return None
-    if sparsity == "agent":
+    if sparsity in ("agent", "neighbour"):
         spec = getattr(source, "spec", None)
-        if not hasattr(spec, "agents") or not hasattr(spec, "dof"):
-            raise SpecError("the agent pattern needs a network file (agents and dof)",
+        if not all(hasattr(spec, k) for k in ("agents", "dof", "edges")):
+            raise SpecError(f"the {sparsity} pattern needs a network file (agents and dof)",
                             key="--sparsity")
-        sparsity = AgentBlocks(len(spec.agents), int(spec.dof))
+        index = {a: i for i, a in enumerate(spec.agents)}
+        pairs = None if sparsity == "agent" else \
+            tuple((index[e.between[0]], index[e.between[1]]) for e in spec.edges)
+        sparsity = AgentBlocks(len(spec.agents), int(spec.dof), pairs)
     if not isinstance(sparsity, AgentBlocks):
-        raise SpecError(f"unknown sparsity {sparsity!r} (known: agent)", key="--sparsity")
+        raise SpecError(f"unknown sparsity {sparsity!r} (known: agent, neighbour)",
+                        key="--sparsity")
     if system.reduction != "none":
         raise SpecError("the agent pattern applies to the full state; this system is "
                         "certified in the coordinates of its disagreement (a consensus mode), "

@@ -99,9 +99,9 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
         no reduction to the disagreement, examined at least up to the search cap).
     structure: solve a system that decomposes block by block (`delaystab.lmi.blocks`; the
         certificates still prove the whole system); False: one programme for the whole.
-    sparsity: ``"agent"`` (or a `delaystab.lmi.sparsity.AgentBlocks`): the range and point
-        rows' decision matrices restricted to one block per agent (a network file's full
-        state; `delaystab.lmi.sparsity.table_pattern` says when it applies).
+    sparsity: ``"agent"``, ``"neighbour"`` (or a `delaystab.lmi.sparsity.AgentBlocks`):
+        the range and point rows' decision matrices restricted to one block per agent (and
+        neighbouring agents' blocks), `delaystab.lmi.sparsity.table_pattern`.
     """
     with structured(structure):
         return _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2,

@@ -67,7 +67,8 @@ def test_restricted_below_full_below_exact(path3):
     pattern = AgentBlocks(3, 2)
     exact = delay_margin(dde.numeric()) / float(s.tau_max)          # as a factor
     found = {}
-    for name, sp in (("sparse", pattern), ("full", None)):
+    for name, sp in (("sparse", pattern), ("neighbour", AgentBlocks(3, 2, ((0, 1), (1, 2)))),
+                     ("full", None)):
         cert = Certifier(s, builder("bessel-legendre"), 1, "clarabel", {"order": 1}, sparsity=sp)
         best = largest(lambda r: cert.attempt([rational(r)]), exact * (1 - 1e-9), rtol=1e-3,
                        open_top=True)
@@ -78,8 +79,12 @@ def test_restricted_below_full_below_exact(path3):
     # (a) zeros outside the pattern, exactly; the pattern's entries are used
     assert off_pattern(best.values, pattern) == 0.0
     assert np.abs(best.values["P"]).max() > 0
-    # (b) the restriction can only lose (each search within its tolerance of its limit)
-    assert sparse_r <= full_r * (1 + 2e-3) and full_r < exact
+    # (b) the restriction can only lose (each search within its tolerance of its limit),
+    # the neighbour pattern (agent blocks and more) lies in between
+    neighbour_r, nb, _ = found["neighbour"]
+    assert sparse_r <= neighbour_r * (1 + 2e-3) and neighbour_r <= full_r * (1 + 2e-3)
+    assert full_r < exact
+    assert np.abs(nb.values["P"][0:2, 4:6]).max() == 0 and np.abs(nb.values["P"][0:2, 2:4]).max() > 0
     # the restricted matrices are a full solution: the full criterion's proof accepts them
     assert full.prove(best, best.points).verified
 
@@ -116,6 +121,12 @@ def test_cli_row_and_certificate_verified(tmp_path):
                                sparsity="agent")
     (row,) = report.rows
     assert row.label == "Bessel-Legendre N=1 (agent-sparse)" and row.to_json()["sparsity"] == "agent"
+    nb = delaystab.certify(delaystab.derive(delaystab.loads(network(4, ring=True))),
+                           methods=[("jensen", None)], kinds=("point",), rtol=1e-3,
+                           sparsity="neighbour").rows[0]
+    assert nb.label == "Jensen (BL N=0) (neighbour-sparse)" and nb.certificate is not None
+    P = nb.certificate.pieces[0].matrices["P"]            # agents A1 and A3: not neighbours
+    assert np.abs(P[0:2, 4:6]).max() == 0 and np.abs(P[0:2, 2:4]).max() > 0
     assert off_pattern(row.certificate.pieces[0].matrices, AgentBlocks(4, 2)) == 0.0
     (check,) = delaystab.verify(row.certificate)
     assert check.verified and row.tau_certified < report.exact.delay_margin
