@@ -154,7 +154,8 @@ def main(argv=None):
                                        args.rtol, args.budget)
                     h = None if r is None else r * c
                     line += (f"{fmt(sec, '10.1f') if sec is not None else '> budget':>10}"
-                             f"{fmt(h, '11.6f')}{fmt(None if h is None else h / exact, '8.4f')}")
+                             f"{fmt(h, '11.6f'):>11}"
+                             f"{fmt(None if h is None else h / exact, '8.4f'):>8}")
                 if args.chordal:
                     (on, _), (off, st) = chordal_times(s, args.order, AgentBlocks(p, dof),
                                                        0.5 * exact / c, args.budget)

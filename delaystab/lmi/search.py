@@ -237,7 +237,10 @@ class Certifier:
         problem.set_points(points)
         values = None
         if isinstance(problem, ConicProblem):
-            status = problem.solve(**SOLVER_OPTIONS[solver])
+            # a pattern's cones are sparse: Clarabel's chordal decomposition (its default in
+            # 0.11, asked for explicitly) splits them (benchmarks/agent_sparse.py --chordal)
+            chordal = {"chordal_decomposition_enable": True} if self.sparsity is not None else {}
+            status = problem.solve(**SOLVER_OPTIONS[solver], **chordal)
             margin, values = problem.margin, problem.values
         else:
             try:
