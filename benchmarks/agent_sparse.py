@@ -21,11 +21,47 @@ Run:  python benchmarks/agent_sparse.py [--sizes 4 6 8 12] [--dof 2 3] [--shapes
           [--patterns full agent neighbour] [--order 2] [--rtol 1e-4] [--budget 300]
           [--chordal]
 
-Measured 2026-12-18 on the 2-core machine (seconds of the search, proofs included; "-":
-not run or over the budget):
+Measured 2026-12-18 on the 2-core machine (seconds of each search, the kernel's proofs
+included; "> budget": stopped there; full above 48 rows is SCS through cvxpy):
 
-  (tables below)
-"""
+  python benchmarks/agent_sparse.py --sizes 4 6 8 --chordal --budget 200
+  Bessel-Legendre N=2, point searches to rtol 0.0001, budget 200 s per search; h [s], ratio h / exact
+  network        states  rows    exact h    full s     full h   ratio   agent s    agent h   ratio     nbr s      nbr h   ratio  chordal on s    off s
+  path-4x2            8    32   0.350555       6.4   0.350525  0.9999       2.0   0.259476  0.7402       2.0   0.350522  0.9999          0.05     0.98
+  path-6x2           12    48   0.298048      27.8   0.298022  0.9999       2.5   0.213610  0.7167       3.0   0.298018  0.9999          0.07     5.86
+  path-8x2           16    64   0.295570     123.1   0.295484  0.9997       2.2   0.204782  0.6928       6.0   0.295551  0.9999          0.11    16.02
+  path-4x3           12    48   0.281006      29.0   0.280948  0.9998       9.9   0.206634  0.7353       8.1   0.280984  0.9999          0.32     4.51
+  path-6x3           18    72   0.255868     162.4   0.255800  0.9997      17.7   0.180435  0.7052      26.8   0.255853  0.9999          0.57    35.47
+  path-8x3           24    96   0.232021  > budget          -       -      19.5   0.162926  0.7022      33.1   0.232003  0.9999          0.97   121.89
+  ring-4x2            8    32   0.319449      11.1   0.319427  0.9999       1.5   0.232186  0.7268       5.3   0.319428  0.9999          0.16     1.50
+  ring-6x2           12    48   0.294570      57.4   0.294478  0.9997       2.7   0.211462  0.7179      14.0   0.294543  0.9999          0.20     4.23
+  ring-8x2           16    64   0.290064     112.5   0.290036  0.9999       5.3   0.206674  0.7125      46.3   0.290047  0.9999          0.31    18.99
+  ring-4x3           12    48   0.228197      47.0   0.228184  0.9999      11.1   0.165251  0.7242      44.8   0.228183  0.9999          0.37     6.75
+  ring-6x3           18    72   0.230326     117.1   0.230296  0.9999      21.7   0.166005  0.7207     159.3   0.230308  0.9999          0.40    25.85
+  ring-8x3           24    96   0.232008  > budget          -       -      21.1   0.166846  0.7191  > budget          -       -          0.96   144.30
+
+  python benchmarks/agent_sparse.py --sizes 12 --budget 120
+  network        states  rows    exact h    full s     full h   ratio   agent s    agent h   ratio     nbr s      nbr h   ratio
+  path-12x2          24    96   0.282244  > budget          -       -       8.6   0.199542  0.7070      33.9   0.282224  0.9999
+  path-12x3          36   144   0.246989  > budget          -       -      27.0   0.172975  0.7003     109.1   0.246971  0.9999
+  ring-12x2          24    96   0.269840  > budget          -       -       6.5   0.189470  0.7022     116.7   0.269820  0.9999
+  ring-12x3          36   144   0.246853  > budget          -       -      35.1   0.172443  0.6986  > budget          -       -
+
+  python benchmarks/agent_sparse.py --sizes 32 --dof 3 --patterns agent neighbour --budget 200
+  network        states  rows    exact h   agent s    agent h   ratio     nbr s      nbr h   ratio
+  path-32x3          96   384   0.232735      50.1   0.155405  0.6677  > budget          -       -
+  ring-32x3          96   384   0.232736      61.1   0.158986  0.6831  > budget          -       -
+
+Read: the agent pattern certifies 0.67-0.74 of the exact margin on every network (the
+price of block-diagonal decision matrices, slowly falling with size), in seconds where the
+full criterion takes about two minutes at 16 states and does not finish in 200 s at 24;
+the neighbour pattern certifies what the full criterion does (0.9999 of exact), on paths
+3-20 times faster than the full criterion (the cube of a path is banded: small cliques), on
+rings faster up to 16 states and slower from 18 (the cycle's chordal completion fills the
+cliques); at 96 states it did not finish in 200 s. One agent-sparse solve with Clarabel's
+chordal decomposition against one without (the last two columns): 9-150 times faster with
+it, so it stays on (``chordal_decomposition_enable``, Clarabel's default, asked for
+explicitly by `Certifier`)."""
 
 from __future__ import annotations
 
