@@ -21,6 +21,11 @@ the same svec, so the map from a variable to a block is an isometry up to the fa
 Every block's map from x to svec(M) is a fixed sparse matrix per power of r, built once
 by `compile_conic`; `ConicProblem.set_points` only weights them by the factors and sums
 them into the constraint matrix of a fixed sparsity pattern (one ``bincount``).
+
+With a pattern of the decision matrices (`delaystab.lmi.sparsity`, ``compile_conic(...,
+sparsity=...)``) the coordinates outside it are dropped from x and the restricted terms'
+maps are built from the nonzeros of their L and R (`sparsity.term_triplets`), so large
+sparse programmes are assembled in memory proportional to their nonzeros.
 """
 
 from __future__ import annotations
