@@ -52,6 +52,12 @@ included; "> budget": stopped there; full above 48 rows is SCS through cvxpy):
   path-32x3          96   384   0.232735      50.1   0.155405  0.6677  > budget          -       -
   ring-32x3          96   384   0.232736      61.1   0.158986  0.6831  > budget          -       -
 
+The command a user types, on the path of 32 three-DOF agents (``network(32, 3, False)``
+written to a file; wall time of the process, the search at the default tolerance 1e-6):
+``delaystab certify FILE --method bessel-legendre --order 2 --kind range --sparsity agent
+--out cert.json`` 2 min 28 s, range [0, 0.15541538] s (0.66778 of the exact 0.23273534 s,
+31 solves), ``delaystab verify cert.json`` 0.9 s, verified; ``--kind point`` 1 min 12 s.
+
 Read: the agent pattern certifies 0.67-0.74 of the exact margin on every network (the
 price of block-diagonal decision matrices, slowly falling with size), in seconds where the
 full criterion takes about two minutes at 16 states and does not finish in 200 s at 24;
