@@ -60,6 +60,11 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                         "a far stability window), whatever it costs (default: the criteria "
                         "whose matrix inequalities are small enough to take seconds; a note "
                         "names the ones left out)")
+    p.add_argument("--sparsity", choices=["agent", "neighbour"],
+                   help="restrict the decision matrices to one block per agent (agent), or to "
+                        "the blocks of an agent and its neighbours (neighbour), with --method, "
+                        "for a network's full state: sound, more conservative, and the solver "
+                        "decomposes the matrix inequalities along the graph (large networks)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 
@@ -102,7 +107,7 @@ def run(args) -> int:
         report = certify(symbolic, methods=methods, kinds=kinds, solver=args.solver,
                          tau_max=args.tau_max, rate=rate, decay=args.decay, l2=args.l2,
                          progress=bar, structure=not args.no_structure,
-                         thorough=args.thorough)
+                         thorough=args.thorough, sparsity=args.sparsity)
     finally:
         closing(bar)
     if args.out:

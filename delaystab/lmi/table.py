@@ -33,7 +33,7 @@ import numpy as np
 
 from ..crossings import stability_intervals
 from ..exact_analysis import stability_set
-from ..errors import CertificationError
+from ..errors import CertificationError, SpecError
 from .blocks import analysed, structured
 from .hierarchy import lower_point, monotone
 from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
@@ -43,6 +43,7 @@ from .result import (ClaimKind, ConsensusMode, CertifyResult, Row, home_window, 
                      sound_intervals)
 from .default_table import (DEFAULT, DEFAULT_SEVERAL, QUICK_ROWS, affordable, default_methods,
                             left_out_note)
+from .sparsity import table_pattern
 from .search import RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
 from .system import CertSystem, cert_system, consensus_block
 
@@ -59,7 +60,7 @@ MAX_OTHER_WINDOWS = 3
 def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
             rate="file", l2: bool = False, progress=None, exact=None,
-            structure: bool = True, thorough: bool = False) -> CertifyResult:
+            structure: bool = True, thorough: bool = False, sparsity=None) -> CertifyResult:
     """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
 
     Parameters
@@ -90,14 +91,17 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     thorough: the default table runs the whole hierarchy, and raises Bessel-Legendre orders
         for a far window, whatever the programmes' size (default: cheap criteria only,
         `default_table`).
+    sparsity: ``"agent"``, ``"neighbour"`` (or a `delaystab.lmi.sparsity.AgentBlocks`):
+        the range and point rows' decision matrices restricted to one block per agent (and
+        neighbouring agents' blocks), `delaystab.lmi.sparsity.table_pattern`.
     """
     with structured(structure):
         return _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2,
-                        progress, exact, thorough)
+                        progress, exact, thorough, sparsity)
 
 
 def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, progress, exact,
-             thorough):
+             thorough=False, sparsity=None):
     t_start = time.perf_counter()
     explicit = explicit_consensus(source)
     try:
@@ -106,6 +110,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
         if explicit is None:
             raise
         return _lasalle_only(source, explicit, t_start)
+    sparsity = table_pattern(sparsity, source, system, methods, kinds, l2, decay)
     c_max = float(system.tau_max)
     if tau_max is None:
         tau_max = max(10.0, 10.0 * c_max)
@@ -118,12 +123,19 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
     rate, rate_applies, rate_note = rate_bound(rate, file_tv)
     default = methods is None
     too_large = []
+    stand_in = None
     if methods is None:
         methods, too_large = default_methods(system, thorough)
+        stand_in = _stand_in(source, system, methods, too_large, kinds, sparsity, thorough,
+                             decay)
+        if stand_in is not None:
+            methods, sparsity = methods + (STAND_IN,), stand_in
+            too_large = [mo for mo in too_large if mo != STAND_IN]
     skipped, tight = [], []
     rows = [] if explicit is None else [explicit]
     delay_dependent = [(m, o) for m, o in methods if m != "delay-independent"]
-    with_decay = bool(delay_dependent) and (decay is not None or exact.delay_independent)
+    with_decay = bool(delay_dependent) and (decay is not None or exact.delay_independent) \
+        and sparsity is None
     decay_note = None
     if with_decay and decay is None and len(system.delays) > 1:
         # the automatic decay rows: with several delays each search takes minutes
@@ -182,7 +194,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
                 finished.append(1)
                 tight.append(f"{row_label(method, order)} ({kind})")
         done = window_rows(system, method, order, asked, exact, cap, solver, rtol,
-                           start=lower_point(rows, method, order))
+                           start=lower_point(rows, method, order), sparsity=sparsity)
         monotone(done, rows, method, order)
         for kind in asked:
             add([done[kind]] + ([done["lowest"]] if kind == "point" and "lowest" in done else []))
@@ -196,7 +208,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
                          "not certify: Bessel-Legendre orders raised to "
                          f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while "
                          f"n (1 + K N) <= {ESCALATION_SIZE} for n states and K delays)")
-    add(_other_windows(system, rows, exact, cap, solver, rtol, kinds))
+    add(_other_windows(system, rows, exact, cap, solver, rtol, kinds, sparsity))
     # the L2 and decay rows are Bessel-Legendre's (the kernel checks those claims for the
     # Bessel-Legendre family only; the coupled criterion has no L2 variant)
     bl_like = [(m, o) for m, o in delay_dependent if m in ("jensen", "wirtinger", "bessel-legendre")]
@@ -235,6 +247,11 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
         notes.append(rate_note)
     if decay_note:
         notes.append(decay_note)
+    if stand_in is not None:
+        notes.append(f"no criterion on the full matrices is affordable at {system.n} states: "
+                     f"{row_label(*STAND_IN)} run with one block per agent instead "
+                     "(agent-sparse: sound, more conservative; --method M --sparsity "
+                     "neighbour is tighter and slower)")
     if too_large and skipped and any(r.claim is ClaimKind.DELAY_INDEPENDENT and
                                      r.certificate is not None for r in rows):
         skipped += [row_label(m, o) for m, o in too_large]   # every delay certified anyway
@@ -301,7 +318,8 @@ def _escalate(system, exact, cap, solver, rtol, kinds, thorough, too_large) -> l
     return out
 
 
-def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=None) -> dict:
+def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=None,
+                sparsity=None) -> dict:
     """{kind: row} of one criterion in the nominal delay's window for the kinds ``range``
     and ``point`` asked (and ``lowest``: the lowest point certificate's row, when there is
     one). The point search runs first, and the range is covered between the point limits
@@ -309,7 +327,7 @@ def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=No
     done = {}
     if "point" in kinds:
         row = search_window(system, method, order, "point", exact, cap, solver, rtol,
-                            start=start)
+                            start=start, sparsity=sparsity)
         if isinstance(row, tuple):
             row, done["lowest"] = row
         done["point"] = row
@@ -320,11 +338,11 @@ def window_rows(system, method, order, kinds, exact, cap, solver, rtol, start=No
             ends = (None if low is None else low.certificate.factors[0],
                     None if top is None else top.factors[1])
         done["range"] = search_window(system, method, order, "range", exact, cap, solver, rtol,
-                                      ends=ends)
+                                      ends=ends, sparsity=sparsity)
     return done
 
 
-def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
+def _other_windows(system, rows, exact, cap, solver, rtol, kinds, sparsity=None) -> list[Row]:
     """A range certificate inside each exact stability window other than the nominal
     delay's (at most `MAX_OTHER_WINDOWS`, nearest first), by the strongest delay-dependent
     criterion the table ran: the stability set is a union of windows, and each is certified
@@ -339,8 +357,30 @@ def _other_windows(system, rows, exact, cap, solver, rtol, kinds) -> list[Row]:
     method, order = max(ran, key=lambda mo: (mo[0] == "bessel-legendre", mo[0] == "wirtinger",
                                              mo[1] or 0))
     windows.sort(key=lambda w: abs(w[0] - home[0]))
-    return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w)
-            for w in windows[:MAX_OTHER_WINDOWS]]
+    return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w,
+                          sparsity=sparsity) for w in windows[:MAX_OTHER_WINDOWS]]
+
+
+#: The criterion the default table runs agent-sparse (`delaystab.lmi.sparsity`) on a
+#: network's full state when no delay-dependent criterion on the full matrices is
+#: affordable (`default_table.QUICK_ROWS`): on a self-delayed ring of ten 3-DOF arms with a
+#: full SPD weight per edge (30 states) it certifies 0.694 of the exact margin in 7 s.
+STAND_IN = ("jensen", None)
+
+
+def _stand_in(source, system, methods, too_large, kinds, sparsity, thorough, decay):
+    """The agent pattern for `STAND_IN` when the default table runs no delay-dependent
+    criterion (every one too large), for the range and point claims of a network file's
+    full state (not with a decay rate asked for: those searches are not restricted); else
+    None."""
+    if thorough or sparsity is not None or decay is not None or STAND_IN not in too_large \
+            or any(m != "delay-independent" for m, _ in methods) \
+            or not {"range", "point"} & set(kinds):
+        return None
+    try:
+        return table_pattern("agent", source, system, [STAND_IN], None, False, None)
+    except SpecError:
+        return None
 
 
 def _reusable(exact, system: CertSystem, cap: float):

@@ -49,3 +49,41 @@ def test_default_certify_names_what_it_left_out():
     assert note in result.notes and "--thorough" in note
     w = next(r for r in result.rows if r.method == "wirtinger")
     assert 0.9 * delay_margin(_dense(10)) < w.tau_certified < delay_margin(_dense(10))
+
+
+WEIGHTS = ["[[1.2, 0.3], [0.3, 0.9]]", "[[1.0, -0.2], [-0.2, 1.4]]", "[[0.8, 0.1], [0.1, 1.1]]",
+           "[[1.5, 0.4], [0.4, 0.7]]", "1.3", "[0.9, 1.2]"]
+
+
+def _ring_file(p):
+    """A pinned ring of p two-DOF agents, a different weight on neighbouring edges,
+    self-delayed (a finite margin): 2p states and no symmetry to split."""
+    a = [f"A{i + 1}" for i in range(p)]
+    edges = "\n".join(f"    - {{between: [{a[i]}, {a[(i + 1) % p]}], weight: {WEIGHTS[i % 6]}}}"
+                      for i in range(p))
+    return (f"name: pinned ring of {p}\ndof: 2\nagents: [{', '.join(a)}]\ncoupling:\n"
+            f"  scheme: self-delayed\n  edges:\n{edges}\n  pinning: {{A1: 1.0}}\n"
+            "delay:\n  tau: 0.05\n")
+
+
+def test_agent_sparse_stand_in_when_nothing_full_is_affordable(tmp_path):
+    """At 20 states every criterion on the full matrices is over the bound (Jensen: 40 rows):
+    the default table runs Jensen with one block per agent instead, says so, its certificate
+    lies below the exact margin and passes the kernel's check."""
+    import delaystab
+    from delaystab.cli import main
+    from delaystab.lmi.table import STAND_IN
+    path = tmp_path / "ring10.yaml"
+    path.write_text(_ring_file(10))
+    dde = delaystab.derive(path)
+    assert program_rows(cert_system(dde), *STAND_IN) > QUICK_ROWS
+    result = certify(dde)
+    sparse = [r for r in result.rows if r.certificate is not None and r.method == "jensen"]
+    assert sparse and all(r.sparsity is not None for r in sparse)
+    assert any("one block per agent instead" in n for n in result.notes)
+    exact = delay_margin(dde.numeric())
+    assert all(r.tau_certified < exact for r in sparse)
+    assert result.ok                       # the nominal 0.05 s, by the range row
+    out = tmp_path / "cert.json"
+    assert main(["certify", str(path), "--out", str(out), "--quiet"]) == 0
+    assert main(["verify", str(out), "--quiet"]) == 0
