@@ -12,16 +12,20 @@ only while its largest inequality (of the largest distinct block, when the syste
 block by block: `delaystab.lmi.blocks`) has at most `QUICK_ROWS` rows; the ones left out are
 named in a note, and ``--thorough`` (``thorough=True``) runs the whole hierarchy whatever it
 costs. The rule depends on the programme's size only, never on the clock: the same file gives
-the same table on every machine.
+the same table on every machine. On a network too large for any criterion on the full
+matrices, `STAND_IN` runs with one block per agent (`agent_stand_in`).
 """
 
 from __future__ import annotations
 
+from ..errors import SpecError
 from ..kernel import multiple_delay
 from .search import program_rows
+from .sparsity import table_pattern
 from .system import CertSystem
 
-__all__ = ["DEFAULT", "DEFAULT_SEVERAL", "QUICK_ROWS", "default_methods", "left_out_note"]
+__all__ = ["DEFAULT", "DEFAULT_SEVERAL", "QUICK_ROWS", "STAND_IN", "default_methods",
+           "agent_stand_in", "left_out_note"]
 
 #: The hierarchy for one delay: (method, order).
 DEFAULT = (("delay-independent", None), ("jensen", None), ("wirtinger", None),
@@ -67,3 +71,25 @@ def left_out_note(labels: list[str]) -> str:
     return (f"{', '.join(labels)}: not run by default (matrix inequalities over {QUICK_ROWS} "
             "rows: seconds to minutes per solve); run the whole hierarchy with --thorough, "
             "or one criterion with --method")
+
+
+#: The criterion the default table runs agent-sparse (`delaystab.lmi.sparsity`) on a
+#: network's full state when no delay-dependent criterion on the full matrices is
+#: affordable (`QUICK_ROWS`): on a self-delayed ring of ten 3-DOF arms with a
+#: full SPD weight per edge (30 states) it certifies 0.694 of the exact margin in 7 s.
+STAND_IN = ("jensen", None)
+
+
+def agent_stand_in(source, system, methods, too_large, kinds, sparsity, thorough, decay):
+    """The agent pattern for `STAND_IN` when the default table runs no delay-dependent
+    criterion (every one too large), for the range and point claims of a network file's
+    full state (not with a decay rate asked for: those searches are not restricted); else
+    None."""
+    if thorough or sparsity is not None or decay is not None or STAND_IN not in too_large \
+            or any(m != "delay-independent" for m, _ in methods) \
+            or not {"range", "point"} & set(kinds):
+        return None
+    try:
+        return table_pattern("agent", source, system, [STAND_IN], None, False, None)
+    except SpecError:
+        return None

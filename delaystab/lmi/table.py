@@ -33,7 +33,7 @@ import numpy as np
 
 from ..crossings import stability_intervals
 from ..exact_analysis import stability_set
-from ..errors import CertificationError, SpecError
+from ..errors import CertificationError
 from .blocks import analysed, structured
 from .hierarchy import lower_point, monotone
 from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
@@ -41,8 +41,8 @@ from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exa
                      time_varying_rows)
 from .result import (ClaimKind, ConsensusMode, CertifyResult, Row, home_window, row_label,
                      sound_intervals)
-from .default_table import (DEFAULT, DEFAULT_SEVERAL, QUICK_ROWS, affordable, default_methods,
-                            left_out_note)
+from .default_table import (DEFAULT, DEFAULT_SEVERAL, QUICK_ROWS, STAND_IN, affordable,
+                            agent_stand_in, default_methods, left_out_note)
 from .sparsity import table_pattern
 from .search import RTOL, fmt_down, fmt_exact, fmt_up, program_rows, rational
 from .system import CertSystem, cert_system, consensus_block
@@ -126,8 +126,8 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
     stand_in = None
     if methods is None:
         methods, too_large = default_methods(system, thorough)
-        stand_in = _stand_in(source, system, methods, too_large, kinds, sparsity, thorough,
-                             decay)
+        stand_in = agent_stand_in(source, system, methods, too_large, kinds, sparsity,
+                                  thorough, decay)
         if stand_in is not None:
             methods, sparsity = methods + (STAND_IN,), stand_in
             too_large = [mo for mo in too_large if mo != STAND_IN]
@@ -359,28 +359,6 @@ def _other_windows(system, rows, exact, cap, solver, rtol, kinds, sparsity=None)
     windows.sort(key=lambda w: abs(w[0] - home[0]))
     return [search_window(system, method, order, "range", exact, cap, solver, rtol, window=w,
                           sparsity=sparsity) for w in windows[:MAX_OTHER_WINDOWS]]
-
-
-#: The criterion the default table runs agent-sparse (`delaystab.lmi.sparsity`) on a
-#: network's full state when no delay-dependent criterion on the full matrices is
-#: affordable (`default_table.QUICK_ROWS`): on a self-delayed ring of ten 3-DOF arms with a
-#: full SPD weight per edge (30 states) it certifies 0.694 of the exact margin in 7 s.
-STAND_IN = ("jensen", None)
-
-
-def _stand_in(source, system, methods, too_large, kinds, sparsity, thorough, decay):
-    """The agent pattern for `STAND_IN` when the default table runs no delay-dependent
-    criterion (every one too large), for the range and point claims of a network file's
-    full state (not with a decay rate asked for: those searches are not restricted); else
-    None."""
-    if thorough or sparsity is not None or decay is not None or STAND_IN not in too_large \
-            or any(m != "delay-independent" for m, _ in methods) \
-            or not {"range", "point"} & set(kinds):
-        return None
-    try:
-        return table_pattern("agent", source, system, [STAND_IN], None, False, None)
-    except SpecError:
-        return None
 
 
 def _reusable(exact, system: CertSystem, cap: float):
