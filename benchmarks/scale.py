@@ -47,6 +47,16 @@ included, about 1.5 s). Second session, after certificates were solved block by 
   python benchmarks/scale.py --networks ring1 --sizes 1000 --certify --budget 300
   ring1-1000     1000      22.9   1000 (501)      23.8   > 300 s         -           -    > 300 s               -
 
+Third session (the same day): attempts proven block by block and the whole system once per
+certificate (`BlockCertifier.confirm`), each command run alone but with other jobs on the
+machine:
+
+  delaystab certify FILE --json   (ring1-300: 113 s with the second session's code, 68 s now,
+                                   the same certificates, run one after the other)
+  delaystab certify FILE --json   (ring1-1000, under cProfile: 819 s wall; 425 s of it the 8
+                                   whole-system proofs of the rebuilt 1,000-state matrices,
+                                   about 200 s the block proofs of 501 distinct blocks)
+
 First session (the same day, before the block-by-block certificates), for the sizes not run
 again:
 
@@ -63,10 +73,11 @@ Read against issue 14's table: the self-delayed ring of 64 two-DOF arms (128 sta
 pinned path of 32 arms with a full SPD weight per edge (96 states, no structure) 4.2 s exact
 (target < 30 s) and a verified certificate of every constant delay in 4.6 s (the explicit
 certificate; target >= 0.9 x exact in < 10 min); the ring of 1,000 one-DOF agents 23.1 s exact
-(target < 60 s). Not met: certify of the 1,000-agent ring (target < 5 min) stopped at the
-300 s budget (300 agents: 34.2 s): the whole-system proof of a 999-state programme (about
-4,000 rows, dense rebuilt matrices) costs O(n^3) per proof; the blocks solve in seconds, the
-proof of the whole is what does not scale there.
+(target < 60 s). Not met: certify of the 1,000-agent ring (target < 5 min): 819 s with other
+jobs running (300 agents: 34.2 s quiet, 68 s loaded): the whole-system proof of a 999-state
+programme (about 3,000 rows, dense rebuilt matrices) costs O(n^3) per certificate, and the
+proofs of hundreds of tiny distinct blocks cost Python overhead per block; what would meet it
+is an exactly checked decomposition in the kernel instead of the whole-matrix proof.
 """
 
 from __future__ import annotations
