@@ -77,7 +77,7 @@ def exact(dde, *, tau=None, roots=10, tau_max=None, pade=False, gains=False, met
 
 def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rtol=1e-6,
             decay=None, rate="file", l2=False, progress=None, exact=None, structure=True,
-            sparsity=None):
+            thorough=False, sparsity=None):
     """Lyapunov–Krasovskii certificates of the delay margin beside the exact margin: what
     ``delaystab certify`` prints (cvxpy is imported on first use).
 
@@ -89,7 +89,9 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
     ----------
     source: an `ErrorDDE`, a `LinearDDE` or the path of a network file.
     methods: [(method, order)], e.g. ``[("bessel-legendre", 3)]`` (default None: the
-        hierarchy delay-independent, Jensen, Wirtinger, Bessel–Legendre orders 2 and 3).
+        hierarchy delay-independent, Jensen, Wirtinger, Bessel–Legendre orders 2 and 3, cut
+        to the criteria whose matrix inequalities have at most 36 rows unless ``thorough``,
+        `delaystab.lmi.default_table`).
     kinds: the claims searched: ``"range"``, ``"point"``, ``"time-varying"`` (default None:
         range and point, and time-varying too when the file's delay is time-varying).
     solver: ``"auto"`` (default: Clarabel, SCS for large programs), ``"clarabel"`` or ``"scs"``.
@@ -107,6 +109,8 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
         of computing the exact stability set again (default None).
     structure: solve a system that decomposes into independent blocks block by block (default
         True; the certificates prove the whole system either way, `delaystab.lmi.blocks`).
+    thorough: with ``methods`` None, run the whole hierarchy whatever its cost (default
+        False: the affordable criteria, and a note naming the others).
     sparsity: ``"agent"``: the decision matrices of the range and point rows restricted to
         one block per agent (``"neighbour"``: and the blocks of neighbouring agents), for a
         network file's full state and one criterion in ``methods``; sound, more
@@ -115,7 +119,7 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
     from .lmi import certify as run
     return run(source, methods=methods, kinds=kinds, solver=solver, tau_max=tau_max,
                rtol=rtol, decay=decay, rate=rate, l2=l2, progress=progress, exact=exact,
-               structure=structure, sparsity=sparsity)
+               structure=structure, thorough=thorough, sparsity=sparsity)
 
 
 def verify(certificate):
