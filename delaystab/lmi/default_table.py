@@ -75,8 +75,9 @@ def left_out_note(labels: list[str]) -> str:
 
 #: The criterion the default table runs agent-sparse (`delaystab.lmi.sparsity`) on a
 #: network's full state when no delay-dependent criterion on the full matrices is
-#: affordable (`QUICK_ROWS`): on a self-delayed ring of ten 3-DOF arms with a
-#: full SPD weight per edge (30 states) it certifies 0.694 of the exact margin in 7 s.
+#: affordable (`QUICK_ROWS`): on a self-delayed ring of ten 3-DOF arms with a full SPD
+#: weight per edge (30 states, benchmarks/data/pinned_ring_30.yaml) it certifies 0.694 of
+#: the exact margin in 7-8 s.
 STAND_IN = ("jensen", None)
 
 
