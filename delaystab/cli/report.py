@@ -30,7 +30,8 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--paper", choices=("a4", "letter"), default="a4",
                    help="the PDF's paper size (default: a4)")
     p.add_argument("--quick", action="store_true",
-                   help="skip the long simulations (nonlinear arms and validation)")
+                   help="skip the long simulations (nonlinear arms and validation) and the "
+                        "seed's proofs (the same for every file: delaystab proofs)")
     p.add_argument("--thorough", action="store_true",
                    help="certify with the whole LMI hierarchy whatever it costs (see "
                         "delaystab certify --thorough)")

@@ -98,7 +98,8 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     Parameters
     ----------
     values: parameter values (``--set``).
-    quick: skip the long simulations (the nonlinear runs and the validation).
+    quick: skip the long simulations (the nonlinear runs and the validation) and the seed's
+        proofs (the same for every file; `delaystab proofs` runs them).
     thorough: certify with the whole LMI hierarchy (`delaystab.lmi.certify`'s ``thorough``).
     progress: called with (stage name, fraction done) as the stages run.
     """
@@ -193,7 +194,10 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     # 6. proofs
     step("proofs", 4)
     t0 = time.perf_counter()
-    data.sections["proofs"] = _proofs()
+    # the seed's proofs are the same for every file (a minute of sympy): --quick leaves them
+    # to `delaystab proofs`, and the section says so
+    data.sections["proofs"] = [] if quick else _proofs()
+    data.sections["proofs_skipped"] = quick
     seconds["proofs"] = time.perf_counter() - t0
     step("done", 5)
 

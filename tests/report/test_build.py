@@ -183,3 +183,10 @@ def test_cli_report_missing_file(tmp_path, capsys):
     rc = main(["report", str(tmp_path / "none.yaml"), "-o", str(tmp_path / "r.html")])
     err = capsys.readouterr().err
     assert rc == 2 and "none.yaml" in err
+
+
+def test_quick_leaves_the_proofs_to_delaystab_proofs(gu):
+    """--quick runs no proof (the seed's, the same for every file) and says so."""
+    data, html = gu
+    assert data.sections["proofs"] == [] and data.sections["proofs_skipped"]
+    assert 'id="proofs"' in html and "Not run (<code>--quick</code>)" in html
