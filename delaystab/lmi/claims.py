@@ -5,7 +5,7 @@
 (`l2_gain`), every constant delay (`delay_independent_row`) and the explicit consensus
 certificate (`explicit_consensus`). Every solve goes through `search.Certifier`; every
 certified number is checked against the exact analysis (a certificate beyond it raises
-`CertificationError`). Size: about 450 lines: one search per kind of claim, each short; the
+`CertificationError`). Size: about 460 lines: one search per kind of claim, each short; the
 range/point search in a window, `search_window`, is a third of it; the certificates of a
 system solved block by block are proven whole once a search settles, `_confirmed`.
 """
@@ -179,6 +179,16 @@ def exact_rate(system: CertSystem, factor) -> float:
                             taus=[float(factor) * float(c) for c in system.delays]).spectral_abscissa
 
 
+def _settled(kept: dict, best):
+    """(the decay view, the attempt confirmed for the whole system) of the search's best
+    attempt, found by the certifier ``kept[id(attempt)]`` that made it; (None, None) when
+    nothing was certified."""
+    if best is None:
+        return None, None
+    cert = kept[id(best)]
+    return cert.system, cert.confirm(best)
+
+
 def _decay_certificate(system, method, order, alpha, factor, solver):
     params = {} if order is None else {"order": order}
     view = replace(system, decay=(Fraction(alpha), Fraction(factor)))
@@ -201,8 +211,7 @@ def best_decay(system, method, order, solver, rtol) -> Row:
     if rate <= 0:
         return Row(method, order, ClaimKind.DECAY_RATE, None, 0.0, 0, "no decay rate: not stable at the nominal delay")
     best = largest(at, rate * (1 - 1e-9), rtol=max(rtol, DECAY_RTOL), open_top=True)
-    view = None if best is None else kept[id(best)].system
-    best = None if best is None else kept[id(best)].confirm(best)
+    view, best = _settled(kept, best)
     if best is None or not best.verified:
         return Row(method, order, ClaimKind.DECAY_RATE, None, time.perf_counter() - t0, solves[0],
                    "no decay rate certified at the nominal delay" +
@@ -232,8 +241,7 @@ def decay_delay(system, method, order, alpha, cap, solver, rtol) -> Row:
         kept[id(a)] = cert
         return a
     best = largest(at, cap, rtol=max(rtol, DECAY_RTOL))
-    view = None if best is None else kept[id(best)].system
-    best = None if best is None else kept[id(best)].confirm(best)
+    view, best = _settled(kept, best)
     if best is None or not best.verified:
         return Row(method, order, ClaimKind.DECAY, None, time.perf_counter() - t0, solves[0],
                    f"decay rate {alpha:g} 1/s certified at no delay" +

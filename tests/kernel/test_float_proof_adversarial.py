@@ -4,7 +4,6 @@ over extreme magnitudes, cancellation, long inner dimensions and every code path
 and `positive_definite` must refuse every matrix (and every box) holding a matrix that is not
 positive definite, constructed exactly so that the ground truth is known."""
 
-import math
 from fractions import Fraction
 
 import numpy as np
@@ -525,6 +524,16 @@ def _perturbation_never_more_than_balls(system, order, points, nsteps):
 
     def proven(prog, ops, values):
         return all(ok for _, ok in check_blocks(evaluate_blocks(prog, values, points, ops), ops))
+
+    def boundary(prog, ops, D, lo, hi, steps):
+        """Bisection for the last t in [lo, hi] at which values + t D are proven."""
+        for _ in range(steps):
+            mid = (lo + hi) / 2
+            if proven(prog, ops, {k: v + mid * D[k] for k, v in attempt.values.items()}):
+                lo = mid
+            else:
+                hi = mid
+        return lo, hi
     assert proven(prog_b, ball, attempt.values) and proven(prog_i, iv, attempt.values)
     rng = np.random.default_rng(0)
     accepted_float = 0
@@ -539,21 +548,10 @@ def _perturbation_never_more_than_balls(system, order, points, nsteps):
             hi *= 4
             if hi > 1e6:
                 break
-        for _ in range(30):
-            mid = (lo + hi) / 2
-            if proven(prog_b, ball, {k: v + mid * D[k] for k, v in attempt.values.items()}):
-                lo = mid
-            else:
-                hi = mid
+        lo, hi = boundary(prog_b, ball, D, lo, hi, 30)
         # the float boundary (bisection on the float proof) lies below the ball boundary, and
         # the last point the float proof accepts is proven by balls
-        flo, fhi = 0.0, 2 * hi
-        for _ in range(40):
-            mid = (flo + fhi) / 2
-            if proven(prog_i, iv, {k: v + mid * D[k] for k, v in attempt.values.items()}):
-                flo = mid
-            else:
-                fhi = mid
+        flo, fhi = boundary(prog_i, iv, D, 0.0, 2 * hi, 40)
         assert flo <= hi
         assert proven(prog_b, ball, {k: v + flo * D[k] for k, v in attempt.values.items()})
         # the float proof must reject wherever balls reject (near t* and beyond)
