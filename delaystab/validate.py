@@ -16,6 +16,14 @@ the error DDE, the full loop with the loop's slowest mode (`delaystab.symbolic.s
 the error DDE's abscissa, the sliding surface's -lambda or the boundary layer's -K/phi,
 whichever is slowest, named in the output).
 
+Several delays are tested along their ray, as exact and certify analyse them: a run at
+"tau" scales every delay c_k of the file by tau / max_k c_k (`at_factor`). A time-varying
+delay is tested at constant delays up to its bound (what the exact analysis is about), and,
+where certify proves a time-varying certificate of the file's bound and rate, once more with
+the file's own tau(t) (``simulation.tau``): that run has no exact prediction and must decay.
+Runs start from a generic initial offset (seeded: `_constant_reference`), so that no mode
+is left unexcited by a symmetric one in the file.
+
 Agreement of a rate r with a prediction sigma: |r - sigma| <= (REL_TOL + 2 ln 2 / E) |sigma|
 with E = |sigma| T the e-folds the fit window of length T spans. The first part is the
 model's own error (tanh(s / phi) taken as linear, the arms' nonlinearity while the errors are
@@ -58,9 +66,9 @@ def tolerance(sigma: float, window: float) -> float:
 class Check:
     """One delay: what the analyses claim and what the simulations measured."""
 
-    tau: float
-    claim: str                      # "certified stable", "exactly stable", "unstable"
-    abscissa: float                 # of the error DDE [1/s]
+    tau: float                      # the largest delay [s] (several delays: along the ray)
+    claim: str          # "certified stable", "exactly stable", "unstable", "certified tau(t)"
+    abscissa: float | None          # of the error DDE [1/s]; None for a tau(t) run
     linear_rate: float | None
     nonlinear_rate: float | None
     agrees: bool
@@ -70,6 +78,8 @@ class Check:
     mode: str = ""
     #: the e-folds of the fit windows (linear, full loop)
     efolds: tuple = ()
+    #: "tau(t)" for the run with the file's time-varying delay (``tau`` is then its bound)
+    delay: str = ""
 
     def to_json(self) -> dict:
         return jsonable(dataclasses.asdict(self))
@@ -136,7 +146,9 @@ class Validation:
             lin = "-" if c.linear_rate is None else f"{c.linear_rate:.5g}"
             non = "-" if c.nonlinear_rate is None else f"{c.nonlinear_rate:.5g}"
             pred = "" if not loop else ("-" if c.loop_rate is None else f"{c.loop_rate:.5g}")
-            lines.append(f"  {c.tau:>10.5g} {c.claim:<17} {c.abscissa:>10.5g} {lin:>11} "
+            where = f"{c.tau:.5g}" if not c.delay else f"{c.delay}<={c.tau:.4g}"
+            absc = "-" if c.abscissa is None else f"{c.abscissa:.5g}"
+            lines.append(f"  {where:>10} {c.claim:<17} {absc:>10} {lin:>11} "
                          + (f"{pred:>10} " if loop else "")
                          + f"{non:>10} {'yes' if c.agrees else 'NO':>7}"
                          + (f"  {c.mode}" if loop and c.mode else "")
@@ -185,14 +197,26 @@ def fitted_rate(t: np.ndarray, y: np.ndarray, growing: bool):
     return float(slope), float(t[mask][-1] - t[mask][0])
 
 
-def _constant_reference(setup):
-    """The run's setup with its reference frozen at q_d(0) and no disturbances: then d = 0
-    and the runs show the homogeneous dynamics the analyses are about."""
-    from .sim.setup import Disturbances
+#: The seed of the generic initial offsets of the runs (`_constant_reference`).
+OFFSET_SEED = 20261221
 
+
+def _constant_reference(setup, agents, dof):
+    """The run's setup with its reference frozen at q_d(0), no disturbances and a generic
+    initial offset: then d = 0 and the runs show the homogeneous dynamics the analyses are
+    about. The offsets are drawn once (seed `OFFSET_SEED`, uniform in [-a, a] with a the
+    file's largest offset, 0.1 rad if none): a file's own offsets are often symmetric (one
+    agent +0.1, its mirror -0.1) and then leave the slowest mode unexcited, so the measured
+    rate would be a faster one; a generic state excites every mode."""
+    from .sim.setup import Disturbances, Initial
+
+    given = [abs(x) for _, v in setup.initial.offset for x in v]
+    size = max(given) if given and max(given) > 0 else 0.1
+    draw = np.random.default_rng(OFFSET_SEED).uniform(-size, size, (len(agents), dof))
+    initial = Initial(offset=tuple((a, tuple(map(float, row))) for a, row in zip(agents, draw)),
+                      velocity="zero", history="constant")
     return dataclasses.replace(setup, reference=setup.reference.frozen(),
-                               disturbances=Disturbances())
-
+                               disturbances=Disturbances(), initial=initial)
 
 
 def unstable_delay(exact) -> float | None:
@@ -247,26 +271,31 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
     source = specs.with_values(source, values or {})
     dde = derive(source)
     num = dde.numeric()
-    if len(num.terms) != 1:
-        raise SpecError("validate handles one delay (every edge with the same delay) for now",
-                        file=source.file)
-    if num.terms[0].delay.varying:
-        raise SpecError("validate runs constant delays; the file's delay is time-varying",
-                        file=source.file)
-    nominal = num.taus[0]
+    # several delays: the claims are along the ray of the file's delays (factor r times
+    # each), stated as the largest delay r * max_k c_k [s], as exact and certify state them
+    ray = tuple(float(t) for t in num.taus)
+    nominal = max(ray)
+    varying = [t.delay for t in num.terms if t.delay.varying]
     exact = getattr(exact, "stability", exact)
-    if exact is None or tuple(exact.ray) != tuple(num.taus):
+    if exact is None or tuple(exact.ray) != ray:
         exact = stability_intervals(num, check=False)
     cert = certificate if certificate is not None and certificate.kind == "range" else None
     every = False
+    moving = None
     if cert is None:
         if certified is None:
             certified = certify(dde, exact=exact)
         every, by, cert = best_certificate(certified)
+        runnable = isinstance(source, Network) and source.setup.simulation.tau is not None
+        moving = varying_certificate(certified, nominal) if varying and runnable else None
     else:
         by = cert_label(cert)
     interval = None if cert is None else cert.interval
     notes = []
+    if len(ray) > 1:
+        notes.append(f"{len(ray)} delays: each run scales all of them by one factor (the ray "
+                     f"of the file's delays {', '.join(f'{c:g}' for c in ray)} s); tau is "
+                     "the largest")
     points: list[tuple[float, str]] = []
     stable_claim = "certified stable" if every else "exactly stable"
     if every:
@@ -303,7 +332,8 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
     measure = ("distance to the consensus subspace |U^T zeta|" if num.has_consensus_mode
                else "|zeta|" if isinstance(source, Network) else "|x|")
     robots = isinstance(source, Network) and source.setup.has_robots
-    frozen = _constant_reference(source.setup) if isinstance(source, Network) else None
+    frozen = (_constant_reference(source.setup, source.agents, source.dof)
+              if isinstance(source, Network) else None)
     checks = []
     # the distance to the consensus subspace of a decoupled system decays like the roots of
     # the disagreement block alone; the consensus block's other roots only move the
@@ -316,29 +346,56 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
     if robots and loop is None:
         notes.append("the full loop is compared with the error DDE alone: its law gives no "
                      "sliding phase with s' = -K sigma(s) (the seed-literal eqs. 11-12)")
+    if varying:
+        if moving is None:
+            notes.append("the file's delay is time-varying and no certificate of it (or no "
+                         "tau(t) to run, simulation.tau): the runs test constant delays only, "
+                         "those the exact analysis is about; a tau(t) run is judged only where "
+                         "a time-varying certificate holds")
+        else:
+            notes.append(f"tau(t): the file's time-varying delay (simulation.tau), certified by "
+                         f"{moving[0]} for every tau(t) in [0, {moving[1]:.6g}] s with the file's "
+                         "rate bound; its rate has no exact prediction: the run must decay")
+            points.append((nominal, "certified tau(t)"))
+
+    def measure_run(run_source, linear, t_end, dt, record, growing):
+        run = simulate(run_source, frozen, linear=linear, t_end=float(t_end), dt=dt,
+                       record_dt=record)
+        if isinstance(run_source, RawSystem):
+            y = np.linalg.norm(run.q[0].reshape(len(run.t), -1), axis=1)
+        else:
+            y = np.linalg.norm(run.zeta[0].reshape(len(run.t), -1) @ U, axis=1)
+        return fitted_rate(run.t, y, growing)
+
+    def slowest_at(sigma):
+        """The slowest predicted |rate| [1/s] at abscissa sigma (the run's length)."""
+        loop_rate = slowest_mode(loop, sigma)[0] if robots else None
+        return max(abs(sigma) if loop_rate is None else min(abs(sigma), abs(loop_rate)), 1e-4)
+
     for k, (tau, claim) in enumerate(points):
-        sp_ = rightmost_roots(governing, k=2, taus=[tau], complete_to=0.0)
-        sigma = sp_.spectral_abscissa
-        loop_rate, mode = slowest_mode(loop, sigma) if robots else (None, "")
-        growing = sigma > 0
-        slowest = max(abs(sigma), 1e-4) if loop_rate is None else \
-            max(min(abs(sigma), abs(loop_rate)), 1e-4)
+        moving_run = claim == "certified tau(t)"
+        r = tau / nominal
+        taus = [r * c for c in ray]
+        if moving_run:      # no exact prediction; run as long as at the nominal delay
+            sigma, loop_rate, mode = None, None, ""
+            slowest = slowest_at(rightmost_roots(governing, k=2, taus=ray,
+                                                 complete_to=0.0).spectral_abscissa)
+        else:
+            sigma = rightmost_roots(governing, k=2, taus=taus, complete_to=0.0).spectral_abscissa
+            loop_rate, mode = slowest_mode(loop, sigma) if robots else (None, "")
+            slowest = slowest_at(sigma)
+        growing = sigma is not None and sigma > 0
         t_end = float(min(T_MAX, max(15.0, (MIN_EFOLDS + 2.0) / slowest)))
         if growing:
             t_end = float(min(t_end, max(10.0, 12.0 / max(sigma, 1e-3))))
-        dt = 1e-3 if tau >= 0.04 else 10 ** math.floor(math.log10(tau / 40))
+        shortest = min(taus) if not moving_run else shortest_delay(frozen, t_end)
+        dt = 1e-3 if shortest >= 0.04 else 10 ** math.floor(math.log10(shortest / 40))
         t_end = math.ceil(t_end)                      # a whole number of steps
         record = dt * max(1, round(t_end / 20000 / dt))
+        run_source = source if moving_run else at_factor(source, r)
         rates, windows = [], []
         for linear in ((True, False) if robots else (True,)):
-            run = simulate(source, frozen, tau=tau, linear=linear, t_end=float(t_end), dt=dt,
-                           record_dt=record)
-            if isinstance(source, RawSystem):
-                y = np.linalg.norm(run.q[0].reshape(len(run.t), -1), axis=1)
-            else:
-                z = run.zeta[0].reshape(len(run.t), -1)
-                y = np.linalg.norm(z @ U, axis=1)
-            rate, window = fitted_rate(run.t, y, growing)
+            rate, window = measure_run(run_source, linear, t_end, dt, record, growing)
             rates.append(rate)
             windows.append(window)
         lin = rates[0]
@@ -347,19 +404,64 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
         if robots:
             predictions.append(("nonlinear", nonlin, loop_rate, windows[1]))
         ok, note = rate_verdict(claim, predictions)
-        checks.append(Check(float(tau), claim, float(sigma), lin, nonlin, ok, note,
-                            None if loop_rate is None else float(loop_rate), mode,
-                            tuple(round(abs(p) * w, 1) for _, _, p, w in predictions)))
+        checks.append(Check(float(tau), claim, None if sigma is None else float(sigma), lin,
+                            nonlin, ok, note, None if loop_rate is None else float(loop_rate),
+                            mode, tuple(round(abs(p) * w, 1) for _, _, p, w in predictions
+                                        if p is not None and w is not None),
+                            "tau(t)" if moving_run else ""))
         if progress:
             progress((k + 1) / len(points))
     return Validation(source.name, tuple(checks), interval, exact.delay_margin, measure,
                       time.perf_counter() - t0, tuple(notes), by, every)
 
 
+def at_factor(source, r: float):
+    """The network or raw system with every delay replaced by the constant r times its
+    nominal value (a time-varying delay's upper bound): the point r of the ray of delays
+    that exact and certify analyse, exactly (r as a rational)."""
+    import sympy as sp
+
+    from .delay import Delay
+    factor = sp.nsimplify(r, rational=True)
+
+    def scaled(d):
+        return None if d is None else Delay(sp.nsimplify(d.nominal) * factor)
+    if isinstance(source, RawSystem):
+        return dataclasses.replace(source, delays=tuple((B, scaled(d)) for B, d in source.delays))
+    return dataclasses.replace(source, delay=scaled(source.delay), edges=tuple(
+        dataclasses.replace(e, delay=scaled(e.delay)) for e in source.edges))
+
+
+def shortest_delay(setup, t_end: float) -> float:
+    """The smallest value [s] of the setup's tau(t) (simulation.tau) on [0, t_end], sampled
+    every millisecond (for the step of a run with the file's time-varying delay)."""
+    import sympy as sp
+
+    from .expression import TIME
+    t = np.linspace(0.0, t_end, int(t_end * 1000) + 1)
+    values = np.broadcast_to(sp.lambdify(TIME, setup.simulation.tau, "numpy")(t), t.shape)
+    return float(np.min(values))
+
+
+def varying_certificate(result, tau: float):
+    """(the criterion's label, its certified bound h [s]) of certify's time-varying
+    certificate covering every tau(t) in [0, tau] with the file's rate bound, the largest
+    such h; None when there is none."""
+    best = None
+    for row in result.rows:
+        c = row.certificate
+        if c is None or row.kind != "time-varying" or not row.applies:
+            continue
+        hi = c.interval[1]
+        if hi >= tau * (1 - 1e-12) and (best is None or hi > best[1]):
+            best = (row.label, hi)
+    return best
+
+
 def rate_verdict(claim: str, predictions) -> tuple[bool, str]:
     """(agrees, note) for measured rates against predictions: ``predictions`` holds
-    (run name, measured rate or None, predicted rate [1/s], fit window [s]). A rate must have
-    the claim's sign and lie within `tolerance` of its prediction."""
+    (run name, measured rate or None, predicted rate [1/s] or None, fit window [s]). A rate
+    must have the claim's sign and lie within `tolerance` of its prediction (if any)."""
     ok, note = True, ""
     for name, rate, predicted, window in predictions:
         if rate is None:
@@ -369,6 +471,8 @@ def rate_verdict(claim: str, predictions) -> tuple[bool, str]:
             ok, note = False, f"the {name} run does not decay where the analysis claims stability"
         if claim == "unstable" and rate <= 0:
             ok, note = False, f"the {name} run does not grow beyond the exact margin"
+        if predicted is None:        # a tau(t) run: the sign is the claim
+            continue
         allowed = tolerance(predicted, window)
         if abs(rate - predicted) > allowed:
             ok = False

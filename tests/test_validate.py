@@ -1,3 +1,4 @@
+import dataclasses
 import json
 
 import numpy as np
@@ -41,9 +42,66 @@ def test_disagreement_exits_1(monkeypatch, capsys):
     assert "DO NOT agree" in capsys.readouterr().out
 
 
-def test_validate_refuses_several_delays(capsys):
-    assert main(["validate", str(EXAMPLES / "mixed_weights_pinned.yaml")]) == 2
-    assert "validate handles one delay" in capsys.readouterr().err
+def test_validate_runs_several_delays_along_their_ray():
+    """Peet's Example D (delays tau/2 and tau, stable exactly for tau in (0.202452, 1.372294)):
+    validate tests points along the ray of both delays, each run with both delays scaled by
+    the same factor, and every measured rate agrees with the abscissa at those delays."""
+    from delaystab import load
+    from delaystab.sim import simulate
+    from delaystab.spectrum import rightmost_roots
+    from delaystab.symbolic.error_dde import derive
+    from delaystab.validate import at_factor, validate
+    path = EXAMPLES / "benchmarks" / "peet_example_d.yaml"
+    v = validate(path)
+    assert v.agrees and any("2 delays" in n for n in v.notes)
+    claims = {c.claim for c in v.checks}
+    assert {"certified stable", "unstable"} <= claims
+    num = derive(load(path)).numeric()
+    for c in v.checks:
+        taus = [c.tau / max(num.taus) * t for t in num.taus]
+        assert rightmost_roots(num, k=2, taus=taus).spectral_abscissa == pytest.approx(c.abscissa)
+        assert (c.linear_rate > 0) == (c.claim == "unstable")
+    # at_factor scales every delay, exactly, and the simulation follows it
+    raw = at_factor(load(path), 1.5)
+    assert [float(d.max) for _, d in raw.delays] == [0.75, 1.5]
+    beyond = simulate(raw, t_end=100.0, dt=1e-3, record_dt=0.1)
+    assert np.nanmax(np.abs(beyond.q[0])) > 100 * np.abs(beyond.q[0, 0]).max()   # unstable at 1.5
+
+
+def test_validate_excites_the_slowest_mode_whatever_the_file_s_offsets():
+    """The time-varying line's offsets are mirror-symmetric (P1 +0.1, P3 -0.1) and leave its
+    slowest mode at a long constant delay unexcited (a run from them decays at -1 1/s where
+    the abscissa is -0.077): validate's generic initial offsets measure the abscissa."""
+    import delaystab
+    from delaystab.sim import simulate
+    from delaystab.validate import _constant_reference, at_factor, fitted_rate
+    net = delaystab.load(EXAMPLES / "time_varying_line.yaml")
+    run_net = at_factor(net, 5.0)                             # a constant 2.5 s
+    U = delaystab.derive(net).numeric().disagreement_basis
+
+    def rate(setup):
+        run = simulate(run_net, setup, linear=True, t_end=200.0, dt=1e-3, record_dt=0.01)
+        y = np.linalg.norm(run.zeta[0].reshape(len(run.t), -1) @ U, axis=1)
+        return fitted_rate(run.t, y, False)[0]
+    own = dataclasses.replace(_constant_reference(net.setup, net.agents, net.dof),
+                              initial=net.setup.initial)
+    assert rate(own) < -0.5                                   # a fast mode only
+    assert rate(_constant_reference(net.setup, net.agents, net.dof)) == \
+        pytest.approx(-0.077126, rel=0.05)
+
+
+def test_validate_judges_a_certified_time_varying_delay_by_its_run():
+    """The pinned line's tau(t) is certified (Jensen + RCC): validate runs the file's tau(t)
+    besides the constant delays, with no exact prediction (abscissa None), and requires the
+    run to decay; the constant delays still agree with the exact abscissa."""
+    from delaystab.validate import validate
+    v = validate(EXAMPLES / "time_varying_pinned_line.yaml")
+    moving = [c for c in v.checks if c.delay == "tau(t)"]
+    assert len(moving) == 1 and moving[0].claim == "certified tau(t)"
+    assert moving[0].abscissa is None and moving[0].linear_rate < 0
+    assert moving[0].nonlinear_rate < 0 and v.agrees
+    assert all(c.abscissa is not None for c in v.checks if not c.delay)
+    assert "tau(t)<=0.5" in v.to_text()
 
 
 def test_the_unstable_test_delay_is_unstable_or_absent():
@@ -86,6 +144,10 @@ def test_rate_verdict_both_ways():
     assert rate_verdict("unstable", [("linear", 0.31, 0.3, 40.0)])[0]
     assert not rate_verdict("unstable", [("linear", 0.31, 0.6, 40.0)])[0]     # wrong prediction
     assert not rate_verdict("unstable", [("linear", None, 0.3, 0.0)])[0]
+    # a tau(t) run has no prediction: its sign is the whole claim
+    assert rate_verdict("certified tau(t)", [("linear", -0.2, None, 30.0)])[0]
+    assert not rate_verdict("certified tau(t)", [("linear", 0.01, None, 30.0)])[0]
+    assert not rate_verdict("certified tau(t)", [("linear", None, None, None)])[0]
     # the transient allowance shrinks with the window's e-folds, relative to sigma throughout
     assert tolerance(-1.0, 3.0) > tolerance(-1.0, 30.0) > 0.1
     assert tolerance(-0.001, 30000.0) == pytest.approx(tolerance(-1.0, 30.0) / 1000)

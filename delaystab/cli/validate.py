@@ -19,7 +19,7 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                     "everything agrees, 1 when not.",
         epilog="example:\n  delaystab validate examples/self_delayed_ring.yaml",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("file", help="a network file (YAML), one delay")
+    p.add_argument("file", help="a network or system file (YAML)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
     p.add_argument("--json", action="store_true")
     return p
