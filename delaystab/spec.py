@@ -277,6 +277,27 @@ def with_values(spec: Network | RawSystem, values: dict) -> Network | RawSystem:
     return dataclasses.replace(spec, edges=tuple(edges), pinning=pinning, delay=delay)
 
 
+def at_factor(spec: Network | RawSystem, r: float) -> Network | RawSystem:
+    """The spec with every delay replaced by the constant r times its nominal value (a
+    time-varying delay's upper bound): the point r of the ray of delays that exact and
+    certify analyse, exactly (r as a rational)."""
+    factor = sp.nsimplify(r, rational=True)
+
+    def scaled(d):
+        return None if d is None else Delay(sp.nsimplify(d.nominal) * factor)
+    if isinstance(spec, RawSystem):
+        return dataclasses.replace(spec, delays=tuple((B, scaled(d)) for B, d in spec.delays))
+    return dataclasses.replace(spec, delay=scaled(spec.delay), edges=tuple(
+        dataclasses.replace(e, delay=scaled(e.delay)) for e in spec.edges))
+
+
+def largest_delay(spec: Network | RawSystem) -> float:
+    """The largest nominal delay [s] of a spec whose delays have values (the ray's scale)."""
+    delays = [d for _, d in spec.delays] if isinstance(spec, RawSystem) else \
+        [e.delay for e in spec.edges]
+    return max((float(d.nominal) for d in delays), default=0.0)
+
+
 def _all_exprs(spec):
     out = sp.Tuple()
     if isinstance(spec, RawSystem):

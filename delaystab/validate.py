@@ -17,10 +17,11 @@ the error DDE's abscissa, the sliding surface's -lambda or the boundary layer's 
 whichever is slowest, named in the output).
 
 Several delays are tested along their ray, as exact and certify analyse them: a run at
-"tau" scales every delay c_k of the file by tau / max_k c_k (`at_factor`). A time-varying
-delay is tested at constant delays up to its bound (what the exact analysis is about), and,
-where certify proves a time-varying certificate of the file's bound and rate, once more with
-the file's own tau(t) (``simulation.tau``): that run has no exact prediction and must decay.
+"tau" scales every delay c_k of the file by tau / max_k c_k (`delaystab.spec.at_factor`).
+A time-varying delay is tested at constant delays up to its bound (what the exact analysis
+is about), and, where certify proves a time-varying certificate of the file's bound and
+rate, once more with the file's own tau(t) (``simulation.tau``): that run has no exact
+prediction and must decay.
 Runs start from a generic initial offset (seeded: `_constant_reference`), so that no mode
 is left unexcited by a symmetric one in the file.
 
@@ -392,7 +393,7 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
         dt = 1e-3 if shortest >= 0.04 else 10 ** math.floor(math.log10(shortest / 40))
         t_end = math.ceil(t_end)                      # a whole number of steps
         record = dt * max(1, round(t_end / 20000 / dt))
-        run_source = source if moving_run else at_factor(source, r)
+        run_source = source if moving_run else specs.at_factor(source, r)
         rates, windows = [], []
         for linear in ((True, False) if robots else (True,)):
             rate, window = measure_run(run_source, linear, t_end, dt, record, growing)
@@ -413,23 +414,6 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
             progress((k + 1) / len(points))
     return Validation(source.name, tuple(checks), interval, exact.delay_margin, measure,
                       time.perf_counter() - t0, tuple(notes), by, every)
-
-
-def at_factor(source, r: float):
-    """The network or raw system with every delay replaced by the constant r times its
-    nominal value (a time-varying delay's upper bound): the point r of the ray of delays
-    that exact and certify analyse, exactly (r as a rational)."""
-    import sympy as sp
-
-    from .delay import Delay
-    factor = sp.nsimplify(r, rational=True)
-
-    def scaled(d):
-        return None if d is None else Delay(sp.nsimplify(d.nominal) * factor)
-    if isinstance(source, RawSystem):
-        return dataclasses.replace(source, delays=tuple((B, scaled(d)) for B, d in source.delays))
-    return dataclasses.replace(source, delay=scaled(source.delay), edges=tuple(
-        dataclasses.replace(e, delay=scaled(e.delay)) for e in source.edges))
 
 
 def shortest_delay(setup, t_end: float) -> float:

@@ -50,7 +50,8 @@ def test_validate_runs_several_delays_along_their_ray():
     from delaystab.sim import simulate
     from delaystab.spectrum import rightmost_roots
     from delaystab.symbolic.error_dde import derive
-    from delaystab.validate import at_factor, validate
+    from delaystab.spec import at_factor
+    from delaystab.validate import validate
     path = EXAMPLES / "benchmarks" / "peet_example_d.yaml"
     v = validate(path)
     assert v.agrees and any("2 delays" in n for n in v.notes)
@@ -74,7 +75,8 @@ def test_validate_excites_the_slowest_mode_whatever_the_file_s_offsets():
     the abscissa is -0.077): validate's generic initial offsets measure the abscissa."""
     import delaystab
     from delaystab.sim import simulate
-    from delaystab.validate import _constant_reference, at_factor, fitted_rate
+    from delaystab.spec import at_factor
+    from delaystab.validate import _constant_reference, fitted_rate
     net = delaystab.load(EXAMPLES / "time_varying_line.yaml")
     run_net = at_factor(net, 5.0)                             # a constant 2.5 s
     U = delaystab.derive(net).numeric().disagreement_basis
