@@ -12,21 +12,18 @@ systems", Automatica 41, 2005, cluster treatment). s = j omega (omega > 0) is a 
     det(j omega I - A - B1 z1 - B2 z2) = 0,   z1 = e^{-j theta1}, z2 = e^{-j theta2},
     theta_k = omega tau_k (mod 2 pi),
 
-i.e. for fixed (omega, theta1) z2 is an eigenvalue of the pencil (j omega I - A - B1 z1,
-B2) on the unit circle, equivalently j omega is an eigenvalue of M(theta1, theta2) = A +
-B1 z1 + B2 z2. The solutions (omega, theta1, theta2) form curves (2n + 2 real equations
-Delta v = 0, c^H v = 1 in 2n + 3 real unknowns v, omega, theta1, theta2), bounded by
-omega <= ||A|| + ||B1|| + ||B2|| (j omega is an eigenvalue of M). Each is mapped to every
-copy tau1 = (theta1 + 2 pi k) / omega, tau2 = (theta2 + 2 pi m) / omega in the box.
+i.e. for fixed (omega, theta1) z2 is a unit-modulus eigenvalue of the pencil (j omega I -
+A - B1 z1, B2), equivalently j omega an eigenvalue of M(theta1, theta2) = A + B1 z1 + B2 z2
+(so omega <= ||A|| + ||B1|| + ||B2||). The solutions form curves in (omega, theta1, theta2)
+(Delta v = 0, c^H v = 1: 2n + 2 real equations, 2n + 3 unknowns), each mapped to every copy
+tau1 = (theta1 + 2 pi k) / omega, tau2 = (theta2 + 2 pi m) / omega in the box.
 
-Method. Seeds: the number of eigenvalues of M with Re > 0 is counted on a grid of the torus
-(theta1, theta2) in [0, 2 pi)^2; on every grid edge where it changes, bisection on the
-count and Newton's method (one angle fixed) give a point of a curve exactly. From each seed
-not on a curve already traced, the curve is continued by pseudo-arclength (predictor along
-the null vector of the real Jacobian, Newton corrector orthogonal to it; steps limited so
-that the copies in the box move by at most 1 % of its size) in both directions, until it
-closes on the torus or reaches omega -> 0. Closed loops smaller than a grid cell can be
-missed (raise ``grid``).
+Method. Seeds: the eigenvalues of M with Re > 0 are counted on a grid of the torus (theta1,
+theta2); on each grid edge where the count changes, bisection and Newton (one angle fixed)
+give a curve point. From each seed not on a traced curve, pseudo-arclength continuation
+(predictor along the Jacobian's null vector, Newton corrector orthogonal to it; steps moving
+the box's copies by at most 1 % of the box) follows the curve both ways until it closes on
+the torus or reaches omega -> 0. Loops smaller than a grid cell can be missed (``grid``).
 
 Crossing direction. With u, v the left and right null vectors of Delta(j omega) (a simple
 root), differentiating u^H Delta(s; tau) v = 0 with Delta(s) = s I - A - sum B_k e^{-s tau_k}:
@@ -37,11 +34,11 @@ and the gradient g = (Re ds/dtau1, Re ds/dtau2) [1/s^2] is normal to the curve a
 to the side where that pair of roots is in the right half-plane: crossing the curve along g
 adds two unstable roots (the pair +-j omega).
 
-omega = 0. s = 0 is a root only where A + B1 + B2 is singular, and then for every delay (the
-consensus mode): it is reported (`CrossingCurves.consensus_dimension`), not drawn; for a
-one-dimensional kernel (bases X, Y of the right and left kernels) it is a double root on the
-line Y^T (I + tau1 B1 + tau2 B2) X = 0 (`zero_root_line`), where a real root passes
-through 0; that line is not among the curves and not in `predicted_counts`.
+omega = 0. s = 0 is a root only if A + B1 + B2 is singular, and then for every delay (the
+consensus mode): reported (`CrossingCurves.consensus_dimension`), not drawn. For a 1-D kernel
+(bases X, Y of the right and left kernels) it is double on the line Y^T (I + tau1 B1 +
+tau2 B2) X = 0 (`zero_root_line`), where a real root passes through 0: not a curve, and not
+accounted for by `predicted_counts`.
 
 Units: delays in s, frequencies in rad/s, angles in rad.
 """
@@ -73,6 +70,16 @@ TWO_PI = 2.0 * math.pi
 def _wrap(x):
     """Angles reduced to (-pi, pi]."""
     return x - TWO_PI * np.round(x / TWO_PI)
+
+
+def _chord_distance(pt, a, e, angles=False) -> float:
+    """Distance from ``pt`` to the nearest chord a_i + [0, 1] e_i (components 1, 2 of the
+    difference wrapped to (-pi, pi] when ``angles``)."""
+    q = pt - a
+    if angles:
+        q[:, 1:] = _wrap(q[:, 1:])
+    s = np.clip((q * e).sum(axis=1) / np.maximum((e * e).sum(axis=1), 1e-300), 0.0, 1.0)
+    return float(np.min(np.linalg.norm(q - s[:, None] * e, axis=1)))
 
 
 def _real_system(Jv: np.ndarray, cols: list[np.ndarray]) -> np.ndarray:
@@ -142,16 +149,16 @@ class CrossingCurves:
         complete to the right of 0 (multiplicities included; the zero root of a consensus
         mode is not counted). Points on a curve have roots on the axis, not counted."""
         out = []
-        for t1, t2 in np.atleast_2d(np.asarray(points, dtype=float)):
+        for pt in np.atleast_2d(np.asarray(points, dtype=float)):
             k = 8 * self.dde.n_states
-            while True:
-                sp = rightmost_roots(self.dde, k=k, taus=[t1, t2], complete_to=0.0)
+            while True:                      # until the list reaches Re s <= 0
+                with np.errstate(over="ignore", invalid="ignore"):   # its Newton may run off
+                    sp = rightmost_roots(self.dde, k=k, taus=list(pt), complete_to=0.0)
                 tol = ABSCISSA_TOL * sp.scale
-                n = int(sum(m for r, m in zip(sp.roots, sp.multiplicities) if r.real > tol))
                 if len(sp.roots) < k or sp.roots[-1].real <= tol:
                     break
                 k *= 2
-            out.append(n)
+            out.append(sum(m for r, m in zip(sp.roots, sp.multiplicities) if r.real > tol))
         return np.array(out, dtype=int)
 
     def segment_crossings(self, p, q) -> list[dict]:
@@ -163,25 +170,21 @@ class CrossingCurves:
         d = q - p
         found = []
         for seg in self.segments:
-            P = seg.points
-            a, b = P[:-1], P[1:]
-            e = b - a
-            den = e[:, 0] * d[1] - e[:, 1] * d[0]
-            ok = np.abs(den) > 1e-300
-            w = a - p
+            a, e = seg.points[:-1], np.diff(seg.points, axis=0)
+            den, w = e[:, 1] * d[0] - e[:, 0] * d[1], a - p      # p + r d = a + t e
             with np.errstate(divide="ignore", invalid="ignore"):
-                r = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / -den
-                t = (w[:, 0] * d[1] - w[:, 1] * d[0]) / -den
-            for i in np.flatnonzero(ok & (r >= -1e-9) & (r <= 1 + 1e-9) & (t >= 0) & (t <= 1)):
+                r = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / den
+                t = (w[:, 0] * d[1] - w[:, 1] * d[0]) / den
+            for i in np.flatnonzero((np.abs(den) > 0) & (r >= -1e-9) & (r <= 1 + 1e-9)
+                                    & (t >= 0) & (t <= 1)):
                 om = seg.omega[i] + t[i] * (seg.omega[i + 1] - seg.omega[i])
                 hit = self._polish_on_segment(p, d, float(r[i]), float(om))
-                if hit is None or not -1e-12 <= hit[0] <= 1 + 1e-12:
-                    continue
-                if any(abs(hit[0] - h["r"]) < 1e-8 and abs(hit[1] - h["omega"]) < 1e-6 *
-                       (1 + hit[1]) for h in found):
-                    continue
+                if hit is None or not -1e-12 <= hit[0] <= 1 + 1e-12 or any(
+                        abs(hit[0] - h["r"]) < 1e-8 and abs(hit[1] - h["omega"]) < 1e-6 *
+                        (1 + hit[1]) for h in found):
+                    continue                 # off the segment, or a point already found
                 tau = p + hit[0] * d
-                g = _gradients(self.dde, hit[1], tau[None, :])[0]
+                g = _gradient(self.dde, hit[1], tau)
                 found.append({"r": hit[0], "tau": tau, "omega": hit[1],
                               "change": 2 if g @ d > 0 else -2})
         return sorted(found, key=lambda h: h["r"])
@@ -196,33 +199,22 @@ class CrossingCurves:
 
     def distance_to_curves(self, points) -> np.ndarray:
         """Euclidean distance [s] from each point to the nearest curve polyline."""
-        out = []
-        for pt in np.atleast_2d(np.asarray(points, dtype=float)):
-            best = math.inf
-            for seg in self.segments:
-                a, b = seg.points[:-1], seg.points[1:]
-                e = b - a
-                ee = np.maximum((e * e).sum(axis=1), 1e-300)
-                s = np.clip(((pt - a) * e).sum(axis=1) / ee, 0.0, 1.0)
-                best = min(best, float(np.min(np.linalg.norm(pt - a - s[:, None] * e, axis=1))))
-            out.append(best)
-        return np.array(out)
+        return np.array([min((_chord_distance(pt, s.points[:-1], np.diff(s.points, axis=0))
+                              for s in self.segments), default=math.inf)
+                         for pt in np.atleast_2d(np.asarray(points, dtype=float))])
 
     def _polish_on_segment(self, p, d, r, omega):
-        dde, N = self.dde, self.dde.n_states
-        B1, B2 = dde.Bs
-        D = _delta(dde, omega, p + r * d)
-        v = np.linalg.svd(D)[2][-1].conj()
-        c = v.copy()
+        """Newton on Delta(j omega; p + r d) v = 0, c^H v = 1 in (v, omega, r)."""
+        N, (B1, B2) = self.dde.n_states, self.dde.Bs
+        v = c = np.linalg.svd(_delta(self.dde, omega, p + r * d))[2][-1].conj()
         for _ in range(30):
             tau = p + r * d
-            z = np.exp(-1j * omega * tau)
-            D = _delta(dde, omega, tau)
-            dD = np.eye(N) + tau[0] * B1 * z[0] + tau[1] * B2 * z[1]
-            col_w = np.append(1j * dD @ v, 0)
-            col_r = np.append(1j * omega * (d[0] * B1 * z[0] + d[1] * B2 * z[1]) @ v, 0)
+            z, D = np.exp(-1j * omega * tau), _delta(self.dde, omega, tau)
+            dD = np.eye(N) + tau[0] * B1 * z[0] + tau[1] * B2 * z[1]      # Delta'(j omega)
+            cols = [np.append(1j * dD @ v, 0),
+                    np.append(1j * omega * (d[0] * B1 * z[0] + d[1] * B2 * z[1]) @ v, 0)]
             F = np.append(D @ v, c.conj() @ v - 1)
-            J = _real_system(np.vstack([D, c.conj()]), [col_w, col_r])
+            J = _real_system(np.vstack([D, c.conj()]), cols)
             step = np.linalg.lstsq(J, -np.concatenate([F.real, F.imag]), rcond=None)[0]
             v = v + step[:N] + 1j * step[N:2 * N]
             omega, r = omega + step[2 * N], r + step[2 * N + 1]
@@ -245,21 +237,19 @@ class CrossingCurves:
 # --------------------------------------------------------------------------- numerics
 
 def _delta(dde: LinearDDE, omega: float, tau) -> np.ndarray:
-    B1, B2 = dde.Bs
-    return (1j * omega * np.eye(dde.n_states) - dde.A - B1 * np.exp(-1j * omega * tau[0])
-            - B2 * np.exp(-1j * omega * tau[1]))
+    z = np.exp(-1j * omega * np.asarray(tau))
+    return 1j * omega * np.eye(dde.n_states) - dde.A - dde.Bs[0] * z[0] - dde.Bs[1] * z[1]
 
 
-def _gradients(dde: LinearDDE, omega: float, taus: np.ndarray) -> np.ndarray:
-    """(Re ds/dtau1, Re ds/dtau2) at s = j omega for each row of ``taus`` (module docstring)."""
-    B1, B2 = dde.Bs
-    z = np.exp(-1j * omega * np.asarray(taus[0]))
-    U, _, Vh = np.linalg.svd(_delta(dde, omega, taus[0]))
-    u, v = U[:, -1], Vh[-1].conj()
-    a, b1, b2 = u.conj() @ v, u.conj() @ B1 @ v * z[0], u.conj() @ B2 @ v * z[1]
-    s = 1j * omega
-    den = a + taus[:, 0] * b1 + taus[:, 1] * b2
-    return np.column_stack([(-s * b1 / den).real, (-s * b2 / den).real])
+def _gradient(dde: LinearDDE, omega: float, tau) -> np.ndarray:
+    """(Re ds/dtau1, Re ds/dtau2) [1/s^2] of the root s = j omega at ``tau`` (module
+    docstring): ds/dtau_k = -s u^H B_k z_k v / (u^H Delta'(s) v)."""
+    z = np.exp(-1j * omega * np.asarray(tau))
+    U, _, Vh = np.linalg.svd(_delta(dde, omega, tau))
+    u, v = U[:, -1].conj(), Vh[-1].conj()
+    b = [u @ B @ v * zk for B, zk in zip(dde.Bs, z)]
+    den = u @ v + tau[0] * b[0] + tau[1] * b[1]
+    return np.array([(-1j * omega * bk / den).real for bk in b])
 
 
 class _Tracer:
@@ -272,8 +262,7 @@ class _Tracer:
         self.B1, self.B2 = dde.Bs
 
     def split(self, x):
-        N = self.N
-        return x[:N] + 1j * x[N:2 * N], x[2 * N] * self.ws, x[2 * N + 1], x[2 * N + 2]
+        return x[:self.N] + 1j * x[self.N:2 * self.N], x[2 * self.N] * self.ws, *x[-2:]
 
     def system(self, x, c):
         v, w, t1, t2 = self.split(x)
@@ -288,9 +277,11 @@ class _Tracer:
         """Solve F(x) = 0 with the extra equation row . x = target; None if no convergence."""
         for _ in range(iterations):
             F, J = self.system(x, c)
-            G = np.append(F, row @ x - target)
-            step = np.linalg.solve(np.vstack([J, row]), -G) if np.all(np.isfinite(G)) else None
-            if step is None or not np.all(np.isfinite(step)):
+            try:                             # singular: a double root, or a tangent constraint
+                step = np.linalg.solve(np.vstack([J, row]), -np.append(F, row @ x - target))
+            except (np.linalg.LinAlgError, ValueError):
+                return None
+            if not np.all(np.isfinite(step)):
                 return None
             x = x + step
             if np.linalg.norm(step[2 * self.N:]) < 1e-13 and np.linalg.norm(step) < 1e-11:
@@ -302,9 +293,7 @@ class _Tracer:
         _, J = self.system(x, c)
         t = np.linalg.svd(J)[2][-1]
         t = t / np.linalg.norm(t[2 * self.N:])
-        if previous is not None and t @ previous < 0:
-            t = -t
-        return t
+        return -t if previous is not None and t @ previous < 0 else t
 
     def step_limit(self, x, t):
         """Largest step keeping the box copies' motion at 1 % of the box (MAX_STEP if none is
@@ -319,10 +308,8 @@ class _Tracer:
     def trace(self, x0, c0, direction, max_steps=4000):
         """Points (rows of x) from x0 along +-tangent; ``closed`` when back at x0 on the torus."""
         n0 = 2 * self.N
-        xs, x, c = [x0], x0, c0
+        xs, x, c, h, length = [x0], x0, c0, 0.2 * MAX_STEP, 0.0
         t = direction * self.tangent(x0, c0)
-        h = 0.2 * MAX_STEP
-        length = 0.0
         for _ in range(max_steps):
             h = min(h, self.step_limit(x, t))
             while True:
@@ -334,11 +321,10 @@ class _Tracer:
                     if t_new @ t > 0.9 * np.linalg.norm(t_new) * np.linalg.norm(t):
                         break
                 h *= 0.5
-                if h < 1e-9:
+                if h < 1e-9:                # stuck (a double root): end the curve here
                     return np.array(xs), False
             length += np.linalg.norm((new - x)[n0:])
-            x, t = new, t_new
-            v = self.split(x)[0]
+            x, t, v = new, t_new, self.split(new)[0]
             c = v / np.vdot(v, v).real
             xs.append(x)
             if self.split(x)[1] < OMEGA_MIN_REL * self.ws:
@@ -371,16 +357,12 @@ def _seeds(dde: LinearDDE, grid: int):
         i, j = np.nonzero(change)
         fixed = (T1 if axis == 1 else T2)[i, j]
         lo = (T2 if axis == 1 else T1)[i, j]
-        hi = lo + TWO_PI / grid
-        n_lo = n[i, j]
+        hi, n_lo = lo + TWO_PI / grid, n[i, j]
         for _ in range(40):
             mid = 0.5 * (lo + hi)
-            nm = counts(fixed, mid) if axis == 1 else counts(mid, fixed)
-            same = nm == n_lo
+            same = (counts(fixed, mid) if axis == 1 else counts(mid, fixed)) == n_lo
             lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
-        mid = 0.5 * (lo + hi)
-        for f, m in zip(fixed, mid):
-            out.append((f, m, 1) if axis == 1 else (m, f, 0))
+        out += [(f, m, 1) if axis == 1 else (m, f, 0) for f, m in zip(fixed, 0.5 * (lo + hi))]
     return out
 
 
@@ -395,21 +377,18 @@ def crossing_curves(dde: LinearDDE, tau1_max: float, tau2_max: float, *,
                         key="delays")
     for name, v in (("tau1_max", tau1_max), ("tau2_max", tau2_max)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            raise SpecError(f"expected a positive finite delay in seconds, got {v!r}", key=name)
+            raise SpecError(f"expected a positive finite delay [s], got {v!r}", key=name)
     if not any(np.any(B) for B in dde.Bs):
         raise SpecError("both delayed matrices are zero: no delay dependence", key="delays")
-    A, (B1, B2) = dde.A, dde.Bs
-    bound = float(np.linalg.norm(A, 2) + np.linalg.norm(B1, 2) + np.linalg.norm(B2, 2))
-    omega_max = bound if omega_max is None else float(omega_max)
-    ws = max(bound, 1e-12)
+    A, (B1, B2), N = dde.A, dde.Bs, dde.n_states
+    bound = float(sum(np.linalg.norm(M, 2) for M in (A, B1, B2)))
+    omega_max, ws = bound if omega_max is None else float(omega_max), max(bound, 1e-12)
     tracer = _Tracer(dde, ws, (tau1_max, tau2_max))
-    N = dde.n_states
-    loops, chords = [], []                   # chords: (start, vector) in (w/ws, th1, th2)
+    loops, chords = [], []                   # chords: starts, vectors in (w/ws, th1, th2)
     for t1, t2, free in _seeds(dde, grid):
         M = A + B1 * np.exp(-1j * t1) + B2 * np.exp(-1j * t2)
         lam, V = np.linalg.eig(M)
-        j = int(np.argmin(np.abs(lam.real)))
-        v = V[:, j] / np.linalg.norm(V[:, j])
+        v = V[:, j := int(np.argmin(np.abs(lam.real)))] / np.linalg.norm(V[:, j])
         x = np.concatenate([v.real, v.imag, [lam[j].imag / ws, t1, t2]])
         row = np.zeros(2 * N + 3)
         row[2 * N + 1 + (1 - free)] = 1.0    # the angle that was not bisected stays fixed
@@ -421,37 +400,22 @@ def crossing_curves(dde: LinearDDE, tau1_max: float, tau2_max: float, *,
         x[2 * N + 1:] %= TWO_PI
         if x[2 * N] < 10 * OMEGA_MIN_REL:
             continue                         # the zero root of a consensus mode
-        if chords:
-            a = np.vstack([c[0] for c in chords])
-            e = np.vstack([c[1] for c in chords])
-            q = x[2 * N:] - a
-            q[:, 1:] = _wrap(q[:, 1:])
-            s = np.clip((q * e).sum(1) / np.maximum((e * e).sum(1), 1e-300), 0, 1)
-            if np.min(np.linalg.norm(q - s[:, None] * e, axis=1)) < SAME_CURVE_TOL:
-                continue
-        v = tracer.split(x)[0]
-        c = v / np.vdot(v, v).real
+        if chords and _chord_distance(x[2 * N:], np.vstack(chords[0::2]),
+                                      np.vstack(chords[1::2]), angles=True) < SAME_CURVE_TOL:
+            continue
+        c = tracer.split(x)[0] / np.vdot(x[:2 * N], x[:2 * N])
         fwd, closed = tracer.trace(x, c, +1)
         pts = fwd if closed else np.vstack([tracer.trace(x, c, -1)[0][::-1], fwd[1:]])
-        P = pts[:, 2 * N:]
-        chords.extend(zip(P[:-1], np.diff(P, axis=0)))
+        chords += [(P := pts[:, 2 * N:])[:-1], np.diff(P, axis=0)]
         loops.append((P[:, 0] * ws, P[:, 1], P[:, 2]))
-    segments = []
-    for w, th1, th2 in loops:
-        keep = (w > 0) & (w <= omega_max)
-        for seg in _box_copies(dde, w, th1, th2, keep, (tau1_max, tau2_max)):
-            segments.append(seg)
-    c = dde.consensus_dimension
-    line = None
-    if c == 1:
-        X = dde.consensus_basis
-        Y = scipy.linalg.null_space(dde.coupling_sum.T, rcond=1e-11)
-        if Y.shape[1] == 1:
-            co = np.array([(Y.T @ X).item(), (Y.T @ B1 @ X).item(), (Y.T @ B2 @ X).item()])
-            line = tuple(float(a) for a in co / np.abs(co).max())
-    lam = np.linalg.eigvals(dde.coupling_sum)
-    scale = max(1.0, bound)
-    at0 = int((lam.real > ABSCISSA_TOL * scale).sum())
+    segments = [seg for w, th1, th2 in loops for seg in
+                _box_copies(dde, w, th1, th2, (w > 0) & (w <= omega_max), (tau1_max, tau2_max))]
+    c, line, X = dde.consensus_dimension, None, dde.consensus_basis
+    Y = scipy.linalg.null_space(dde.coupling_sum.T, rcond=1e-11)
+    if c == 1 and Y.shape[1] == 1:
+        co = np.array([(Y.T @ M @ X).item() for M in (np.eye(N), B1, B2)])
+        line = tuple(float(a) for a in co / np.abs(co).max())
+    at0 = int((np.linalg.eigvals(dde.coupling_sum).real > ABSCISSA_TOL * max(1.0, bound)).sum())
     return CrossingCurves(dde, (float(tau1_max), float(tau2_max)), omega_max, tuple(segments),
                           tuple(loops), c, line, at0)
 
@@ -459,8 +423,7 @@ def crossing_curves(dde: LinearDDE, tau1_max: float, tau2_max: float, *,
 def _box_copies(dde, w, th1, th2, keep, box):
     """Every copy (k, m) of a traced curve that enters the box, split into runs inside it
     (each run extended by one point on both sides, so that it reaches the box's edges)."""
-    T1, T2 = box
-    out = []
+    (T1, T2), out = box, []
     if not keep.any():
         return out
     ww = np.where(keep, w, np.nan)
@@ -473,18 +436,13 @@ def _box_copies(dde, w, th1, th2, keep, box):
         for m in ms:
             tau2 = (th2 + TWO_PI * m) / ww
             inside = keep & (tau1 >= 0) & (tau1 <= T1) & (tau2 >= 0) & (tau2 <= T2)
-            if not inside.any():
-                continue
             grown = inside.copy()
             grown[1:] |= inside[:-1]
             grown[:-1] |= inside[1:]
-            grown &= keep
-            idx = np.flatnonzero(grown)
-            for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1):
-                if len(run) < 2:
-                    continue
+            idx = np.flatnonzero(grown & keep)
+            for run in [r for r in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+                        if len(r) > 1]:
                 taus = np.column_stack([tau1[run], tau2[run]])
-                grad = np.vstack([_gradients(dde, float(w[i]), taus[j:j + 1])
-                                  for j, i in enumerate(run)])
+                grad = np.array([_gradient(dde, w[i], t) for i, t in zip(run, taus)])
                 out.append(CurveSegment(taus[:, 0], taus[:, 1], w[run].copy(), grad))
     return out
