@@ -23,16 +23,16 @@ theta2); on each grid edge where the count changes, bisection and Newton (one an
 give a curve point. From each seed not on a traced curve, pseudo-arclength continuation
 (predictor along the Jacobian's null vector, Newton corrector orthogonal to it; steps moving
 the box's copies by at most 1 % of the box) follows the curve both ways until it closes on
-the torus or reaches omega -> 0. Loops smaller than a grid cell can be missed (``grid``).
+the torus or reaches omega -> 0. Loops smaller than a grid cell can be missed (``grid``);
+roots on the axis must be simple (`AnalysisError` for a repeated one, e.g. identical blocks).
 
 Crossing direction. With u, v the left and right null vectors of Delta(j omega) (a simple
-root), differentiating u^H Delta(s; tau) v = 0 with Delta(s) = s I - A - sum B_k e^{-s tau_k}:
+root), from u^H Delta(s; tau) v = 0, Delta(s) = s I - A - sum B_k e^{-s tau_k} (Gu et al.):
 
     ds/dtau_k = -s u^H B_k z_k v / (u^H Delta'(s) v),   Delta'(s) = I + sum tau_k B_k z_k,
 
-and the gradient g = (Re ds/dtau1, Re ds/dtau2) [1/s^2] is normal to the curve and points
-to the side where that pair of roots is in the right half-plane: crossing the curve along g
-adds two unstable roots (the pair +-j omega).
+and g = (Re ds/dtau1, Re ds/dtau2) [1/s^2], normal to the curve, points to the side where
+the pair +-j omega is in the right half-plane: crossing along g adds two unstable roots.
 
 omega = 0. s = 0 is a root only if A + B1 + B2 is singular, and then for every delay (the
 consensus mode): reported (`CrossingCurves.consensus_dimension`), not drawn. For a 1-D kernel
@@ -46,13 +46,13 @@ Units: delays in s, frequencies in rad/s, angles in rad.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import scipy.linalg
 
 from .dde import LinearDDE
-from .errors import SpecError
+from .errors import AnalysisError, SpecError
 from .jsonio import jsonable
 from .spectrum import ABSCISSA_TOL, rightmost_roots
 
@@ -85,19 +85,15 @@ def _chord_distance(pt, a, e, angles=False) -> float:
 def _real_system(Jv: np.ndarray, cols: list[np.ndarray]) -> np.ndarray:
     """The real Jacobian of complex equations that are C-linear in v (matrix Jv) and depend
     on real parameters (complex columns ``cols``): unknowns (Re v, Im v, params)."""
-    top = np.hstack([Jv.real, -Jv.imag] + [c.real[:, None] for c in cols])
-    bottom = np.hstack([Jv.imag, Jv.real] + [c.imag[:, None] for c in cols])
-    return np.vstack([top, bottom])
+    return np.vstack([np.hstack([Jv.real, -Jv.imag] + [c.real[:, None] for c in cols]),
+                      np.hstack([Jv.imag, Jv.real] + [c.imag[:, None] for c in cols])])
 
 
 @dataclass(frozen=True, eq=False)
 class CurveSegment:
-    """One connected piece of a crossing curve inside the box.
-
-    tau1, tau2: the points [s]; omega: the crossing frequency there [rad/s] (roots
-    +-j omega); gradient: (n, 2) array of (Re ds/dtau1, Re ds/dtau2) [1/s^2], pointing to
-    the side with two more roots in the right half-plane.
-    """
+    """One connected piece of a crossing curve inside the box: per point tau1, tau2 [s], omega
+    [rad/s] (roots +-j omega there) and the gradient (n x 2: Re ds/dtau1, Re ds/dtau2
+    [1/s^2]), which points to the side with two more roots in the right half-plane."""
 
     tau1: np.ndarray
     tau2: np.ndarray
@@ -111,12 +107,10 @@ class CurveSegment:
     @property
     def direction(self) -> np.ndarray:
         """Unit normals towards the side with two more unstable roots."""
-        g = self.gradient
-        return g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-300)
+        return self.gradient / np.linalg.norm(self.gradient, axis=1, keepdims=True)
 
     def to_json(self) -> dict:
-        return jsonable({"tau1": self.tau1, "tau2": self.tau2, "omega": self.omega,
-                         "gradient": self.gradient})
+        return jsonable(asdict(self))
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,7 +124,8 @@ class CrossingCurves:
     consensus_dimension: dim ker(A + B1 + B2) (a zero root for every delay);
     zero_root_line: (a0, a1, a2) with the zero root double on a0 + a1 tau1 + a2 tau2 = 0
     (None without a one-dimensional consensus kernel); unstable_at_origin: roots with
-    Re s > 0 at tau = (0, 0) (eigenvalues of A + B1 + B2).
+    Re s > 0 at tau = (0, 0) (eigenvalues of A + B1 + B2); unfinished: curve ends where the
+    continuation stopped short (a double root, too many steps); 0: each closed or hit omega 0.
     """
 
     dde: LinearDDE
@@ -141,6 +136,7 @@ class CrossingCurves:
     consensus_dimension: int
     zero_root_line: tuple[float, float, float] | None
     unstable_at_origin: int
+    unfinished: int = 0
 
     # ------------------------------------------------------------------ counting
     def unstable_counts(self, points) -> np.ndarray:
@@ -155,6 +151,9 @@ class CrossingCurves:
                 with np.errstate(over="ignore", invalid="ignore"):   # its Newton may run off
                     sp = rightmost_roots(self.dde, k=k, taus=list(pt), complete_to=0.0)
                 tol = ABSCISSA_TOL * sp.scale
+                if sp.complete_above > tol:
+                    raise AnalysisError(f"the spectrum at tau = {pt} [s] is not known to be "
+                                        "complete in the right half-plane")
                 if len(sp.roots) < k or sp.roots[-1].real <= tol:
                     break
                 k *= 2
@@ -166,9 +165,8 @@ class CrossingCurves:
         each point polished by Newton's method on Delta(j omega; tau(r)) v = 0: dicts with
         r, tau (s), omega (rad/s) and ``change`` (+2 or -2: unstable roots gained there
         going from p to q, the sign of g . (q - p))."""
-        p, q = np.asarray(p, dtype=float), np.asarray(q, dtype=float)
-        d = q - p
-        found = []
+        p = np.asarray(p, dtype=float)
+        d, found = np.asarray(q, dtype=float) - p, []
         for seg in self.segments:
             a, e = seg.points[:-1], np.diff(seg.points, axis=0)
             den, w = e[:, 1] * d[0] - e[:, 0] * d[1], a - p      # p + r d = a + t e
@@ -184,9 +182,8 @@ class CrossingCurves:
                         (1 + hit[1]) for h in found):
                     continue                 # off the segment, or a point already found
                 tau = p + hit[0] * d
-                g = _gradient(self.dde, hit[1], tau)
                 found.append({"r": hit[0], "tau": tau, "omega": hit[1],
-                              "change": 2 if g @ d > 0 else -2})
+                              "change": 2 if _gradient(self.dde, hit[1], tau) @ d > 0 else -2})
         return sorted(found, key=lambda h: h["r"])
 
     def predicted_counts(self, points) -> np.ndarray:
@@ -231,6 +228,7 @@ class CrossingCurves:
                          "consensus_dimension": self.consensus_dimension,
                          "zero_root_line": self.zero_root_line,
                          "unstable_at_origin": self.unstable_at_origin,
+                         "unfinished": self.unfinished,
                          "segments": [s.to_json() for s in self.segments]})
 
 
@@ -296,8 +294,7 @@ class _Tracer:
         return -t if previous is not None and t @ previous < 0 else t
 
     def step_limit(self, x, t):
-        """Largest step keeping the box copies' motion at 1 % of the box (MAX_STEP if none is
-        near the box)."""
+        """The step moving the box's copies by 1 % of the box (MAX_STEP if none is in it)."""
         _, w, t1, t2 = self.split(x)
         if w <= 0 or (t1 % TWO_PI) > 1.2 * w * self.T[0] or (t2 % TWO_PI) > 1.2 * w * self.T[1]:
             return MAX_STEP
@@ -306,7 +303,8 @@ class _Tracer:
         return float(min(MAX_STEP, 0.01 * self.T.max() / max(rate, 1e-300)))
 
     def trace(self, x0, c0, direction, max_steps=4000):
-        """Points (rows of x) from x0 along +-tangent; ``closed`` when back at x0 on the torus."""
+        """Points (rows of x) from x0 along +-tangent, and how it ended: "closed" (back at x0
+        on the torus), "zero" (omega -> 0), "stuck" (no step converged) or "steps" (too many)."""
         n0 = 2 * self.N
         xs, x, c, h, length = [x0], x0, c0, 0.2 * MAX_STEP, 0.0
         t = direction * self.tangent(x0, c0)
@@ -322,21 +320,20 @@ class _Tracer:
                         break
                 h *= 0.5
                 if h < 1e-9:                # stuck (a double root): end the curve here
-                    return np.array(xs), False
+                    return np.array(xs), "stuck"
             length += np.linalg.norm((new - x)[n0:])
             x, t, v = new, t_new, self.split(new)[0]
             c = v / np.vdot(v, v).real
             xs.append(x)
             if self.split(x)[1] < OMEGA_MIN_REL * self.ws:
-                return np.array(xs), False
-            back = (x - x0)[n0:].copy()
-            back[1:] = _wrap(back[1:])
+                return np.array(xs), "zero"
+            back = np.concatenate([(x - x0)[n0:n0 + 1], _wrap((x - x0)[n0 + 1:])])
             if length > 4 * MAX_STEP and np.linalg.norm(back) < 1.5 * h:
                 xs.append(x0.copy())
                 xs[-1][n0 + 1:] += (x - x0)[n0 + 1:] - back[1:]
-                return np.array(xs), True
+                return np.array(xs), "closed"
             h = min(MAX_STEP, 1.5 * h)
-        return np.array(xs), False
+        return np.array(xs), "steps"
 
 
 def _seeds(dde: LinearDDE, grid: int):
@@ -384,16 +381,18 @@ def crossing_curves(dde: LinearDDE, tau1_max: float, tau2_max: float, *,
     bound = float(sum(np.linalg.norm(M, 2) for M in (A, B1, B2)))
     omega_max, ws = bound if omega_max is None else float(omega_max), max(bound, 1e-12)
     tracer = _Tracer(dde, ws, (tau1_max, tau2_max))
-    loops, chords = [], []                   # chords: starts, vectors in (w/ws, th1, th2)
+    loops, chords, unfinished = [], [], 0    # chords: starts, vectors in (w/ws, th1, th2)
     for t1, t2, free in _seeds(dde, grid):
         M = A + B1 * np.exp(-1j * t1) + B2 * np.exp(-1j * t2)
         lam, V = np.linalg.eig(M)
         v = V[:, j := int(np.argmin(np.abs(lam.real)))] / np.linalg.norm(V[:, j])
+        if N > 1 and np.linalg.svd(M - lam[j] * np.eye(N), compute_uv=False)[-2] < 1e-7 * ws:
+            raise AnalysisError("a root on the imaginary axis with two independent eigenvectors "
+                                "(identical subsystems?): decompose the system first")
         x = np.concatenate([v.real, v.imag, [lam[j].imag / ws, t1, t2]])
         row = np.zeros(2 * N + 3)
         row[2 * N + 1 + (1 - free)] = 1.0    # the angle that was not bisected stays fixed
-        x = tracer.newton(x, v.copy(), row, row @ x, iterations=30)
-        if x is None:
+        if (x := tracer.newton(x, v.copy(), row, row @ x, iterations=30)) is None:
             continue
         if x[2 * N] < 0:                     # the conjugate point (-omega, -theta): real matrices
             x = np.concatenate([x[:N], -x[N:2 * N], -x[2 * N:]])
@@ -404,9 +403,10 @@ def crossing_curves(dde: LinearDDE, tau1_max: float, tau2_max: float, *,
                                       np.vstack(chords[1::2]), angles=True) < SAME_CURVE_TOL:
             continue
         c = tracer.split(x)[0] / np.vdot(x[:2 * N], x[:2 * N])
-        fwd, closed = tracer.trace(x, c, +1)
-        pts = fwd if closed else np.vstack([tracer.trace(x, c, -1)[0][::-1], fwd[1:]])
-        chords += [(P := pts[:, 2 * N:])[:-1], np.diff(P, axis=0)]
+        fwd, end = tracer.trace(x, c, +1)
+        bwd, end2 = (fwd[:1], "closed") if end == "closed" else tracer.trace(x, c, -1)
+        unfinished += sum(e in ("stuck", "steps") for e in (end, end2))
+        chords += [(P := np.vstack([bwd[::-1], fwd[1:]])[:, 2 * N:])[:-1], np.diff(P, axis=0)]
         loops.append((P[:, 0] * ws, P[:, 1], P[:, 2]))
     segments = [seg for w, th1, th2 in loops for seg in
                 _box_copies(dde, w, th1, th2, (w > 0) & (w <= omega_max), (tau1_max, tau2_max))]
@@ -417,7 +417,7 @@ def crossing_curves(dde: LinearDDE, tau1_max: float, tau2_max: float, *,
         line = tuple(float(a) for a in co / np.abs(co).max())
     at0 = int((np.linalg.eigvals(dde.coupling_sum).real > ABSCISSA_TOL * max(1.0, bound)).sum())
     return CrossingCurves(dde, (float(tau1_max), float(tau2_max)), omega_max, tuple(segments),
-                          tuple(loops), c, line, at0)
+                          tuple(loops), c, line, at0, unfinished)
 
 
 def _box_copies(dde, w, th1, th2, keep, box):

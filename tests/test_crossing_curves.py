@@ -7,10 +7,11 @@ import math
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 from delaystab.crossing_curves import crossing_curves
 from delaystab.dde import LinearDDE
-from delaystab.errors import SpecError
+from delaystab.errors import AnalysisError, SpecError
 from delaystab.spectrum import rightmost_roots
 
 #: G4 (shared/benchmarks/literature.md; PIETOOLS Example D): stable on the ray tau1 = tau/2,
@@ -90,7 +91,24 @@ def test_g4_ray(g4):
         D = G4.with_delays(h["tau"]).characteristic_matrix(1j * h["omega"])
         assert abs(np.linalg.det(D)) < 1e-9
     assert list(g4.unstable_counts([(0.05, 0.1), (0.35, 0.7), (0.75, 1.5)])) == [2, 0, 2]
-    assert g4.unstable_at_origin == 2
+    assert g4.unstable_at_origin == 2 and g4.unfinished == 0
+
+
+def test_g4_points_solve_the_pencil(g4):
+    """At every curve point, z2 = e^{-j w tau2} is a finite eigenvalue of the pencil
+    (j w I - A - B1 z1, B2) (B2 singular: the other one is infinite), on the unit circle."""
+    checked = 0
+    for seg in g4.segments:
+        for t1, t2, w in zip(seg.tau1, seg.tau2, seg.omega):
+            z1, z2 = np.exp(-1j * w * t1), np.exp(-1j * w * t2)
+            alpha, beta = scipy.linalg.eig(1j * w * np.eye(2) - G4.A - G4.Bs[0] * z1, G4.Bs[1],
+                                           right=False, homogeneous_eigvals=True)
+            finite = np.abs(beta) > 1e-12 * np.abs(alpha)
+            assert finite.sum() == 1
+            z = alpha[finite][0] / beta[finite][0]
+            assert abs(abs(z) - 1) < 1e-9 and abs(z - z2) < 1e-9
+            checked += 1
+    assert checked > 100
 
 
 def _grid(T1, T2, n=12):
@@ -132,8 +150,10 @@ def test_matrix_grid_regions():
     dde = LinearDDE.from_matrices(A, [(rng.normal(size=(3, 3)), 1.0), (rng.normal(size=(3, 3)), 1.0)])
     cc = crossing_curves(dde, 3.0, 3.0)
     _check_grid(cc, 3.0, 3.0, n=10, min_far=15)
-    json.dumps(cc.to_json())
-    assert len(cc.to_json()["segments"]) == len(cc.segments) >= 3
+    assert cc.unfinished == 0 and len(cc.loops) == 3
+    data = json.loads(json.dumps(cc.to_json()))
+    assert len(data["segments"]) == len(cc.segments) >= 3
+    assert np.allclose(data["segments"][0]["tau1"], cc.segments[0].tau1)
 
 
 def test_consensus_mode_reported_not_drawn():
@@ -153,6 +173,15 @@ def test_needs_exactly_two_delays(n_delays):
     dde = LinearDDE.from_matrices([[-1.0]], [([[0.5]], 1.0)] * n_delays)
     with pytest.raises(SpecError, match="exactly two delay terms"):
         crossing_curves(dde, 1.0, 1.0)
+
+
+def test_repeated_roots_refused():
+    """Two identical copies of G4: every root on the axis is double (two eigenvectors), which
+    the continuation cannot follow: an AnalysisError, not wrong curves."""
+    I2 = np.eye(2)
+    dde = LinearDDE.from_matrices(np.kron(I2, G4.A), [(np.kron(I2, B), 1.0) for B in G4.Bs])
+    with pytest.raises(AnalysisError, match="decompose"):
+        crossing_curves(dde, 1.0, 2.0)
 
 
 def test_bad_box_and_zero_matrices():
