@@ -336,15 +336,17 @@ class _Tracer:
         return np.array(xs), "steps"
 
 
-def _seeds(dde: LinearDDE, grid: int):
+def _seeds(dde: LinearDDE, grid: int, tol: float):
     """(theta1, theta2, fixed index) of points where the count of eigenvalues of M with
-    Re > 0 changes along an edge of the torus grid, located by bisection."""
+    Re > 0 and modulus > tol (a zero eigenvalue, e.g. a network's consensus mode for every
+    theta, cannot cross at omega > 0) changes along an edge of the torus grid (bisection)."""
     A, (B1, B2) = dde.A, dde.Bs
     th = TWO_PI * np.arange(grid) / grid
 
     def counts(t1, t2):
         M = (A + B1 * np.exp(-1j * t1)[..., None, None] + B2 * np.exp(-1j * t2)[..., None, None])
-        return (np.linalg.eigvals(M).real > 0).sum(axis=-1)
+        ev = np.linalg.eigvals(M)
+        return ((ev.real > 0) & (np.abs(ev) > tol)).sum(axis=-1)
 
     T1, T2 = np.meshgrid(th, th, indexing="ij")
     n = counts(T1, T2)
@@ -382,15 +384,15 @@ def crossing_curves(dde: LinearDDE, tau1_max: float, tau2_max: float, *,
     omega_max, ws = bound if omega_max is None else float(omega_max), max(bound, 1e-12)
     tracer = _Tracer(dde, ws, (tau1_max, tau2_max))
     loops, chords, unfinished = [], [], 0    # chords: starts, vectors in (w/ws, th1, th2)
-    for t1, t2, free in _seeds(dde, grid):
+    for t1, t2, free in _seeds(dde, grid, 10 * OMEGA_MIN_REL * ws):
         M = A + B1 * np.exp(-1j * t1) + B2 * np.exp(-1j * t2)
         lam, V = np.linalg.eig(M)
-        v = V[:, j := int(np.argmin(np.abs(lam.real)))] / np.linalg.norm(V[:, j])
+        near = np.abs(lam.real) + np.where(np.abs(lam) > 10 * OMEGA_MIN_REL * ws, 0, np.inf)
+        v = V[:, j := int(np.argmin(near))] / np.linalg.norm(V[:, j])
         if N > 1 and np.linalg.svd(M - lam[j] * np.eye(N), compute_uv=False)[-2] < 1e-7 * ws:
             raise AnalysisError("a root on the imaginary axis with two independent eigenvectors "
                                 "(identical subsystems?): decompose the system first")
-        x = np.concatenate([v.real, v.imag, [lam[j].imag / ws, t1, t2]])
-        row = np.zeros(2 * N + 3)
+        row, x = np.zeros(2 * N + 3), np.concatenate([v.real, v.imag, [lam[j].imag / ws, t1, t2]])
         row[2 * N + 1 + (1 - free)] = 1.0    # the angle that was not bisected stays fixed
         if (x := tracer.newton(x, v.copy(), row, row @ x, iterations=30)) is None:
             continue
@@ -436,9 +438,7 @@ def _box_copies(dde, w, th1, th2, keep, box):
         for m in ms:
             tau2 = (th2 + TWO_PI * m) / ww
             inside = keep & (tau1 >= 0) & (tau1 <= T1) & (tau2 >= 0) & (tau2 <= T2)
-            grown = inside.copy()
-            grown[1:] |= inside[:-1]
-            grown[:-1] |= inside[1:]
+            grown = inside | np.r_[False, inside[:-1]] | np.r_[inside[1:], False]
             idx = np.flatnonzero(grown & keep)
             for run in [r for r in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
                         if len(r) > 1]:

@@ -168,6 +168,18 @@ def test_consensus_mode_reported_not_drawn():
     assert cc.to_json()["consensus_dimension"] == 1
 
 
+def test_network_zero_eigenvalue_for_every_phase():
+    """x' = -L x(t - tau1) + 0.3 L x(t - tau2) for the directed 3-cycle's Laplacian: 0 is an
+    eigenvalue of M(theta1, theta2) for every phase (the consensus mode), which must neither
+    hide the crossings of the other two modes nor be drawn."""
+    L = np.array([[1.0, -1, 0], [0, 1, -1], [-1, 0, 1]])
+    dde = LinearDDE.from_matrices(np.zeros((3, 3)), [(-L, 1.0), (0.3 * L, 1.0)])
+    cc = crossing_curves(dde, 4.0, 4.0)
+    assert cc.consensus_dimension == 1 and cc.unfinished == 0
+    assert all(s.omega.min() > 0.1 for s in cc.segments)
+    _check_grid(cc, 4.0, 4.0, n=8, min_far=10)
+
+
 @pytest.mark.parametrize("n_delays", [0, 1, 3])
 def test_needs_exactly_two_delays(n_delays):
     dde = LinearDDE.from_matrices([[-1.0]], [([[0.5]], 1.0)] * n_delays)
