@@ -4,10 +4,10 @@ plane where a characteristic root sits on the imaginary axis.
     x'(t) = A x(t) + B1 x(t - tau1) + B2 x(t - tau2),   A, B1, B2 real n x n.
 
 Crossing set (K. Gu, S.-I. Niculescu, J. Chen, "On stability crossing curves for general
-systems with two delays", J. Math. Anal. Appl. 311, 2005, 231-253; the matrix case as in
-R. Sipahi, N. Olgac, "Complete stability robustness of third-order LTI multiple time-delay
-systems", Automatica 41, 2005, cluster treatment). s = j omega (omega > 0) is a root at
-(tau1, tau2) iff
+systems with two delays", J. Math. Anal. Appl. 311, 2005, 231-253; for matrices R. Sipahi,
+N. Olgac, "Complete stability robustness of third-order LTI multiple time-delay systems",
+Automatica 41, 2005, whose cluster treatment this replaces by continuation). s = j omega
+(omega > 0) is a root at (tau1, tau2) iff
 
     det(j omega I - A - B1 z1 - B2 z2) = 0,   z1 = e^{-j theta1}, z2 = e^{-j theta2},
     theta_k = omega tau_k (mod 2 pi),

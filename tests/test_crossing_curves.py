@@ -147,7 +147,8 @@ def test_matrix_grid_regions():
     """The same check on a 3 x 3 system with full matrices (several curves)."""
     rng = np.random.default_rng(5)          # three curves, each in the box
     A = rng.normal(size=(3, 3)) - 0.8 * np.eye(3)
-    dde = LinearDDE.from_matrices(A, [(rng.normal(size=(3, 3)), 1.0), (rng.normal(size=(3, 3)), 1.0)])
+    dde = LinearDDE.from_matrices(A, [(rng.normal(size=(3, 3)), 1.0),
+                                      (rng.normal(size=(3, 3)), 1.0)])
     cc = crossing_curves(dde, 3.0, 3.0)
     _check_grid(cc, 3.0, 3.0, n=10, min_far=15)
     assert cc.unfinished == 0 and len(cc.loops) == 3
