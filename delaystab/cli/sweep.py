@@ -1,0 +1,78 @@
+"""``delaystab sweep``: an analysis over a grid of values or random draws, on Dask
+(`delaystab.sweep`; delays in s, rates in 1/s)."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, print_json, progress, values
+
+
+def add_parser(sub, common) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        parents=[common], name="sweep", help="an analysis over a grid of values or random draws",
+        description="Run exact, certify, validate or simulate at every point of a grid "
+                    "(--vary, one dimension each) and/or of random draws (--sample, --samples "
+                    "of them, seeded); results as an xarray Dataset written to --out (NetCDF "
+                    ".nc or Zarr .zarr) as chunks complete, resumed when run again. NAME: tau "
+                    "(the largest delay, every delay scaled with it), a parameter of the file, "
+                    "or a path to a number in it such as robot.links[0].mass. Runs on a local "
+                    "Dask cluster (one worker process per core) unless --scheduler is given. "
+                    "Exit code 0 when every point ran, 1 when some failed (each failure is in "
+                    "the dataset's 'error').",
+        epilog="examples:\n"
+               "  delaystab sweep examples/paper_three_arms.yaml --vary tau=0.05:3:60 "
+               "--out tau.nc --plot tau.png\n"
+               "  delaystab sweep examples/benchmarks/peet_example_d.yaml --vary "
+               "'system.delays[0].tau=0:2:41' --vary 'system.delays[1].tau=0:2:41' "
+               "--plot plane.png\n"
+               "  delaystab sweep examples/paper_three_arms.yaml --analysis simulate --sample "
+               "'robot.links[0].mass=normal(8,0.4)' --samples 200 --out mc.nc",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="a network or system file (YAML)")
+    p.add_argument("--vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
+                   help="a grid dimension (repeat for a plane)")
+    p.add_argument("--sample", action="append", default=[], metavar="NAME=DIST(A,B)",
+                   help="a random input: normal(MEAN,STD), uniform(LOW,HIGH), "
+                        "lognormal(MU,SIGMA)")
+    p.add_argument("--samples", type=int, default=0, help="number of random draws")
+    p.add_argument("--seed", type=int, default=0, help="seed of the draws (default 0)")
+    p.add_argument("--analysis", default="exact",
+                   help="exact | certify | validate | simulate, or several separated by commas")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
+    p.add_argument("--out", help="store: a .nc (NetCDF) or .zarr path")
+    p.add_argument("--plot", help="write a chart (PNG, SVG or PDF)")
+    p.add_argument("--scheduler", help="a Dask scheduler address (tcp://host:8786) or 'serial'; "
+                                       "default: a local cluster started for the sweep")
+    p.add_argument("--workers", type=int, help="local cluster's worker processes (default: "
+                                               "one per core)")
+    p.add_argument("--chunk", type=int, help="points per task (default: about 8 tasks per "
+                                             "worker, at most 100 points)")
+    p.add_argument("--json", action="store_true", help="print the dataset's summary as JSON")
+    return p
+
+
+def run(args) -> int:
+    from ..sweep import sweep
+    from ..sweep.report import summary, to_text
+
+    command = "delaystab " + " ".join(shlex.quote(a) for a in sys.argv[1:]) \
+        if sys.argv and sys.argv[0].endswith(("delaystab", "__main__.py")) else None
+    bar = progress(args, "sweep")
+    try:
+        ds = sweep(args.file, args.vary, args.sample, samples=args.samples, seed=args.seed,
+                   analyses=tuple(a.strip() for a in args.analysis.split(",") if a.strip()),
+                   values=values(args.set), out=args.out, scheduler=args.scheduler,
+                   workers=args.workers, chunk=args.chunk, progress=bar, command=command)
+    finally:
+        closing(bar)
+    if args.plot:
+        from ..sweep.plot import chart
+        chart(ds, args.plot)
+    if args.json:
+        print_json(summary(ds))
+    else:
+        print(to_text(ds, out=args.out, plot=args.plot))
+    return EXIT_OK if ds.attrs.get("failed_points", 0) == 0 else EXIT_NEGATIVE

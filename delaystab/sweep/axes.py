@@ -1,0 +1,180 @@
+"""What a sweep varies: grid axes (``--vary NAME=START:STOP:COUNT``), random draws
+(``--sample NAME=normal(MU,SIGMA)``), and how a point's values enter the file.
+
+A NAME is one of
+- ``tau``: the largest delay [s], every delay of the file scaled with it (the ray of the
+  delays that exact and certify analyse; `delaystab.spec.at_factor`);
+- a parameter the file declares (what ``--set`` takes);
+- a path to a number in the file: ``robot.links[0].mass``, ``controller.lambda``,
+  ``coupling.edges[2].tau``, ``system.delays[1].tau``, ``coupling.pinning.R1`` (a mapping's
+  key after a dot, a list's index in brackets). The path must exist in the file and hold a
+  number (or a parameter expression): a sweep changes values, not the file's structure.
+
+Points are dicts {NAME: float}; `apply` turns one into the spec it stands for.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import SpecError
+
+#: the distributions of ``--sample`` and their parameters
+DISTRIBUTIONS = {"normal": ("mean", "std"), "uniform": ("low", "high"),
+                 "lognormal": ("mean of log", "std of log")}
+
+_PATH_PART = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One grid dimension: ``values`` of ``name`` (a `linspace`)."""
+
+    name: str
+    values: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Draw:
+    """One random input: ``name`` ~ ``distribution(a, b)``, drawn per sample."""
+
+    name: str
+    distribution: str
+    a: float
+    b: float
+
+    def sample(self, rng: np.random.Generator, size: int) -> np.ndarray:
+        if self.distribution == "normal":
+            return rng.normal(self.a, self.b, size)
+        if self.distribution == "uniform":
+            return rng.uniform(self.a, self.b, size)
+        return rng.lognormal(self.a, self.b, size)
+
+    @property
+    def text(self) -> str:
+        return f"{self.name}={self.distribution}({self.a:g},{self.b:g})"
+
+
+def _number(text: str, key: str, what: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise SpecError(f"{what} must be a number, got {text.strip()!r}", key=key) from None
+    if not math.isfinite(v):
+        raise SpecError(f"{what} must be finite, got {text.strip()!r}", key=key)
+    return v
+
+
+def parse_vary(text: str) -> Axis:
+    """``"tau=0.1:2:40"`` -> Axis("tau", 40 values from 0.1 to 2)."""
+    name, sep, rng = text.partition("=")
+    name = name.strip()
+    if not sep or not name:
+        raise SpecError(f"expected NAME=START:STOP:COUNT, got {text!r}", key="--vary")
+    parts = rng.split(":")
+    if len(parts) != 3:
+        raise SpecError(f"{name}: expected START:STOP:COUNT, got {rng!r}", key="--vary")
+    start = _number(parts[0], "--vary", f"{name}: START")
+    stop = _number(parts[1], "--vary", f"{name}: STOP")
+    try:
+        count = int(parts[2])
+    except ValueError:
+        raise SpecError(f"{name}: COUNT must be a whole number, got {parts[2]!r}",
+                        key="--vary") from None
+    if count < 1 or (count == 1 and start != stop):
+        raise SpecError(f"{name}: COUNT must be >= 2 (or 1 with START = STOP), got {count}",
+                        key="--vary")
+    return Axis(name, tuple(float(v) for v in np.linspace(start, stop, count)))
+
+
+def parse_sample(text: str) -> Draw:
+    """``"robot.links[0].mass=normal(8,0.4)"`` -> Draw(...)."""
+    name, sep, rhs = text.partition("=")
+    name, rhs = name.strip(), rhs.strip()
+    m = re.fullmatch(r"([a-z]+)\(([^,()]+),([^,()]+)\)", rhs.replace(" ", ""))
+    if not sep or not name or m is None:
+        raise SpecError(f"expected NAME=normal(MEAN,STD), uniform(LOW,HIGH) or "
+                        f"lognormal(MU,SIGMA), got {text!r}", key="--sample")
+    dist = m.group(1)
+    if dist not in DISTRIBUTIONS:
+        raise SpecError(f"{name}: unknown distribution {dist!r} (one of "
+                        f"{', '.join(DISTRIBUTIONS)})", key="--sample")
+    a = _number(m.group(2), "--sample", f"{name}: {DISTRIBUTIONS[dist][0]}")
+    b = _number(m.group(3), "--sample", f"{name}: {DISTRIBUTIONS[dist][1]}")
+    if dist != "uniform" and b < 0:
+        raise SpecError(f"{name}: the {DISTRIBUTIONS[dist][1]} must be >= 0, got {b:g}",
+                        key="--sample")
+    if dist == "uniform" and not a < b:
+        raise SpecError(f"{name}: uniform(LOW,HIGH) needs LOW < HIGH", key="--sample")
+    return Draw(name, dist, a, b)
+
+
+# --------------------------------------------------------------------------- names
+
+def split_path(name: str) -> list:
+    """``"robot.links[0].mass"`` -> ["robot", "links", 0, "mass"] (None if not a path)."""
+    out: list = []
+    for part in name.split("."):
+        m = _PATH_PART.match(part)
+        if m is None:
+            return None
+        out.append(m.group(1))
+        out += [int(i) for i in re.findall(r"\[(\d+)\]", m.group(2))]
+    return out
+
+
+def _walk(data, keys, name, file):
+    here = data
+    for depth, k in enumerate(keys):
+        where = _show_path(keys[:depth]) or "the top level"
+        if isinstance(k, int):
+            if not isinstance(here, list):
+                raise SpecError(f"{name}: {where} is not a list", file=file, key="--vary")
+            if k >= len(here):
+                raise SpecError(f"{name}: {where} has {len(here)} entries (indices 0 to "
+                                f"{len(here) - 1})", file=file, key="--vary")
+        elif not isinstance(here, dict) or k not in here:
+            has = ", ".join(map(str, here)) if isinstance(here, dict) else "no keys"
+            raise SpecError(f"{name}: {where} has no key {k!r} (it has: {has})", file=file,
+                            key="--vary")
+        here = here[k]
+    return here
+
+
+def _show_path(keys) -> str:
+    out = ""
+    for k in keys:
+        out += f"[{k}]" if isinstance(k, int) else (f".{k}" if out else k)
+    return out
+
+
+def kind_of(name: str, spec, data, file: str) -> str:
+    """``"tau"``, ``"parameter"`` or ``"path"`` for a NAME (module docstring); raises
+    `SpecError` (key ``--vary``) for a name that is none of them or a path to a non-number."""
+    from ..spec import parameters
+    if name == "tau":
+        return "tau"
+    if name in parameters(spec):
+        return "parameter"
+    keys = split_path(name)
+    if keys is None:
+        raise SpecError(f"{name!r} is not tau, a parameter of the file or a path such as "
+                        "robot.links[0].mass", file=file, key="--vary")
+    value = _walk(data, keys, name, file)
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        what = "a list" if isinstance(value, list) else "a mapping" if isinstance(value, dict) \
+            else repr(value)
+        raise SpecError(f"{name}: holds {what}, not a number (vary one entry, e.g. "
+                        f"{name}[0] or {name}.<key>)", file=file, key="--vary")
+    return "path"
+
+
+def set_path(data, name: str, value: float) -> None:
+    """Write ``value`` at the path ``name`` of the plain YAML data (in place)."""
+    keys = split_path(name)
+    parent = _walk(data, keys[:-1], name, None)
+    parent[keys[-1]] = float(value)

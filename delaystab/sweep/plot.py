@@ -1,0 +1,181 @@
+"""Charts of a sweep (matplotlib, Agg): what a researcher draws from one.
+
+- one grid dimension: the analyses' main variables along it (spectral abscissa with the
+  stable points marked, certified delay, tracking error, ...);
+- random draws only: histograms of the main variables (Monte Carlo);
+- two dimensions: the grid's stability (exact) as an image of the spectral abscissa with the
+  certified region (certify) outlined, and the exact boundaries drawn over it where they can
+  be computed exactly: for two delay axes the stability crossing curves
+  (`delaystab.crossing_curves`, Gu, Niculescu & Chen 2005), for ``tau`` against any other
+  name the D-subdivision boundaries, i.e. every exact crossing delay along tau
+  (`delaystab.crossings`) at each of the grid's values of the other name.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: the main variable of each analysis, plotted first
+MAIN = {"exact": "spectral_abscissa", "certify": "certified_delay", "validate": "agrees",
+        "simulate": "max_tracking_error"}
+
+
+def chart(ds, path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    grid = [d for d in ds.dims if d != "sample"]
+    analyses = ds.attrs.get("analyses", "exact").split(",")
+    if len(grid) >= 2:
+        fig = _plane(ds, grid[0], grid[1], analyses, plt)
+    elif len(grid) == 1:
+        fig = _line(ds, grid[0], analyses, plt)
+    else:
+        fig = _histograms(ds, analyses, plt)
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+
+
+def _reduce(da):
+    return da.mean("sample") if "sample" in da.dims else da
+
+
+def _line(ds, x, analyses, plt):
+    mains = [MAIN[a] for a in analyses]
+    fig, axes = plt.subplots(len(mains), 1, figsize=(7, 2.6 * len(mains)), squeeze=False,
+                             sharex=True)
+    xs = ds[x].values
+    for ax, name in zip(axes[:, 0], mains):
+        y = _reduce(ds[name]).values
+        ax.plot(xs, y, "-o", ms=2.5, lw=1)
+        if name == "spectral_abscissa":
+            ax.axhline(0, color="k", lw=0.6)
+            stable = _reduce(ds["stable"]).values > 0.5
+            ax.plot(xs[stable], y[stable], "o", ms=3, color="tab:green", label="stable")
+            ax.legend(loc="best", fontsize=8)
+        ax.set_ylabel(f"{name} [{ds[name].attrs.get('units', '')}]", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel(x)
+    fig.suptitle(ds.attrs.get("title", ""), fontsize=9)
+    return fig
+
+
+def _histograms(ds, analyses, plt):
+    mains = [MAIN[a] for a in analyses]
+    fig, axes = plt.subplots(1, len(mains), figsize=(4.5 * len(mains), 3.2), squeeze=False)
+    for ax, name in zip(axes[0], mains):
+        v = ds[name].values.ravel()
+        v = v[np.isfinite(v)]
+        ax.hist(v, bins=min(40, max(5, len(v) // 5)))
+        ax.set_xlabel(f"{name} [{ds[name].attrs.get('units', '')}]", fontsize=8)
+        ax.set_ylabel("draws")
+    fig.suptitle(f"{ds.attrs.get('title', '')}: {ds.attrs.get('draws', '')}, "
+                 f"{ds.sizes.get('sample', 0)} draws", fontsize=9)
+    return fig
+
+
+def _plane(ds, x, y, analyses, plt):
+    fig, ax = plt.subplots(figsize=(6.4, 5.2))
+    X, Y = ds[x].values, ds[y].values
+    if "spectral_abscissa" in ds:
+        Z = _reduce(ds["spectral_abscissa"]).transpose(y, x).values
+        lim = np.nanmax(np.abs(Z[np.isfinite(Z)])) if np.isfinite(Z).any() else 1.0
+        im = ax.pcolormesh(X, Y, Z, cmap="RdYlGn_r", vmin=-lim, vmax=lim, shading="nearest")
+        fig.colorbar(im, ax=ax, label="spectral abscissa [1/s] (grid)")
+        S = _reduce(ds["stable"]).transpose(y, x).values
+        if np.nanmin(S) < 0.5 < np.nanmax(S):
+            ax.contour(X, Y, S, levels=[0.5], colors="k", linewidths=0.8, linestyles=":")
+    if "certified" in ds:
+        C = _reduce(ds["certified"]).transpose(y, x).values
+        if np.nanmax(C) > 0.5:
+            ax.contourf(X, Y, C, levels=[0.5, 1.5], colors="none", hatches=["//"])
+            ax.contour(X, Y, C, levels=[0.5], colors="tab:blue", linewidths=1.2)
+            ax.plot([], [], color="tab:blue", label="certified region (hatched)")
+    try:
+        _exact_boundaries(ds, x, y, ax)
+    except Exception as err:                 # the chart still shows the grid
+        ax.text(0.01, 0.01, f"exact boundaries not drawn: {type(err).__name__}",
+                transform=ax.transAxes, fontsize=7)
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    ax.set_xlim(X.min(), X.max())
+    ax.set_ylim(Y.min(), Y.max())
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper right", fontsize=7)
+    ax.set_title(ds.attrs.get("title", ""), fontsize=9)
+    return fig
+
+
+def _exact_boundaries(ds, x, y, ax) -> None:
+    """Crossing curves (two delay axes) or D-subdivision boundaries (tau and another)."""
+    from .points import Task, _numeric
+    text = _file_text(ds)
+    kinds = _kinds(ds, text, (x, y))
+    task = Task(0, 0, (), text, ds.attrs["file"], kinds, json_set(ds), ("exact",))
+    if "tau" in (x, y):
+        other = y if x == "tau" else x
+        from ..crossings import stability_intervals
+        pts = []
+        for v in ds[other].values:
+            _, _, num = _numeric(task, {other: float(v)}, {})
+            top = float(ds["tau"].values.max())
+            st = stability_intervals(num, top / max(num.taus), check=False)
+            pts += [(float(v), c.tau) for c in st.crossings if c.tau <= top and c.direction]
+        if pts:
+            o, t = np.array(pts).T
+            ax.plot(*((t, o) if x == "tau" else (o, t)), "k.", ms=3,
+                    label="exact crossing delays (D-subdivision)")
+        return
+    marked = _two_delays(task, x, y)
+    if marked is None:
+        return
+    from ..crossing_curves import crossing_curves
+    curves = crossing_curves(marked, float(ds[x].values.max()), float(ds[y].values.max()))
+    for i, seg in enumerate(curves.segments):
+        ax.plot(seg.tau1, seg.tau2, "k-", lw=1.1, label="exact crossing curves" if i == 0 else None)
+
+
+def _two_delays(task, x, y):
+    """The system as a two-delay `LinearDDE` whose first term is the delay the axis x sets
+    and whose second is y's, or None when the axes are not the two delays of a two-delay
+    system: found by setting them to two marker values and looking for the terms that carry
+    them."""
+    from ..dde import LinearDDE
+    from .points import _numeric
+    marks = {x: 1.2345678, y: 2.3456789}
+    _, _, marked = _numeric(task, marks, {})
+    if len(marked.terms) != 2:
+        return None
+    order = []
+    for name in (x, y):
+        hit = [k for k, t in enumerate(marked.terms) if abs(t.tau - marks[name]) < 1e-12]
+        if len(hit) != 1:
+            return None
+        order.append(hit[0])
+    if order[0] == order[1]:
+        return None
+    return LinearDDE(A=marked.A, terms=tuple(marked.terms[k] for k in order), name=marked.name)
+
+
+def _file_text(ds) -> str:
+    import hashlib
+    from pathlib import Path
+    text = Path(ds.attrs["file"]).read_text(encoding="utf-8")
+    if hashlib.sha256(text.encode()).hexdigest() != ds.attrs.get("file_sha256"):
+        raise ValueError("the file changed since the sweep")
+    return text
+
+
+def _kinds(ds, text, names) -> dict:
+    import yaml
+
+    from .. import spec as specs
+    from .axes import kind_of
+    base = specs.loads(text, file=ds.attrs["file"])
+    data = yaml.safe_load(text)
+    return {n: kind_of(n, base, data, ds.attrs["file"]) for n in names}
+
+
+def json_set(ds) -> dict:
+    import json
+    return json.loads(ds.attrs.get("set", "{}"))

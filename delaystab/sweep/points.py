@@ -1,0 +1,220 @@
+"""One chunk of a sweep, evaluated where a worker runs it: each point's spec built from
+the file's text, the analyses run through the library, every variable a float (booleans
+1/0, NaN where an analysis gives nothing), and any failure recorded with its error.
+
+A chunk is a plain picklable `Task` (the file's text, not a parsed spec: a worker on
+another machine needs nothing but delaystab installed). Within a chunk the parsed and
+derived systems are reused between points that differ only in ``tau`` or parameters.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: each analysis's variables: (name, units, what)
+VARIABLES = {
+    "exact": (("spectral_abscissa", "1/s", "rightmost root's real part at the point's delays "
+               "(disagreement dynamics when there is a consensus mode)"),
+              ("stable", "1", "1 when asymptotically stable (to consensus) at the point"),
+              ("delay_margin", "s", "exact delay margin along the ray of the delays (inf: "
+               "stable for every delay; 0: unstable without delay)"),
+              ("delay_independent", "1", "1 when stable for every constant delay")),
+    "certify": (("certified", "1", "1 when certify's table proves the point's delay"),
+                ("certified_delay", "s", "largest certified delay of the best range or "
+                 "every-delay certificate (inf: every delay; NaN: none)")),
+    "validate": (("agrees", "1", "1 when every simulation agrees with the analyses"),
+                 ("linear_rate", "1/s", "measured rate of the linear error DDE at the "
+                  "point's delay"),
+                 ("nonlinear_rate", "1/s", "measured rate of the full loop at the point's "
+                  "delay (NaN without robots)")),
+    "simulate": (("max_tracking_error", "rad", "max over agents, joints and time of "
+                  "|q - q_d|"),
+                 ("final_disagreement", "rad", "max_i |q_i - mean_j q_j| at t_end"),
+                 ("max_torque", "N m", "max over agents, joints and time of |u|"),
+                 ("blew_up", "1", "1 when the run diverged before t_end")),
+}
+
+
+@dataclass(frozen=True)
+class Task:
+    """A chunk: points ``start`` .. ``start + len(points) - 1`` of the sweep."""
+
+    index: int
+    start: int
+    points: tuple            # tuple of {name: value} dicts
+    text: str
+    file: str
+    kinds: dict              # name -> "tau" | "parameter" | "path"
+    fixed: dict              # --set values
+    analyses: tuple[str, ...]
+
+
+@dataclass
+class ChunkResult:
+    index: int
+    start: int
+    values: dict             # variable -> (len,) float array
+    errors: list             # "" or the point's error
+    seconds: float = 0.0
+    worker: str = ""
+    extra: dict = field(default_factory=dict)
+
+
+def variables(analyses) -> list[tuple[str, str, str]]:
+    return [v for a in analyses for v in VARIABLES[a]]
+
+
+def evaluate(task: Task) -> ChunkResult:
+    """Run every point of ``task`` (a failure is that point's error, not the chunk's)."""
+    import os
+    import socket
+    start = time.perf_counter()
+    names = [v[0] for v in variables(task.analyses)]
+    out = {n: np.full(len(task.points), np.nan) for n in names}
+    errors = [""] * len(task.points)
+    cache: dict = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for k, point in enumerate(task.points):
+            try:
+                row = _point(task, point, cache)
+            except Exception as err:                       # recorded, never dropped
+                errors[k] = _error_text(err)
+                continue
+            for n, v in row.items():
+                out[n][k] = v
+    return ChunkResult(task.index, task.start, out, errors, time.perf_counter() - start,
+                       f"{socket.gethostname()}:{os.getpid()}")
+
+
+def _error_text(err: Exception) -> str:
+    problem = getattr(err, "problem", None)
+    key = getattr(err, "key", None)
+    text = problem or str(err) or type(err).__name__
+    if key and problem:
+        text = f"{key}: {text}"
+    return f"{type(err).__name__}: {text}"[:500]
+
+
+def _spec(task: Task, point: dict, cache: dict):
+    """The point's spec: paths written into the file's data, parameters given, every delay
+    scaled to the point's ``tau`` (module docstring of `delaystab.sweep.axes`)."""
+    from .. import spec as specs
+    paths = tuple(sorted((n, v) for n, v in point.items() if task.kinds[n] == "path"))
+    base = cache.get(paths)
+    if base is None:
+        text = task.text
+        if paths:
+            import yaml
+
+            from .axes import set_path
+            data = yaml.safe_load(text)
+            for n, v in paths:
+                set_path(data, n, v)
+            text = yaml.safe_dump(data, sort_keys=False)
+        base = specs.loads(text, file=task.file)
+        cache[paths] = base
+    values = dict(task.fixed)
+    values.update({n: v for n, v in point.items() if task.kinds[n] == "parameter"})
+    return specs.with_values(base, values)
+
+
+def _numeric(task: Task, point: dict, cache: dict):
+    """(spec without the tau scaling, its ErrorDDE, LinearDDE), derived once per spec."""
+    from ..symbolic.error_dde import derive
+    key = ("derived",) + tuple(sorted((n, v) for n, v in point.items() if n != "tau"))
+    if key not in cache:
+        spec = _spec(task, point, cache)
+        dde = derive(spec)
+        cache[key] = (spec, dde, dde.numeric())
+    return cache[key]
+
+
+def _scaled(task: Task, point: dict, cache: dict):
+    """The point's spec with its delays at ``tau`` (the ray's point), and the factor."""
+    from .. import spec as specs
+    spec = _spec(task, point, cache)
+    if "tau" not in point:
+        return spec
+    largest = specs.largest_delay(spec)
+    if not largest > 0:
+        raise ValueError("the file has no delay to scale to tau")
+    return specs.at_factor(spec, point["tau"] / largest)
+
+
+def _point(task: Task, point: dict, cache: dict) -> dict:
+    for n, v in point.items():
+        if not math.isfinite(v):
+            raise ValueError(f"{n} = {v}: not a finite number")
+    if "tau" in point and point["tau"] < 0:
+        raise ValueError(f"tau = {point['tau']:g} s: a delay must be >= 0")
+    row = {}
+    for analysis in task.analyses:
+        row.update(_ANALYSES[analysis](task, point, cache))
+    return row
+
+
+def _exact(task, point, cache) -> dict:
+    from ..exact_analysis import exact
+    _, _, num = _numeric(task, point, cache)
+    tau = point.get("tau")
+    if tau is not None and tau == 0:
+        tau = 0.0
+    e = exact(num, tau=tau, check=False, structure=True)
+    margin = e.delay_margin
+    return {"spectral_abscissa": e.spectral_abscissa, "stable": float(e.nominal_stable),
+            "delay_margin": math.inf if margin is None else margin,
+            "delay_independent": float(bool(e.delay_independent))}
+
+
+def _certify(task, point, cache) -> dict:
+    from ..lmi.table import certify
+    from ..symbolic.error_dde import derive
+    spec = _scaled(task, point, cache)
+    result = certify(derive(spec))
+    best = math.nan
+    for row in result.rows:
+        if row.certificate is None or not row.applies or row.kind not in (
+                "range", "delay-independent"):
+            continue
+        h = row.tau_certified
+        if h is not None and (math.isnan(best) or h > best) and (
+                row.kind == "delay-independent" or row.exact_interval[0] == 0):
+            best = h
+    return {"certified": float(result.nominal_certified), "certified_delay": best}
+
+
+def _validate(task, point, cache) -> dict:
+    from .. import spec as specs
+    from ..validate import validate
+    spec = _scaled(task, point, cache)
+    v = validate(spec)
+    largest = specs.largest_delay(spec)
+    first = next((c for c in v.checks if not c.delay and abs(c.tau - largest)
+                  <= 1e-9 * max(largest, 1e-300)), None)        # the point's own delay
+    return {"agrees": float(v.agrees),
+            "linear_rate": math.nan if first is None or first.linear_rate is None
+            else first.linear_rate,
+            "nonlinear_rate": math.nan if first is None or first.nonlinear_rate is None
+            else first.nonlinear_rate}
+
+
+def _simulate(task, point, cache) -> dict:
+    from ..sim import simulate
+    spec = _scaled(task, point, cache)
+    run = simulate(spec)
+    s = run.summary(0)
+    u = run.u[0]
+    return {"max_tracking_error": s["max_tracking_error"],
+            "final_disagreement": s["final_disagreement"],
+            "max_torque": float(np.nanmax(np.abs(u))) if np.isfinite(u).any() else math.nan,
+            "blew_up": float(bool(run.blew_up[0]))}
+
+
+_ANALYSES = {"exact": _exact, "certify": _certify, "validate": _validate,
+             "simulate": _simulate}
