@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SpecError
-from .axes import Axis, Draw, kind_of, parse_sample, parse_vary
+from .axes import Axis, Draw, kind_of, parse_sample, parse_vary, plain_data
 from .points import VARIABLES, Task, variables
 from .store import Store, open_dataset
 
@@ -42,8 +42,6 @@ def plan(source, vary=(), sample=(), samples: int = 0, seed: int = 0,
     """Check a sweep's definition against the file and cut it into chunks: (manifest,
     tasks, axes, draws and their values). Raises `SpecError` (one line, exit 2 at the
     command line) for an unknown name, a bad range or distribution, an unknown analysis."""
-    import yaml
-
     from .. import spec as specs
     path = Path(source)
     try:
@@ -52,7 +50,7 @@ def plan(source, vary=(), sample=(), samples: int = 0, seed: int = 0,
         raise SpecError(f"cannot read: {err.strerror or err}", file=str(path)) from None
     base = specs.loads(text, file=str(path))
     base = specs.with_values(base, values or {})       # --set: checked here, applied per point
-    data = yaml.safe_load(text)
+    data = plain_data(text, str(path))
     analyses = tuple(analyses)
     unknown = [a for a in analyses if a not in VARIABLES]
     if unknown or not analyses:
@@ -72,8 +70,6 @@ def plan(source, vary=(), sample=(), samples: int = 0, seed: int = 0,
     if not draws and samples:
         raise SpecError("--samples without --sample: nothing is drawn", key="--samples")
     kinds = {n: kind_of(n, base, data, str(path)) for n in names}
-    if "tau" in kinds and specs.parameters(base):
-        pass                                # the delays get their values per point
     for a in axes:
         if a.name == "tau" and min(a.values) < 0:
             raise SpecError("tau: delays must be >= 0", key="--vary")

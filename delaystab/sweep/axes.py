@@ -164,6 +164,11 @@ def kind_of(name: str, spec, data, file: str) -> str:
     if keys is None:
         raise SpecError(f"{name!r} is not tau, a parameter of the file or a path such as "
                         "robot.links[0].mass", file=file, key="--vary")
+    if not isinstance(data, dict) or keys[0] not in data:
+        has = ", ".join(map(str, data)) if isinstance(data, dict) else "nothing"
+        raise SpecError(f"{name!r} is not tau, a parameter of the file or a path in it (its "
+                        f"parameters: {', '.join(parameters(spec)) or 'none'}; its top-level "
+                        f"keys: {has})", file=file, key="--vary")
     value = _walk(data, keys, name, file)
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         what = "a list" if isinstance(value, list) else "a mapping" if isinstance(value, dict) \
@@ -171,6 +176,20 @@ def kind_of(name: str, spec, data, file: str) -> str:
         raise SpecError(f"{name}: holds {what}, not a number (vary one entry, e.g. "
                         f"{name}[0] or {name}.<key>)", file=file, key="--vary")
     return "path"
+
+
+def plain_data(text: str, file: str):
+    """The file's YAML as plain dicts and lists, read as the spec reader reads it (YAML
+    1.2 booleans: ``on`` stays a key, not true), ready for ``yaml.safe_dump``."""
+    from ..yaml_source import parse_yaml
+
+    def plain(x):
+        if isinstance(x, dict):
+            return {k: plain(v) for k, v in x.items()}
+        if isinstance(x, list):
+            return [plain(v) for v in x]
+        return x
+    return plain(parse_yaml(text, file=file))
 
 
 def set_path(data, name: str, value: float) -> None:

@@ -167,12 +167,10 @@ def _file_text(ds) -> str:
 
 
 def _kinds(ds, text, names) -> dict:
-    import yaml
-
     from .. import spec as specs
-    from .axes import kind_of
+    from .axes import kind_of, plain_data
     base = specs.loads(text, file=ds.attrs["file"])
-    data = yaml.safe_load(text)
+    data = plain_data(text, ds.attrs["file"])
     return {n: kind_of(n, base, data, ds.attrs["file"]) for n in names}
 
 

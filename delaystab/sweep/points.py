@@ -112,8 +112,8 @@ def _spec(task: Task, point: dict, cache: dict):
         if paths:
             import yaml
 
-            from .axes import set_path
-            data = yaml.safe_load(text)
+            from .axes import plain_data, set_path
+            data = plain_data(text, task.file)
             for n, v in paths:
                 set_path(data, n, v)
             text = yaml.safe_dump(data, sort_keys=False)

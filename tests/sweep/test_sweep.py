@@ -1,0 +1,201 @@
+"""delaystab.sweep: equal to the serial loop on a real local Dask cluster, a worker killed
+mid-sweep loses nothing, a resumed sweep recomputes nothing stored, failures are kept, bad
+input is one line and exit 2."""
+
+import json
+import math
+import os
+import signal
+
+import numpy as np
+import pytest
+
+from delaystab.cli import main
+from delaystab.sweep import open_dataset, sweep
+
+from conftest import EXAMPLES
+
+HAYES = EXAMPLES / "benchmarks" / "scalar_hayes.yaml"          # margin 1.209200 s
+SEED = EXAMPLES / "paper_three_arms.yaml"
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A real dask.distributed LocalCluster with two worker processes."""
+    from distributed import LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None, silence_logs=50) as c:
+        yield c
+
+
+def test_a_sweep_on_the_cluster_equals_the_serial_loop(cluster):
+    import delaystab
+    ds = sweep(HAYES, ["tau=0.2:2.4:12"], scheduler=cluster.scheduler_address, chunk=2)
+    assert ds.attrs["workers"] == 2 and ds.attrs["failed_points"] == 0
+    num = delaystab.derive(delaystab.load(HAYES)).numeric()
+    for tau in ds.tau.values:
+        e = delaystab.exact(num, tau=float(tau), check=False)
+        point = ds.sel(tau=tau)
+        assert float(point.spectral_abscissa) == e.spectral_abscissa
+        assert bool(point.stable) == e.nominal_stable == (tau < 1.2092)
+        assert float(point.delay_margin) == pytest.approx(1.209200, abs=1e-6)
+    # the local default (a cluster started and stopped by the call) gives the same numbers
+    again = sweep(HAYES, ["tau=0.2:2.4:12"], workers=2, chunk=3)
+    assert again.attrs["scheduler"] == "local"
+    np.testing.assert_array_equal(again.spectral_abscissa.values, ds.spectral_abscissa.values)
+
+
+def test_a_worker_killed_mid_sweep_loses_nothing(cluster, tmp_path):
+    """A worker process is killed (SIGKILL) once the first chunk is in: its chunks run again
+    elsewhere, and every point is present exactly once, none failed."""
+    from distributed import Client
+    with Client(cluster.scheduler_address) as client:
+        pids = list(client.run(os.getpid).values())
+    killed = []
+
+    def progress(text, fraction):
+        if 0 < fraction < 1 and not killed:
+            os.kill(pids[0], signal.SIGKILL)
+            killed.append(pids[0])
+    out = tmp_path / "killed.nc"
+    ds = sweep(HAYES, ["tau=0.1:3:40"], scheduler=cluster.scheduler_address, chunk=1,
+               out=out, progress=progress)
+    assert killed
+    assert ds.attrs["failed_points"] == 0 and not any(ds.error.values)
+    assert np.isfinite(ds.spectral_abscissa.values).all() and ds.sizes["tau"] == 40
+    stored = open_dataset(out)
+    np.testing.assert_array_equal(stored.spectral_abscissa.values, ds.spectral_abscissa.values)
+    assert not out.with_name(out.name + ".parts").exists()
+
+
+def test_an_interrupted_sweep_resumes_without_recomputing(tmp_path, monkeypatch):
+    out = tmp_path / "resume.nc"
+    calls = []
+
+    def stop_after_three(text, fraction):
+        if fraction >= 3 / 8:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        sweep(HAYES, ["tau=0.2:2.4:16"], scheduler="serial", chunk=2, out=out,
+              progress=stop_after_three)
+    parts = out.with_name(out.name + ".parts")
+    stored = sorted(parts.glob("chunk-*.npz"))
+    assert len(stored) == 3 and not out.exists()
+    stamps = {p.name: p.stat().st_mtime_ns for p in stored}
+    import delaystab.sweep.engine as engine
+    real = engine.evaluate
+
+    def counting(task):
+        calls.append(task.index)
+        return real(task)
+    monkeypatch.setattr(engine, "evaluate", counting)
+    ds = sweep(HAYES, ["tau=0.2:2.4:16"], scheduler="serial", chunk=2, out=out)
+    assert sorted(calls) == [3, 4, 5, 6, 7]                   # only the missing chunks
+    assert ds.attrs["chunks_reused"] == 3 and ds.attrs["failed_points"] == 0
+    assert all(stamps[n] == (parts / n).stat().st_mtime_ns for n in stamps if (parts / n).exists())
+    full = sweep(HAYES, ["tau=0.2:2.4:16"], scheduler="serial", chunk=4)
+    np.testing.assert_array_equal(ds.spectral_abscissa.values, full.spectral_abscissa.values)
+    # the finished sweep run again reads the file and computes nothing
+    calls.clear()
+    again = sweep(HAYES, ["tau=0.2:2.4:16"], scheduler="serial", chunk=2, out=out)
+    assert calls == [] and again.attrs["created"] == ds.attrs["created"]
+    # another sweep aimed at the same output is refused, not mixed in
+    assert main(["sweep", str(HAYES), "--vary", "tau=0.2:2.4:15", "--scheduler", "serial",
+                 "--chunk", "2", "--out", str(out)]) == 2
+
+
+def test_failed_points_are_kept_with_their_error(tmp_path, capsys):
+    """Weights through zero: the non-positive ones are refused by the file's checks at
+    those points, recorded with the error; the sweep exits 1."""
+    out = tmp_path / "weights.zarr"
+    pytest.importorskip("zarr")
+    rc = main(["sweep", str(SEED), "--vary", "coupling.edges[0].weight=-1:2:4",
+               "--scheduler", "serial", "--out", str(out), "--json"])
+    assert rc == 1
+    data = json.loads(capsys.readouterr().out)
+    assert data["failed_points"] == 2 and not data["ok"]
+    ds = open_dataset(out)
+    w = ds["coupling.edges[0].weight"].values
+    for wi, err, sa in zip(w, ds.error.values, ds.spectral_abscissa.values):
+        assert (wi <= 0) == bool(err) and (math.isnan(sa) == bool(err))
+        if err:
+            assert "positive definite" in err and "weight" in err
+
+
+def test_monte_carlo_draws_are_seeded_and_stored():
+    a = sweep(SEED, sample=["robot.links[0].mass=normal(8,0.4)"], samples=3, seed=5,
+              analyses=("exact",), scheduler="serial")
+    b = sweep(SEED, sample=["robot.links[0].mass=normal(8,0.4)"], samples=3, seed=5,
+              analyses=("exact",), scheduler="serial")
+    m = a["robot.links[0].mass"].values
+    np.testing.assert_array_equal(m, np.random.default_rng(5).normal(8, 0.4, 3))
+    np.testing.assert_array_equal(m, b["robot.links[0].mass"].values)
+    assert a.attrs["seed"] == 5 and "normal(8,0.4)" in a.attrs["draws"]
+    # the error DDE does not depend on the masses (seed eq. 24): the same abscissa each draw
+    assert np.ptp(a.spectral_abscissa.values) == 0
+
+
+def test_parameters_paths_and_tau_reach_the_analysis():
+    """A parameter, a path and tau each change what is analysed as --set, an edited file
+    and a scaled delay would."""
+    import delaystab
+    ds = sweep(EXAMPLES / "symbolic_ring.yaml", ["a=1:2:2", "tau=0.5:1:2"], values={"h": 1},
+               scheduler="serial")
+    assert ds.attrs["failed_points"] == 0
+    for a in (1.0, 2.0):
+        for tau in (0.5, 1.0):
+            net = delaystab.with_values(delaystab.load(EXAMPLES / "symbolic_ring.yaml"),
+                                        {"a": a, "h": tau})
+            e = delaystab.exact(delaystab.derive(net).numeric(), check=False)
+            got = float(ds.spectral_abscissa.sel(a=a, tau=tau))
+            assert got == pytest.approx(e.spectral_abscissa, rel=1e-9, abs=1e-12)
+    # a path: the seed's lambda changes the loop, not the error DDE; its delay path does
+    d = sweep(SEED, ["delay.tau=0.4:0.8:2"], scheduler="serial")
+    t = sweep(SEED, ["tau=0.4:0.8:2"], scheduler="serial")
+    np.testing.assert_allclose(d.spectral_abscissa.values, t.spectral_abscissa.values,
+                               rtol=1e-12)
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--vary", "nosuch=0:1:3"], "not tau, a parameter of the file or a path"),
+    (["--vary", "robot.links[7].mass=1:2:3"], "has 3 entries"),
+    (["--vary", "robot.links=1:2:3"], "holds a list"),
+    (["--vary", "tau=0:1"], "START:STOP:COUNT"),
+    (["--vary", "tau=0:1:x"], "COUNT must be a whole number"),
+    (["--vary", "tau=-1:1:3"], "delays must be >= 0"),
+    (["--vary", "tau=0:nan:3"], "must be finite"),
+    (["--vary", "tau=0:1:3", "--vary", "tau=0:2:3"], "varied twice"),
+    (["--sample", "robot.links[0].mass=gamma(1,2)", "--samples", "3"], "unknown distribution"),
+    (["--sample", "robot.links[0].mass=normal(8,0.4)"], "--samples N"),
+    (["--vary", "tau=0:1:3", "--analysis", "bode"], "unknown analysis"),
+    (["--vary", "tau=0:1:3", "--out", "x.csv"], ".nc (NetCDF) or .zarr"),
+    ([], "nothing to sweep"),
+])
+def test_bad_sweeps_get_one_line_and_exit_2(argv, says, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["sweep", str(SEED), "--scheduler", "serial"] + argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and len(err.splitlines()) == 1 and "Traceback" not in err
+
+
+def test_charts_of_a_line_a_plane_and_draws(tmp_path):
+    from delaystab.sweep.plot import chart
+    line = sweep(HAYES, ["tau=0.2:2.4:6"], scheduler="serial")
+    chart(line, tmp_path / "line.png")
+    peet = EXAMPLES / "benchmarks" / "peet_example_d.yaml"
+    plane = sweep(peet, ["system.delays[0].tau=0:1.5:4", "system.delays[1].tau=0:2:4"],
+                  scheduler="serial")
+    chart(plane, tmp_path / "plane.png")
+    draws = sweep(SEED, sample=["controller.lambda=uniform(4,6)"], samples=3,
+                  scheduler="serial")
+    chart(draws, tmp_path / "draws.png")
+    for name in ("line", "plane", "draws"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 5000
+    from delaystab.sweep.plot import _two_delays
+    from delaystab.sweep.points import Task
+    kinds = {"system.delays[0].tau": "path", "system.delays[1].tau": "path"}
+    task = Task(0, 0, (), peet.read_text(), str(peet), kinds, {}, ("exact",))
+    pair = _two_delays(task, "system.delays[1].tau", "system.delays[0].tau")
+    # the first term of the pair is the axis given first: A2 (the tau term), then A1
+    np.testing.assert_array_equal(pair.terms[0].B, [[0, 0], [1, 0]])
+    np.testing.assert_array_equal(pair.terms[1].B, [[0, 0], [-1, 0]])
