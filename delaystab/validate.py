@@ -22,8 +22,9 @@ A time-varying delay is tested at constant delays up to its bound (what the exac
 is about), and, where certify proves a time-varying certificate of the file's bound and
 rate, once more with the file's own tau(t) (``simulation.tau``): that run has no exact
 prediction and must decay.
-Runs start from a generic initial offset (seeded: `_constant_reference`), so that no mode
-is left unexcited by a symmetric one in the file.
+Runs start from a generic initial offset (seeded: `_constant_reference`; a raw system from
+a generic constant state), so that no mode is left unexcited by a symmetric start (a file's
+mirrored offsets, or all ones on a ring of identical subsystems).
 
 Agreement of a rate r with a prediction sigma: |r - sigma| <= (REL_TOL + 2 ln 2 / E) |sigma|
 with E = |sigma| T the e-folds the fit window of length T spans. The first part is the
@@ -359,9 +360,13 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
                          "rate bound; its rate has no exact prediction: the run must decay")
             points.append((nominal, "certified tau(t)"))
 
+    # a raw system starts from a generic state too (all ones is often a symmetric mode)
+    raw_state = (np.random.default_rng(OFFSET_SEED).uniform(0.5, 1.5, num.n_states)
+                 if isinstance(source, RawSystem) else None)
+
     def measure_run(run_source, linear, t_end, dt, record, growing):
         run = simulate(run_source, frozen, linear=linear, t_end=float(t_end), dt=dt,
-                       record_dt=record)
+                       record_dt=record, state=raw_state)
         if isinstance(run_source, RawSystem):
             y = np.linalg.norm(run.q[0].reshape(len(run.t), -1), axis=1)
         else:

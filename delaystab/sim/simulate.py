@@ -39,7 +39,7 @@ if TYPE_CHECKING:
 
 def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sweep=None, seeds=None, linear: bool = False,
              t_end: float | None = None, dt: float | None = None, record_dt: float | None = None,
-             values: dict | None = None, progress=None) -> SimulationResult:
+             values: dict | None = None, progress=None, state=None) -> SimulationResult:
     """Simulate a network file, a `Network` or a `RawSystem`.
 
     Parameters
@@ -54,6 +54,7 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
     t_end, dt, record_dt: override the file's ``simulation`` values [s].
     values: values of the file's parameters (``{"a": 2}``, like ``--set``).
     progress: called with the fraction done.
+    state: a raw system's initial state, held constant over the history (default all ones).
 
     Raises `SpecError` for bad input (options, a setup that does not fit the network).
     """
@@ -66,6 +67,9 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
     if missing:
         raise SpecError(f"parameters {', '.join(missing)} need values to simulate (use --set "
                         f"{missing[0]}=VALUE)", file=source.file)
+    if state is not None and not isinstance(source, RawSystem):
+        raise SpecError("state is a raw system's initial state; a network starts from its "
+                        "setup's initial section", key="state")
     if tau is not None and sweep is not None:
         raise SpecError("give either one delay or a sweep, not both", key="--tau")
     taus = None
@@ -82,7 +86,7 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
     if isinstance(source, RawSystem):
         if setup is not None:
             raise SpecError("a raw linear DDE has no simulation setup", file=source.file)
-        return _raw(source, taus, t_end, dt, record_dt, progress)
+        return _raw(source, taus, t_end, dt, record_dt, progress, state)
     setup = _for_run(source, source.setup if setup is None else setup, t_end, dt, record_dt,
                      constant_tau=taus is not None)
     if linear or not setup.has_robots:
@@ -213,7 +217,7 @@ def _linear(net: Network, setup: Setup, taus, progress) -> SimulationResult:
         seconds={"kernel": built - start, "integrate": done - built, "compiled": not cached})
 
 
-def _raw(raw: RawSystem, taus, t_end, dt, record_dt, progress) -> SimulationResult:
+def _raw(raw: RawSystem, taus, t_end, dt, record_dt, progress, state=None) -> SimulationResult:
     from ..symbolic.error_dde import derive
     from . import compiled, linear_dde
 
@@ -237,8 +241,9 @@ def _raw(raw: RawSystem, taus, t_end, dt, record_dt, progress) -> SimulationResu
     start = time.perf_counter()
     cached = compiled.has_machine_code(linear_dde.kernel())
     built = time.perf_counter()
+    x0 = np.ones(N) if state is None else np.asarray(state, dtype=float).reshape(N)
     run = linear_dde.integrate(
-        dde, x0=np.ones(N), history=lambda t: (np.ones((len(t), N)), np.zeros((len(t), N))),
+        dde, x0=x0, history=lambda t: (np.tile(x0, (len(t), 1)), np.zeros((len(t), N))),
         grid_h=st.dt, t_end=st.t_end, taus=term_taus, record_every=st.record_every,
         progress=progress)
     done = time.perf_counter()

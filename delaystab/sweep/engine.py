@@ -70,7 +70,7 @@ def _distributed(todo, store, scheduler, workers, tick) -> int:
         if scheduler is None:
             n = workers or workers_default()
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=50)
+                                   dashboard_address=":0", silence_logs=50)
             client = Client(cluster)
         else:
             client = Client(scheduler, timeout="20s")

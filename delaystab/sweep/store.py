@@ -112,7 +112,7 @@ class Store:
         if tmp.exists():
             shutil.rmtree(tmp) if tmp.is_dir() else tmp.unlink()
         if self.out.suffix == ".zarr":
-            ds.to_zarr(tmp, mode="w")
+            ds.to_zarr(tmp, mode="w", consolidated=False)
         else:
             ds.to_netcdf(tmp, engine="scipy")
         if self.out.exists():
@@ -126,6 +126,6 @@ def open_dataset(path):
     import xarray as xr
     path = Path(path)
     if path.suffix == ".zarr":
-        return xr.open_zarr(path).load()
+        return xr.open_zarr(path, consolidated=False).load()
     with xr.open_dataset(path, engine="scipy") as ds:
         return ds.load()

@@ -24,7 +24,7 @@ def cluster():
     """A real dask.distributed LocalCluster with two worker processes."""
     from distributed import LocalCluster
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None, silence_logs=50) as c:
+                      dashboard_address=":0", silence_logs=50) as c:
         yield c
 
 
