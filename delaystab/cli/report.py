@@ -35,6 +35,9 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--thorough", action="store_true",
                    help="certify with the whole LMI hierarchy whatever it costs (see "
                         "delaystab certify --thorough)")
+    p.add_argument("--sweep", action="append", default=[], metavar="SWEEP.nc",
+                   help="include a stored sweep of this file (delaystab sweep --out): its "
+                        "chart and summary (repeatable)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
     p.add_argument("--json", action="store_true",
                    help='print {"ok", "file", "out", "pdf", "verdict", "verdict_ok", "seconds", "bytes"}')
@@ -56,6 +59,7 @@ def run(args) -> int:
                      + (["--quick"] if args.quick else [])
                      + (["--thorough"] if args.thorough else [])
                      + [f"--set {s}" for s in (args.set or [])]
+                     + [f"--sweep {s}" for s in args.sweep]
                      + (["--pdf", args.pdf] if args.pdf else [])
                      + (["--paper", args.paper] if args.pdf and args.paper != "a4" else []))
     bar = progress(args, "report")
@@ -68,7 +72,7 @@ def run(args) -> int:
 
     try:
         data = build(args.file, values=set_values, quick=args.quick, progress=report_progress,
-                     command=shown, thorough=args.thorough)
+                     command=shown, thorough=args.thorough, sweeps=args.sweep)
     finally:
         closing(bar)
     html_text = render(data)

@@ -107,7 +107,7 @@ QUICK_CHART_ROWS = 600
 
 
 def build(source, *, values: dict | None = None, quick: bool = False, progress=None,
-          command: str | None = None, thorough: bool = False) -> ReportData:
+          command: str | None = None, thorough: bool = False, sweeps=()) -> ReportData:
     """Run every stage for a network file (path) and collect the report's content.
 
     Parameters
@@ -117,6 +117,8 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
         proofs (the same for every file; `delaystab proofs` runs them), and the Padé
         comparison above `PADE_QUICK_STATES` states.
     thorough: certify with the whole LMI hierarchy (`delaystab.lmi.certify`'s ``thorough``).
+    sweeps: stored sweeps of this file (``delaystab sweep --out``, .nc or .zarr) whose charts
+        and summaries the report includes; a sweep of another file is refused (`SpecError`).
     progress: called with (stage name, fraction done) as the stages run.
     """
     from .. import spec as specs
@@ -216,6 +218,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     data.sections["simulate"] = _simulations(spec, dde, quick, data.figures, values,
                                              exact=analysis, certified=certified)
     seconds["simulate"] = time.perf_counter() - t0
+    data.sections["sweeps"] = _sweeps(sweeps, path, data.figures)
 
     # 6. proofs
     step("proofs", 4)
@@ -349,6 +352,36 @@ def _simulations(spec, dde, quick, figures, values, exact=None, certified=None) 
             out["validation"] = v.to_json()
         except DelaystabError as err:
             out["validation_error"] = getattr(err, "problem", None) or str(err)
+    return out
+
+
+def _sweeps(paths, file: str, figures: dict) -> list[dict]:
+    """Each stored sweep's chart and summary; it must be a sweep of this very file (same
+    SHA-256), else `SpecError` (key ``--sweep``)."""
+    import hashlib
+    from pathlib import Path
+
+    from ..sweep import open_dataset
+    from ..sweep.plot import figure
+    from ..sweep.report import to_text
+    from .figures import png_data_uri
+    if not paths:
+        return []
+    digest = hashlib.sha256(Path(file).read_text(encoding="utf-8").encode()).hexdigest()
+    out = []
+    for k, p in enumerate(paths):
+        if not Path(p).exists():
+            raise SpecError(f"{p}: no such sweep", key="--sweep")
+        try:
+            ds = open_dataset(p)
+        except Exception as err:
+            raise SpecError(f"{p}: not a stored sweep ({type(err).__name__})", key="--sweep") from None
+        if ds.attrs.get("file_sha256") != digest:
+            raise SpecError(f"{p} is a sweep of another file (or of this file before it "
+                            "changed): its SHA-256 differs", key="--sweep")
+        figures[f"sweep{k}"] = png_data_uri(figure(ds))
+        out.append({"path": str(p), "figure": f"sweep{k}", "text": to_text(ds),
+                    "command": ds.attrs.get("command", "")})
     return out
 
 

@@ -21,6 +21,15 @@ MAIN = {"exact": "spectral_abscissa", "certify": "certified_delay", "validate": 
 
 
 def chart(ds, path) -> None:
+    """Write `figure` of ``ds`` to ``path`` (PNG, SVG or PDF by its suffix)."""
+    import matplotlib.pyplot as plt
+    fig = figure(ds)
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+
+
+def figure(ds):
+    """The sweep's chart as a matplotlib Figure (module docstring)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -32,8 +41,7 @@ def chart(ds, path) -> None:
         fig = _line(ds, grid[0], analyses, plt)
     else:
         fig = _histograms(ds, analyses, plt)
-    fig.savefig(path, dpi=130, bbox_inches="tight")
-    plt.close(fig)
+    return fig
 
 
 def _reduce(da):

@@ -190,3 +190,21 @@ def test_quick_leaves_the_proofs_to_delaystab_proofs(gu):
     data, html = gu
     assert data.sections["proofs"] == [] and data.sections["proofs_skipped"]
     assert 'id="proofs"' in html and "Not run (<code>--quick</code>)" in html
+
+
+def test_a_stored_sweep_of_the_file_is_included_and_one_of_another_refused(tmp_path, capsys):
+    """report --sweep: a sweep of this file gets its chart and summary; a sweep of another
+    file is refused with one line and exit 2."""
+    from delaystab.sweep import sweep
+    hayes = EXAMPLES / "benchmarks" / "scalar_hayes.yaml"
+    out = tmp_path / "hayes.nc"
+    sweep(hayes, ["tau=0.2:2:5"], scheduler="serial", out=out)
+    data = build(hayes, quick=True, sweeps=[out])
+    (included,) = data.sections["sweeps"]
+    html = render(data)
+    assert 'id="sweeps"' in html and data.figures[included["figure"]].startswith("data:image/png")
+    assert "5 points: tau (5)" in included["text"]
+    assert main(["report", str(EXAMPLES / "benchmarks" / "gu_p192.yaml"), "-o",
+                 str(tmp_path / "r.html"), "--quick", "--quiet", "--sweep", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "sweep of another file" in err and len(err.strip().splitlines()) == 1
