@@ -4,6 +4,8 @@
 A NAME is one of
 - ``tau``: the largest delay [s], every delay of the file scaled with it (the ray of the
   delays that exact and certify analyse; `delaystab.spec.at_factor`);
+- ``weights``: a factor multiplying every coupling weight Lambda_ij of a network file (the
+  Lambda-scale; pinning gains unchanged);
 - a parameter the file declares (what ``--set`` takes);
 - a path to a number in the file: ``robot.links[0].mass``, ``controller.lambda``,
   ``coupling.edges[2].tau``, ``system.delays[1].tau``, ``coupling.pinning.R1`` (a mapping's
@@ -158,6 +160,13 @@ def kind_of(name: str, spec, data, file: str) -> str:
     from ..spec import parameters
     if name == "tau":
         return "tau"
+    if name == "weights":
+        from ..network import Network
+        if not isinstance(spec, Network):
+            raise SpecError("weights scales a network's coupling weights; the file is a raw "
+                            "system (vary a path such as system.delays[0].B)", file=file,
+                            key="--vary")
+        return "weights"
     if name in parameters(spec):
         return "parameter"
     keys = split_path(name)

@@ -7,8 +7,9 @@
   certified region (certify) outlined, and the exact boundaries drawn over it where they can
   be computed exactly: for two delay axes the stability crossing curves
   (`delaystab.crossing_curves`, Gu, Niculescu & Chen 2005), for ``tau`` against any other
-  name the D-subdivision boundaries, i.e. every exact crossing delay along tau
-  (`delaystab.crossings`) at each of the grid's values of the other name.
+  name the D-subdivision boundaries: every exact crossing delay along tau
+  (`delaystab.crossings`) at four times as many values of the other name as the grid has,
+  the k-th crossing delays joined into the k-th line.
 """
 
 from __future__ import annotations
@@ -123,16 +124,23 @@ def _exact_boundaries(ds, x, y, ax) -> None:
     if "tau" in (x, y):
         other = y if x == "tau" else x
         from ..crossings import stability_intervals
-        pts = []
-        for v in ds[other].values:
-            _, _, num = _numeric(task, {other: float(v)}, {})
-            top = float(ds["tau"].values.max())
+        grid = ds[other].values
+        finer = np.linspace(grid.min(), grid.max(), min(200, 4 * len(grid) - 3))
+        top = float(ds["tau"].values.max())
+        rows = []
+        for v in finer:
+            try:
+                _, _, num = _numeric(task, {other: float(v)}, {})
+            except Exception:               # a value the file refuses: a gap in the lines
+                rows.append([])
+                continue
             st = stability_intervals(num, top / max(num.taus), check=False)
-            pts += [(float(v), c.tau) for c in st.crossings if c.tau <= top and c.direction]
-        if pts:
-            o, t = np.array(pts).T
-            ax.plot(*((t, o) if x == "tau" else (o, t)), "k.", ms=3,
-                    label="exact crossing delays (D-subdivision)")
+            rows.append(sorted(c.tau for c in st.crossings if c.tau <= top and c.direction))
+        for k in range(max((len(r) for r in rows), default=0)):
+            o = np.array([v if len(r) > k else np.nan for v, r in zip(finer, rows)])
+            t = np.array([r[k] if len(r) > k else np.nan for r in rows])
+            ax.plot(*((t, o) if x == "tau" else (o, t)), "k-", lw=1.0,
+                    label="exact crossing delays (D-subdivision)" if k == 0 else None)
         return
     marked = _two_delays(task, x, y)
     if marked is None:

@@ -121,7 +121,23 @@ def _spec(task: Task, point: dict, cache: dict):
         cache[paths] = base
     values = dict(task.fixed)
     values.update({n: v for n, v in point.items() if task.kinds[n] == "parameter"})
-    return specs.with_values(base, values)
+    spec = specs.with_values(base, values)
+    if "weights" in point:
+        spec = _weights_scaled(spec, point["weights"])
+    return spec
+
+
+def _weights_scaled(net, factor: float):
+    """The network with every coupling weight times ``factor`` (> 0, exactly rational)."""
+    import dataclasses
+
+    import sympy as sp
+    if not factor > 0:
+        raise ValueError(f"weights = {factor:g}: the weights' factor must be > 0 (a weight "
+                         "must stay positive definite)")
+    f = sp.nsimplify(factor, rational=True)
+    return dataclasses.replace(net, edges=tuple(dataclasses.replace(e, weight=e.weight * f)
+                                                for e in net.edges))
 
 
 def _numeric(task: Task, point: dict, cache: dict):

@@ -199,3 +199,16 @@ def test_charts_of_a_line_a_plane_and_draws(tmp_path):
     # the first term of the pair is the axis given first: A2 (the tau term), then A1
     np.testing.assert_array_equal(pair.terms[0].B, [[0, 0], [1, 0]])
     np.testing.assert_array_equal(pair.terms[1].B, [[0, 0], [-1, 0]])
+
+
+def test_weights_scale_the_coupling():
+    """The self-delayed consensus margin pi / (2 lambda_max(L)) scales as 1 / weight: the
+    sweep's 'weights' multiplies every Lambda_ij; a raw system has none to scale."""
+    ring = EXAMPLES / "self_delayed_ring.yaml"
+    ds = sweep(ring, ["weights=1:3:3"], scheduler="serial")
+    m = ds.delay_margin.values
+    np.testing.assert_allclose(m[0] / m, [1, 2, 3], rtol=1e-9)
+    bad = sweep(ring, ["weights=-1:1:3"], scheduler="serial")
+    assert bad.attrs["failed_points"] == 2 and "must be > 0" in str(bad.error.values[0])
+    with pytest.raises(Exception, match="raw"):
+        sweep(HAYES, ["weights=1:2:2"], scheduler="serial")
