@@ -89,8 +89,11 @@ def _plane(ds, x, y, analyses, plt):
     if "spectral_abscissa" in ds:
         Z = _reduce(ds["spectral_abscissa"]).transpose(y, x).values
         lim = np.nanmax(np.abs(Z[np.isfinite(Z)])) if np.isfinite(Z).any() else 1.0
-        im = ax.pcolormesh(X, Y, Z, cmap="RdYlGn_r", vmin=-lim, vmax=lim, shading="nearest")
-        fig.colorbar(im, ax=ax, label="spectral abscissa [1/s] (grid)")
+        from matplotlib.colors import SymLogNorm
+        norm = SymLogNorm(linthresh=lim / 100, vmin=-lim, vmax=lim, base=10)
+        im = ax.pcolormesh(X, Y, Z, cmap="RdYlGn_r", norm=norm, shading="nearest")
+        fig.colorbar(im, ax=ax, label="spectral abscissa [1/s] (grid; log scale beyond "
+                                      f"+-{lim / 100:.2g})")
         S = _reduce(ds["stable"]).transpose(y, x).values
         if np.nanmin(S) < 0.5 < np.nanmax(S):
             ax.contour(X, Y, S, levels=[0.5], colors="k", linewidths=0.8, linestyles=":")
