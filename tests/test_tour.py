@@ -47,8 +47,8 @@ def _console_script():
 
 def test_tour_block_covers_every_command():
     names = [shlex.split(c)[1] for c, _ in tour_commands()]
-    for name in ("derive", "exact", "certify", "verify", "simulate", "validate", "proofs",
-                 "report"):
+    for name in ("derive", "exact", "certify", "verify", "simulate", "validate", "sweep",
+                 "proofs", "report"):
         assert name in names, f"the README's tour has no 'delaystab {name}'"
 
 
