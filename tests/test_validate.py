@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from delaystab.cli import main
-from delaystab.validate import Check, Validation, measured_rate
+from delaystab.rates import measured_rate
+from delaystab.validate import Check, Validation
 
 from conftest import EXAMPLES
 
@@ -79,7 +80,8 @@ def test_validate_excites_the_slowest_mode_whatever_the_file_s_offsets():
     import delaystab
     from delaystab.sim import simulate
     from delaystab.spec import at_factor
-    from delaystab.validate import _constant_reference, fitted_rate
+    from delaystab.rates import fitted_rate
+    from delaystab.validate import _constant_reference
     net = delaystab.load(EXAMPLES / "time_varying_line.yaml")
     run_net = at_factor(net, 5.0)                             # a constant 2.5 s
     U = delaystab.derive(net).numeric().disagreement_basis
@@ -139,7 +141,7 @@ def test_rate_verdict_both_ways():
     """The tolerance is relative to the prediction: a slow mode measured 30 % off over a
     long window disagrees, within 5 % agrees; a run that grows where stability is claimed,
     or a deliberately wrong prediction beyond the margin, disagrees."""
-    from delaystab.validate import rate_verdict, tolerance
+    from delaystab.rates import rate_verdict, tolerance
     slow = -0.0062
     window = 14 / abs(slow)                      # 14 e-folds
     assert rate_verdict("certified stable", [("linear", -0.0064, slow, window)])[0]
