@@ -409,12 +409,9 @@ def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
             progress(stage, (stages.index(stage) + 1) / len(stages))
 
     c_max = max(dde.taus, default=0.0)
-    taus = dde.taus if tau is None or not dde.terms else tuple(tau * c / c_max for c in dde.taus)
+    taus = _ray_taus(dde, tau)
     t0 = time.perf_counter()
-    if blocks is None:
-        spectrum = rightmost_roots(dde, k=roots, taus=taus)
-    else:
-        spectrum, _ = bx.block_roots(dde, blocks, roots, taus, bx.whole_scale(blocks))
+    spectrum = _roots(dde, blocks, roots, taus)
     seconds["roots"] = time.perf_counter() - t0
     done("roots")
     stability = per_block = None
@@ -457,6 +454,32 @@ def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
                          gains=gain_result, time_varying=any(t.delay.varying for t in dde.terms),
                          seconds=seconds,
                          structure=None if blocks is None else bx.Structure.of(decomposition))
+
+
+def _ray_taus(dde, tau):
+    """The delays [s] with the largest equal to ``tau`` (None: the system's own)."""
+    c_max = max(dde.taus, default=0.0)
+    return dde.taus if tau is None or not dde.terms else tuple(tau * c / c_max for c in dde.taus)
+
+
+def _roots(dde, blocks, roots, taus):
+    from . import block_exact as bx
+    if blocks is None:
+        return rightmost_roots(dde, k=roots, taus=taus)
+    return bx.block_roots(dde, blocks, roots, taus, bx.whole_scale(blocks))[0]
+
+
+def roots_at(dde: LinearDDE, tau: float | None = None, *, roots: int = 10,
+             structure: bool = True):
+    """The ``roots`` rightmost roots (`delaystab.spectrum.Spectrum`) with the largest delay
+    equal to ``tau`` [s], as `exact` computes them (block by block when the system splits):
+    its first stage alone, for callers that need the roots at many delays and the stability
+    set once (`stability_set`)."""
+    from . import block_exact as bx
+    _check_options(tau, roots, None, "auto")
+    blocks = bx.structure_of(dde)[1] if structure else None
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _roots(dde, blocks, roots, _ray_taus(dde, tau))
 
 
 def _stability(dde, blocks, scale_max, method, check):

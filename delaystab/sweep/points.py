@@ -176,16 +176,27 @@ def _point(task: Task, point: dict, cache: dict) -> dict:
 
 
 def _exact(task, point, cache) -> dict:
-    from ..exact_analysis import exact
+    """The point's roots (`exact_analysis.roots_at`) and the stability set along the ray of
+    its system, computed and cross-checked once per system in the chunk (points that differ
+    only in tau share it) up to the chunk's largest tau."""
+    from ..exact_analysis import roots_at, stability_set
+    from ..crossings import default_scale_max
     _, _, num = _numeric(task, point, cache)
-    tau = point.get("tau")
-    if tau is not None and tau == 0:
-        tau = 0.0
-    e = exact(num, tau=tau, check=False, structure=True)
-    margin = e.delay_margin
-    return {"spectral_abscissa": e.spectral_abscissa, "stable": float(e.nominal_stable),
+    if not num.terms:
+        raise ValueError("the system has no delayed term")
+    c_max = max(num.taus)
+    key = ("stability",) + tuple(sorted((n, v) for n, v in point.items() if n != "tau"))
+    if key not in cache:
+        top = max((p.get("tau", 0.0) for p in task.points), default=0.0)
+        scale = max(default_scale_max(c_max), 1.1 * top / c_max)
+        cache[key] = stability_set(num, scale)
+    st = cache[key]
+    spectrum = roots_at(num, point.get("tau"))
+    margin = st.delay_margin
+    return {"spectral_abscissa": float(spectrum.spectral_abscissa),
+            "stable": float(spectrum.stable),
             "delay_margin": math.inf if margin is None else margin,
-            "delay_independent": float(bool(e.delay_independent))}
+            "delay_independent": float(bool(st.delay_independent))}
 
 
 def _certify(task, point, cache) -> dict:
