@@ -27,6 +27,7 @@ The kernel below is numba-compiled together with the integrator and the code pri
 from __future__ import annotations
 
 import math
+import os
 import sys
 
 import numpy as np
@@ -281,9 +282,29 @@ def _text(n: int) -> str:
 
 
 def kernel(n: int):
-    """The compiled ``integrate_chunk`` of the closed loop of n-joint arms, generated from
-    the symbolic derivations and cached on disk (`delaystab.sim.compiled`): only the first
-    run for a given n pays the derivation (about 0.1 s) and numba's compilation."""
+    """The compiled ``integrate_chunk`` of the closed loop of n-joint arms: the C kernel
+    (`delaystab.sim.c_kernel`) or the numba one (`numba_kernel`), as ``$DELAYSTAB_KERNEL``
+    says (``c`` or ``numba``); unset, C when a compiler is found and the compilation
+    succeeds, else numba (`delaystab.sim.c_kernel.unavailable` says why)."""
+    from . import c_kernel
+    choice = os.environ.get("DELAYSTAB_KERNEL", "").strip().lower()
+    if choice not in ("", "c", "numba"):
+        raise ValueError(f"DELAYSTAB_KERNEL must be 'c' or 'numba', got {choice!r}")
+    if choice == "numba":
+        c_kernel.unavailable = "DELAYSTAB_KERNEL=numba"
+        return numba_kernel(n)
+    found = c_kernel.kernel(n)
+    if found is not None:
+        return found
+    if choice == "c":
+        raise RuntimeError(f"DELAYSTAB_KERNEL=c, but {c_kernel.unavailable}")
+    return numba_kernel(n)
+
+
+def numba_kernel(n: int):
+    """The numba-compiled ``integrate_chunk`` of the closed loop of n-joint arms, generated
+    from the symbolic derivations and cached on disk (`delaystab.sim.compiled`): only the
+    first run for a given n pays the derivation (about 0.1 s) and numba's compilation."""
     from ..symbolic import arm
     return compiled.cached(f"closed_loop_{n}", [arm, smc, integrator, compiled, channel,
                                                  sys.modules[__name__], n],

@@ -29,9 +29,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import prange
 
 from .setup import Settings
+
+#: numba's ``prange`` outside compiled code (the assembled module imports numba's own; numba
+#: is not imported here, so the C kernel's path never loads it)
+prange = range
 
 #: Default bound on |x| beyond which a run counts as blown up (`Settings.blowup`'s default).
 BLOWUP = Settings.blowup
