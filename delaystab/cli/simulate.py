@@ -54,6 +54,11 @@ def run(args) -> int:
                           progress=bar)
     finally:
         closing(bar)
+    if getattr(args, "verbose", False):
+        from ..sim import c_kernel
+        if c_kernel.last_choice:
+            print(f"delaystab simulate: closed-loop kernel {c_kernel.last_choice}",
+                  file=sys.stderr)
     if args.out:
         result.save(args.out)
     if args.plot:

@@ -47,6 +47,8 @@ FLAGS = ("-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math")
 _LOADED: dict[str, "CKernel"] = {}
 #: why the last `kernel` call found no C kernel (None: it did, or it was not asked)
 unavailable: str | None = None
+#: the kernel `delaystab.sim.closed_loop.kernel` chose last and why (for ``--verbose``)
+last_choice: str | None = None
 
 
 def compiler() -> str | None:

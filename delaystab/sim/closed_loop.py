@@ -292,12 +292,15 @@ def kernel(n: int):
         raise ValueError(f"DELAYSTAB_KERNEL must be 'c' or 'numba', got {choice!r}")
     if choice == "numba":
         c_kernel.unavailable = "DELAYSTAB_KERNEL=numba"
+        c_kernel.last_choice = "numba (DELAYSTAB_KERNEL=numba)"
         return numba_kernel(n)
     found = c_kernel.kernel(n)
     if found is not None:
+        c_kernel.last_choice = f"C ({found.path})"
         return found
     if choice == "c":
         raise RuntimeError(f"DELAYSTAB_KERNEL=c, but {c_kernel.unavailable}")
+    c_kernel.last_choice = f"numba ({c_kernel.unavailable})"
     return numba_kernel(n)
 
 
