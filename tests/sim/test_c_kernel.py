@@ -1,0 +1,145 @@
+"""The C kernel of the arms' closed loop (`delaystab.sim.c_kernel`) against the numba one.
+
+Both compute the same operations in the same order, so on every shipped scenario the two
+agree to 1e-10 relative (in practice bit for bit: the random draws are integer arithmetic,
+libm is the same); the C path imports no numba; without a compiler the numba kernel runs.
+"""
+
+import dataclasses
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import delaystab
+from delaystab.sim import c_kernel, closed_loop, simulate
+
+from conftest import EXAMPLES
+
+pytestmark = pytest.mark.skipif(c_kernel.compiler() is None, reason="no C compiler")
+
+SEED = EXAMPLES / "paper_three_arms.yaml"
+
+
+def shortened(path, t_end=2.0, **simulation):
+    """The example's network with a shorter run (and other ``simulation`` values)."""
+    net = delaystab.load(path)
+    sim = dataclasses.replace(net.setup.simulation, t_end=t_end, **simulation)
+    return net, dataclasses.replace(net.setup, simulation=sim)
+
+
+def both(monkeypatch, net, setup, **options):
+    """The results of the C and the numba kernel for the same run."""
+    out = []
+    for choice in ("c", "numba"):
+        monkeypatch.setenv("DELAYSTAB_KERNEL", choice)
+        out.append(simulate(net, setup, **options))
+    return out
+
+
+def assert_agree(c, nb):
+    assert np.array_equal(c.status, nb.status)
+    for name in ("q", "dq", "u", "s"):
+        a, b = getattr(c, name), getattr(nb, name)
+        assert a.shape == b.shape
+        assert np.array_equal(np.isnan(a), np.isnan(b)), name
+        scale = max(float(np.nanmax(np.abs(b), initial=0.0)), 1e-300)
+        diff = float(np.nanmax(np.abs(a - b), initial=0.0))
+        assert diff <= 1e-10 * scale, (name, diff, scale)
+
+
+@pytest.mark.parametrize("example", ["paper_three_arms", "dropout_links",
+                                     "sampled_communication", "mixed_weights_pinned",
+                                     "time_varying_line", "self_delayed_ring",
+                                     "cross_coupled_star"])
+def test_examples_agree(monkeypatch, example):
+    """Measurement gain and noise (Box-Muller on SplitMix64), dropouts (their draws),
+    sampling, pinning, point masses, tau(t), the self-delayed scheme."""
+    net, setup = shortened(EXAMPLES / f"{example}.yaml")
+    c, nb = both(monkeypatch, net, setup)
+    assert c.status.tolist() == [-1]
+    assert_agree(c, nb)
+
+
+def test_seed_literal_law_and_sign_switching_agree(monkeypatch):
+    """Eq. 12 (the M^-1 side: a Cholesky solve more) with sign(s) instead of tanh."""
+    net, setup = shortened(SEED)
+    ctrl = dataclasses.replace(setup.controller, law="seed-literal", boundary_layer=0.0)
+    c, nb = both(monkeypatch, net, dataclasses.replace(setup, controller=ctrl))
+    assert_agree(c, nb)
+
+
+def test_batch_of_delays_agrees(monkeypatch):
+    """Several scenarios in one call (one thread each with OpenMP)."""
+    net, setup = shortened(SEED, t_end=1.0)
+    c, nb = both(monkeypatch, net, setup, sweep=[0.0, 0.05, 0.2, 0.37, 0.8])
+    assert c.q.shape[0] == 5
+    assert_agree(c, nb)
+
+
+def test_blow_up_agrees(monkeypatch):
+    """A bound the run exceeds: both stop the same scenarios at the same step, NaN after."""
+    net, setup = shortened(SEED, t_end=2.0, blowup=0.15)
+    c, nb = both(monkeypatch, net, setup, sweep=[0.05, 0.6])
+    assert (c.status >= 0).any()
+    assert_agree(c, nb)
+
+
+def test_unstable_step_blows_up_alike(monkeypatch):
+    """A step far too long for RK4 with stiff gains: the state really diverges."""
+    net, setup = shortened(SEED, t_end=4.0, dt=0.1, record_dt=0.1)
+    ctrl = dataclasses.replace(setup.controller, lam=(50.0,) * 3, K=(100.0,) * 3)
+    c, nb = both(monkeypatch, net, dataclasses.replace(setup, controller=ctrl))
+    assert c.status[0] >= 0
+    assert_agree(c, nb)
+
+
+def test_c_path_imports_no_numba(tmp_path):
+    """A whole run on the C path leaves numba unimported."""
+    code = ("import sys; from delaystab.sim import simulate; "
+            f"r = simulate({str(SEED)!r}, t_end=0.2); "
+            "assert r.status[0] == -1; print('numba' in sys.modules)")
+    root = Path(delaystab.__file__).resolve().parent.parent
+    env = dict(os.environ, DELAYSTAB_KERNEL="c",
+               PYTHONPATH=os.pathsep.join([str(root), os.environ.get("PYTHONPATH", "")]))
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_default_falls_back_to_numba_without_compiler(monkeypatch):
+    monkeypatch.delenv("DELAYSTAB_KERNEL", raising=False)
+    monkeypatch.setattr(c_kernel, "compiler", lambda: None)
+    monkeypatch.setattr(c_kernel, "_LOADED", {})
+    k = closed_loop.kernel(3)
+    assert getattr(k, "backend", None) != "c"
+    assert "no C compiler" in c_kernel.unavailable and c_kernel.last_choice.startswith("numba")
+    monkeypatch.setenv("DELAYSTAB_KERNEL", "c")
+    with pytest.raises(RuntimeError, match="no C compiler"):
+        closed_loop.kernel(3)
+
+
+def test_failed_compilation_falls_back(monkeypatch, tmp_path):
+    """A compiler that fails (here /bin/false) leaves the numba kernel and the reason."""
+    monkeypatch.delenv("DELAYSTAB_KERNEL", raising=False)
+    monkeypatch.setenv("DELAYSTAB_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(c_kernel, "compiler", lambda: "/bin/false")
+    monkeypatch.setattr(c_kernel, "_LOADED", {})
+    k = closed_loop.kernel(3)
+    assert getattr(k, "backend", None) != "c"
+    assert "could not be built" in c_kernel.unavailable
+    assert not list(tmp_path.glob("*.so*")) and not list(tmp_path.glob("*.tmp*"))
+
+
+def test_library_is_named_by_the_hash_of_its_text(monkeypatch, tmp_path):
+    monkeypatch.setenv("DELAYSTAB_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(c_kernel, "_LOADED", {})
+    k = c_kernel.kernel(1)
+    assert k is not None and k.path.parent == tmp_path
+    import hashlib
+    digest = hashlib.sha256(c_kernel.source(1).encode()).hexdigest()[:20]
+    assert k.path.name == f"closed_loop_1_{digest}.so"
+    assert k.path.with_suffix(".c").read_text() == c_kernel.source(1)
