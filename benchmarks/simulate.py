@@ -192,7 +192,7 @@ def main() -> int:
           f"{jit_parts['build_and_compile']:.2f} s, integrate {jit_parts['integrate']:.3f} s), "
           f"peak {jit_mem:.0f} MiB")
     print(f"  delaystab {our_wall:7.3f} s  (cached kernel), peak {our_mem:.0f} MiB; first run "
-          f"with an empty cache {cold_wall:.2f} s (derivation and numba compilation)")
+          f"with an empty cache {cold_wall:.2f} s (derivation and kernel compilation)")
     print(f"  ratio delaystab / jitcdde = {our_wall / jit_wall:.3f}   (target <= 1.0)")
     print(f"  ratio first run (empty cache) / jitcdde = {cold_wall / jit_wall:.3f}")
     print(f"batch of {args.batch} delays tau in [{a:g}, {b:g}] s, whole process:")

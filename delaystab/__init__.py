@@ -140,8 +140,8 @@ def verify(certificate):
 def simulate(source, setup=None, *, tau=None, sweep=None, seeds=None, linear=False,
              t_end=None, dt=None, record_dt=None, values=None, progress=None):
     """Simulate a network file, a `Network` or a `RawSystem` in time: what ``delaystab
-    simulate`` runs (numba is imported, and the kernels compiled or loaded from the cache, on
-    first use).
+    simulate`` runs (the kernels are compiled, with the C compiler or numba, or loaded from
+    the cache, on first use; see `delaystab.sim.c_kernel`).
 
     Returns a `delaystab.sim.SimulationResult`: ``t`` [s] (T,), ``q`` [rad], ``dq`` [rad/s],
     ``u`` [N m], ``s`` of shape (scenarios, T, p, n), ``q_d`` (T, n); see

@@ -21,7 +21,9 @@ with a delay. At time t robot i
 
 The kernel below is numba-compiled together with the integrator and the code printed from
 `delaystab.symbolic.arm` (``arm_terms``) and `delaystab.symbolic.smc`
-(``sliding_variable``, ``acceleration_command``); `kernel` assembles and caches it.
+(``sliding_variable``, ``acceleration_command``); `numba_kernel` assembles and caches it.
+`delaystab.sim.c_kernel` is the same kernel in C (the default when a C compiler is found,
+see `kernel`); it gives the same numbers, and its path does not import numba.
 """
 
 from __future__ import annotations
