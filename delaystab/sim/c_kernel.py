@@ -4,12 +4,13 @@ The same computation as the numba kernel of `delaystab.sim.closed_loop` (the RK4
 `delaystab.sim.integrator.integrate_chunk` with its dense Hermite history, the right-hand
 side, the channel's SplitMix64 draws of `delaystab.sim.channel`, the Cholesky solve) with
 the same floating-point operations in the same order: the fixed part is the templates
-``kernel_parts.c`` and ``closed_loop.c`` beside this file; the arm terms (M, C q', G of every model,
-`delaystab.symbolic.arm`, after the same common-subexpression elimination as the numba
-source) and the sliding variable and control law (`delaystab.symbolic.smc`) are printed
-into it with sympy's C printer, integer powers multiplied out as numba does. So the two
-kernels agree to rounding of libm (the tests ask 1e-10 relative); the random draws are
-integer arithmetic and bit-identical.
+``kernel_parts.c`` and ``closed_loop.c`` beside this file; the arm terms (M, C q', G of
+every model, `delaystab.symbolic.arm`, after the same common-subexpression elimination as
+the numba source) and the sliding variable and control law (`delaystab.symbolic.smc`)
+are printed into it with sympy's C printer, integer powers multiplied out as numba does.
+So the two kernels agree up to differences of libm (the tests ask 1e-10 relative; on every
+shipped example they are equal bit for bit); the random draws are integer arithmetic and
+bit-identical.
 
 The text is compiled with ``cc -O2 -shared -fPIC -ffp-contract=off`` (with ``-fopenmp``
 when that compiles: a batch runs one thread per scenario) into the cache folder of
@@ -19,7 +20,7 @@ later process loads the library without deriving anything. Nothing here imports 
 a process on this path pays no numba import and no numba start-up (about 0.8 s).
 
 Which kernel runs: ``$DELAYSTAB_KERNEL`` = ``c`` or ``numba``; unset, C when a compiler
-(``cc`` or ``gcc`` on the PATH) is found and the compilation succeeds, else numba
+(``$CC``, else ``cc`` or ``gcc`` on the PATH) is found and the compilation succeeds, else numba
 (`unavailable` says why).
 """
 

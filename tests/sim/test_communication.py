@@ -9,7 +9,7 @@ import pytest
 import delaystab
 from delaystab import spec as specs
 from delaystab.errors import SpecError
-from delaystab.sim import channel, closed_loop, simulate
+from delaystab.sim import c_kernel, channel, closed_loop, simulate
 from delaystab.sim.communication import coverage_note
 from delaystab.sim.setup import Disturbances, Dropout, Sampled
 
@@ -228,4 +228,8 @@ def test_the_kernel_and_its_cache_key_include_the_channel():
     assert "def held_time(" in text and "def link_uniform(" in text
     assert "held_time(t - tau" in text
     import inspect
-    assert "channel" in inspect.getsource(closed_loop.kernel).split("cached(")[1].split(")")[0]
+    key = inspect.getsource(closed_loop.numba_kernel).split("cached(")[1].split(")")[0]
+    assert "channel" in key
+    # the C kernel's template has them too (its key hashes the template files)
+    c_text = c_kernel.source(1)
+    assert "static double held_time(" in c_text and "held_time(t - tau" in c_text
