@@ -193,12 +193,12 @@ class CKernel:
         self._fn.argtypes = ([i64, i64, i64, f64, f64, i64, i64, i64, i64, i64, i64, i64]
                              + [ptr] * 8 + [f64, ptr, f64, ptr, i64, i64, i64, i64])
         self._fn.restype = ctypes.c_int
-        self._params = None
-        self._converted = None
+        self._last = None          # (parameter tuple, its C arrays) of the last run
 
     def _convert(self, params):
-        if self._params is params:
-            return self._converted
+        last = self._last          # one read: threads of a Dask worker may share the kernel
+        if last is not None and last[0] is params:
+            return last[1]
         keep = [np.ascontiguousarray(params[k], dtype=dt) for dt, k in self._ARRAYS]
         p, n = int(params[0]), int(params[1])
         E, C, J = len(keep[0]), len(keep[4]), keep[8].shape[0]
@@ -209,9 +209,9 @@ class CKernel:
         ints = np.array([p, n, int(params[2]), int(params[3]), E, C, J, ncol, npar],
                         dtype=np.int64)
         pointers = (ctypes.c_void_p * len(keep))(*[a.ctypes.data for a in keep])
-        self._params = params
-        self._converted = (keep, ints, float(params[4]), pointers)
-        return self._converted
+        converted = (keep, ints, float(params[4]), pointers)
+        self._last = (params, converted)
+        return converted
 
     def __call__(self, k0, k1, n_steps, h, t0, Lh, rec, x, Y, D, Hy, Hd, out_x, out_aux,
                  status, blowup, params, nv_rows, nv_len, nm_count, nm_size):
