@@ -138,7 +138,7 @@ def verify(certificate):
 
 
 def simulate(source, setup=None, *, tau=None, sweep=None, seeds=None, linear=False,
-             t_end=None, dt=None, record_dt=None, values=None, progress=None):
+             t_end=None, dt=None, record_dt=None, values=None, progress=None, state=None):
     """Simulate a network file, a `Network` or a `RawSystem` in time: what ``delaystab
     simulate`` runs (the kernels are compiled, with the C compiler or numba, or loaded from
     the cache, on first use; see `delaystab.sim.c_kernel`).
@@ -161,12 +161,14 @@ def simulate(source, setup=None, *, tau=None, sweep=None, seeds=None, linear=Fal
         file's).
     values: values of the file's parameters, e.g. ``{"a": 2}`` like ``--set`` (default None).
     progress: called with the fraction done (default None).
+    state: a raw system's initial state, held constant over the history (default None: all
+        ones).
 
     Raises `SpecError` for bad input.
     """
     from .sim import simulate as run
     return run(source, setup, tau=tau, sweep=sweep, seeds=seeds, linear=linear, t_end=t_end,
-               dt=dt, record_dt=record_dt, values=values, progress=progress)
+               dt=dt, record_dt=record_dt, values=values, progress=progress, state=state)
 
 
 __all__ = [

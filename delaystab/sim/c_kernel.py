@@ -41,8 +41,7 @@ from . import compiled
 
 #: the fixed C text: helpers (with the marker where the generated code goes), then the
 #: right-hand side and the step loop
-TEMPLATES = (Path(__file__).with_name("kernel_parts.c"),
-             Path(__file__).with_name("closed_loop.c"))
+TEMPLATES = ("kernel_parts.c", "closed_loop.c")
 _MARKER = "/*@GENERATED@*/"
 FLAGS = ("-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math")
 _LOADED: dict[str, "CKernel"] = {}
@@ -50,6 +49,12 @@ _LOADED: dict[str, "CKernel"] = {}
 unavailable: str | None = None
 #: the kernel `delaystab.sim.closed_loop.kernel` chose last and why (for ``--verbose``)
 last_choice: str | None = None
+
+
+def _template(name: str) -> str:
+    """A C template shipped with the package (package data of delaystab.sim)."""
+    from importlib.resources import files
+    return files(__package__).joinpath(name).read_text(encoding="utf-8")
 
 
 def compiler() -> str | None:
@@ -80,17 +85,9 @@ def arm_c_function(arm, name: str) -> str:
     double *M, double *h, double *G)`` for the `delaystab.symbolic.arm.ArmModel` ``arm``:
     M(q) (row-major n x n), C(q, q') q' and G(q), from the same common subexpressions, in
     the same order, as `ArmModel.python_source` (the numba kernel's)."""
-    import sympy as sp
 
     n = arm.dof
-    h = (arm.C * sp.Matrix(arm.dq)).applyfunc(sp.expand)
-    outputs = [("M", (i, j)) for i in range(n) for j in range(i, n)]
-    exprs = [arm.M[i, j] for _, (i, j) in outputs]
-    outputs += [("h", (i,)) for i in range(n)] + [("G", (i,)) for i in range(n)]
-    exprs += list(h) + list(arm.G)
-    taken = {s.name for s in arm.q + arm.dq + arm.parameters}
-    names = (sp.Symbol(f"c{k}") for k in range(10 ** 6) if f"c{k}" not in taken)
-    replacements, reduced = sp.cse(exprs, symbols=names, order="none")
+    outputs, replacements, reduced = arm.common_subexpressions()
     pr = _printer()
     lines = [f"/* M(q), C(q, dq) dq and G(q) of the {arm.model} arm ({n} links) */",
              f"static void {name}(const double *q, const double *dq, const double *par, "
@@ -140,7 +137,7 @@ def generated_source(n: int) -> str:
 
 def source(n: int) -> str:
     """The whole C text of the kernel for n-link arms."""
-    text = "\n".join(path.read_text() for path in TEMPLATES)
+    text = "\n".join(_template(name) for name in TEMPLATES)
     return text.replace(_MARKER, generated_source(n))
 
 
@@ -248,8 +245,8 @@ def kernel(n: int) -> CKernel | None:
     h = hashlib.sha256(cc.encode())
     for item in (arm, smc, sys.modules[__name__]):
         h.update(inspect.getsource(item).encode())
-    for path in TEMPLATES:
-        h.update(path.read_bytes())
+    for name in TEMPLATES:
+        h.update(_template(name).encode())
     key = f"closed_loop_{n}_c_k{h.hexdigest()[:16]}"
     if key in _LOADED:
         return _LOADED[key]

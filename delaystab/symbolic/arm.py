@@ -186,6 +186,22 @@ class ArmModel:
         return generate(self.M, (n, n)), generate(self.C, (n, n)), generate(self.G, (n,))
 
 
+    def common_subexpressions(self):
+        """(outputs, replacements, reduced) of M (upper triangle), C(q, q') q' and G, with
+        common subexpressions c0, c1, ... (`sympy.cse`, in sympy's order): what every printed
+        kernel (Python for numba, C) computes, in the same order. ``outputs`` names each
+        reduced expression's place: ("M", (i, j)), ("h", (i,)), ("G", (i,))."""
+        n = self.dof
+        h = (self.C * sp.Matrix(self.dq)).applyfunc(sp.expand)
+        outputs = [("M", (i, j)) for i in range(n) for j in range(i, n)]
+        exprs = [self.M[i, j] for _, (i, j) in outputs]
+        outputs += [("h", (i,)) for i in range(n)] + [("G", (i,)) for i in range(n)]
+        exprs += list(h) + list(self.G)
+        taken = {s.name for s in self.q + self.dq + self.parameters}
+        names = (sp.Symbol(f"c{k}") for k in range(10 ** 6) if f"c{k}" not in taken)
+        replacements, reduced = sp.cse(exprs, symbols=names, order="none")
+        return outputs, replacements, reduced
+
     def python_source(self, name: str) -> str:
         """Python source of ``name(q, dq, par, M, h, G)``: fills ``M`` (n x n) with M(q),
         ``h`` (n) with C(q, q') q' and ``G`` (n) with G(q), from this derivation.
@@ -198,14 +214,7 @@ class ArmModel:
         from sympy.printing.pycode import PythonCodePrinter
 
         n = self.dof
-        h = (self.C * sp.Matrix(self.dq)).applyfunc(sp.expand)
-        outputs = [("M", (i, j)) for i in range(n) for j in range(i, n)]
-        exprs = [self.M[i, j] for _, (i, j) in outputs]
-        outputs += [("h", (i,)) for i in range(n)] + [("G", (i,)) for i in range(n)]
-        exprs += list(h) + list(self.G)
-        taken = {s.name for s in self.q + self.dq + self.parameters}
-        names = (sp.Symbol(f"c{k}") for k in range(10 ** 6) if f"c{k}" not in taken)
-        replacements, reduced = sp.cse(exprs, symbols=names, order="none")
+        outputs, replacements, reduced = self.common_subexpressions()
         printer = PythonCodePrinter({"fully_qualified_modules": True, "standard": "python3"})
         lines = [f"def {name}(q, dq, par, M, h, G):",
                  f'    """M(q), C(q, dq) dq and G(q) of the {self.model} arm ({n} links)."""']
