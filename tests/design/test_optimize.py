@@ -165,6 +165,10 @@ def test_consensus_ring_margin():
                         B=((-L,),), taus=(0.3,), lower=[0.5], upper=[2.0], names=("w",),
                         consensus_dimension=1, name="ring")
     assert ring.system([1.0]).consensus_dimension == 1
+    built = AffineFamily.from_function(
+        lambda q: LinearDDE(A=np.zeros((N, N)), terms=(DelayTerm(-q[0] * L, Delay(0.3)),)),
+        [1.0], ("w",), [0.5], [2.0])
+    assert built.consensus_dimension == 1 and np.allclose(built.B[0][0], -L, atol=1e-14)
     alpha = abscissa(ring, [1.0])[0]
     assert alpha < -1e-3                              # the zero root is excluded
     margin, grad = delay_margin(ring, [1.0], 20.0)
@@ -208,3 +212,22 @@ def test_minimize_smooth_bound_and_missing_gradient():
     seen = []
     res = minimize(quad, [0.0, 0.0], [-1, -1], [1, 1], callback=lambda p, v: seen.append(v) or True)
     assert res.iterations == 1 and len(seen) == 1 and "callback" in res.message
+
+
+def test_repeated_root():
+    """Two identical decoupled loops x_i' = -p_i x_i - 0.5 x_i(t - 1): at p1 = p2 every root
+    is double (geometric multiplicity 2). Moving one loop alone splits it: no gradient;
+    moving both alike (one shared parameter) keeps it double: a gradient, as for one loop."""
+    Z, E1, E2 = np.zeros((2, 2)), np.diag([1.0, 0.0]), np.diag([0.0, 1.0])
+    two = AffineFamily(A0=Z, A=(-E1, -E2), B0=(-0.5 * np.eye(2),), B=((Z,), (Z,)), taus=(1.0,),
+                       lower=[0, 0], upper=[2, 2], names=("p1", "p2"))
+    res = abscissa(two, [1.0, 1.0])
+    assert res.gradient is None and len(res.active) == 2
+    shared = AffineFamily(A0=Z, A=(-np.eye(2),), B0=(-0.5 * np.eye(2),), B=((Z,),), taus=(1.0,),
+                          lower=[0], upper=[2], names=("p",))
+    res = abscissa(shared, [1.0])
+    assert res.gradient is not None
+    assert np.allclose(res.gradient, central(lambda q: abscissa(shared, q), [1.0]), rtol=1e-6)
+    # off the tie, each loop's root is simple again and its gradient is one-sided
+    g = abscissa(two, [1.0, 1.1]).gradient
+    assert g is not None and g[1] == 0.0 and g[0] < 0
