@@ -126,7 +126,8 @@ def test_verify_bad_files(tmp_path, capsys):
     assert "malformed certificate" in capsys.readouterr().err
 
 
-COMMANDS = ["derive", "exact", "certify", "verify", "validate", "simulate", "sweep", "proofs",
+COMMANDS = ["derive", "exact", "certify", "verify", "validate", "simulate", "sweep", "design",
+            "proofs",
             "report"]
 
 

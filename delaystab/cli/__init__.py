@@ -1,5 +1,5 @@
-"""The command line: ``delaystab derive|exact|certify|verify|simulate|validate|sweep|proofs|
-report FILE``. Each command is a module of this package (`derive`, `exact`, ...) with its own
+"""The command line: ``delaystab derive|exact|certify|verify|simulate|validate|sweep|design|
+proofs|report FILE``. Each command is a module of this package (`derive`, `exact`, ...) with its own
 arguments (``add_parser``) and ``run(args)``: parse, call the library, print the result's
 ``to_text()`` or, with ``--json``, its ``to_json()`` through `delaystab.jsonio`. Nothing
 else: option checks, formats and texts live in the library.
@@ -16,13 +16,15 @@ import sys
 
 from .. import __version__
 from ..errors import DelaystabError, SpecError
-from . import certify, derive, exact, proofs, report, simulate, sweep, validate, verify
+from . import (certify, derive, design, exact, proofs, report, simulate, sweep, validate,
+               verify)
 from .common import EXIT_FAILURE, EXIT_INPUT, EXIT_NEGATIVE, EXIT_OK
 
 __all__ = ["main", "build_parser", "EXIT_OK", "EXIT_NEGATIVE", "EXIT_INPUT", "EXIT_FAILURE"]
 
 #: the commands, in the order of ``delaystab --help``
-COMMANDS = (derive, exact, proofs, certify, verify, validate, simulate, sweep, report)
+COMMANDS = (derive, exact, proofs, certify, verify, validate, simulate, sweep, design,
+            report)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,64 @@
+"""``delaystab design``: the gains that meet a delay margin or a decay rate, certified
+(`delaystab.design`; delays in s, rates in 1/s)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, progress, values
+
+
+def add_parser(sub, common) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        parents=[common], name="design", help="choose gains for a delay margin or a decay rate",
+        description="Tune the file's coupling weights and/or pinning gains (their structure "
+                    "kept: scalar, diagonal, or a full matrix scaled; positive, at most "
+                    "--max-gain) by nonsmooth optimisation of the exact delay margin or decay "
+                    "rate, then certify the target on the designed network (certify's table; "
+                    "the target raised internally when the certificate falls short). Writes the "
+                    "designed file (--out) and its certificates (--certificate). Exit code 0 "
+                    "when the target is met and certified, 1 when not.",
+        epilog="examples:\n"
+               "  delaystab design examples/self_delayed_ring.yaml --target margin=0.6 "
+               "--out ring_designed.yaml --certificate ring_cert.json\n"
+               "  delaystab verify ring_cert.json ring_designed.yaml\n"
+               "  delaystab design examples/mixed_weights_pinned.yaml --target decay=0.2 "
+               "--tune pinning",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="a network file (YAML)")
+    p.add_argument("--target", required=True, metavar="margin=H|decay=ALPHA",
+                   help="a delay margin H [s] (every constant delay in [0, H]) or a decay "
+                        "rate ALPHA [1/s] at the delay --tau")
+    p.add_argument("--tau", type=float, help="the delay [s] of a decay target (default: the "
+                                             "file's largest delay)")
+    p.add_argument("--tune", default="weights", choices=("weights", "pinning", "lambda", "all"),
+                   help="what to tune (default: weights)")
+    p.add_argument("--max-gain", type=float, default=10.0,
+                   help="the bound on every gain's largest eigenvalue (default 10)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
+    p.add_argument("--out", metavar="DESIGNED.yaml", help="write the designed network file")
+    p.add_argument("--certificate", metavar="CERT.json",
+                   help="write the certificates of the designed network (delaystab verify)")
+    p.add_argument("--json", action="store_true")
+    return p
+
+
+def run(args) -> int:
+    from ..design import design
+
+    bar = progress(args, "design")
+    try:
+        result = design(args.file, args.target, tau=args.tau, tune=args.tune,
+                        max_gain=args.max_gain, values=values(args.set), progress=bar)
+    finally:
+        closing(bar)
+    if args.out:
+        Path(args.out).write_text(f"# designed by delaystab design {args.file} --target "
+                                  f"{args.target} --tune {args.tune}\n" + result.text,
+                                  encoding="utf-8")
+    if args.certificate and result.certify_result is not None:
+        from ..certificate_bundle import write_bundle
+        write_bundle(result.certify_result, args.certificate)
+    emit(result, args)
+    return EXIT_OK if result.ok else EXIT_NEGATIVE

@@ -1,0 +1,114 @@
+"""delaystab design: targets met with certificates that verify against the designed file,
+the gains' structure kept, the known scaling of a self-delayed consensus margin, a target
+out of reach refused, bad input one line and exit 2."""
+
+import math
+
+import numpy as np
+import pytest
+
+import delaystab
+from delaystab.cli import main
+from delaystab.design import design
+from delaystab.design.gains import tunable, write_values
+
+from conftest import DATA, EXAMPLES
+
+PATH = DATA / "design_pinned_path.yaml"
+
+
+def test_a_margin_target_is_met_certified_and_verifies_against_the_designed_file(tmp_path):
+    from delaystab.certificate_bundle import verify_bundle, write_bundle
+    r = design(PATH, "margin=0.8", tune="all")
+    assert r.certified and r.before["delay_margin"] < 0.8 <= r.after["delay_margin"]
+    assert r.certified_value >= 0.8 and r.after["delay_margin"] >= r.certified_value
+    designed = tmp_path / "designed.yaml"
+    designed.write_text(r.text)
+    net = delaystab.load(designed)
+    original = delaystab.load(PATH)
+    assert [float(e.weight[0, 0]) for e in net.edges] == [a for _, _, a in r.gains[:2]]
+    assert net.setup == original.setup and net.edges[0].delay == original.edges[0].delay
+    cert = tmp_path / "cert.json"
+    write_bundle(r.certify_result, cert)
+    assert verify_bundle(cert, designed).ok
+    assert not verify_bundle(cert, PATH).ok          # not the file it was designed from
+
+
+def test_a_decay_target_through_the_command_line(tmp_path, capsys):
+    out, cert = tmp_path / "d.yaml", tmp_path / "d.json"
+    assert main(["design", str(PATH), "--target", "decay=0.5", "--tune", "all", "--out",
+                 str(out), "--certificate", str(cert), "--json"]) == 0
+    import json
+    data = json.loads(capsys.readouterr().out)
+    assert data["certified"] and data["after"]["decay"] >= 0.5
+    assert data["after"]["loop_decay"] >= 0.5       # lambda raised with the coupling
+    assert delaystab.load(out).setup.controller.lam[0] >= 0.5
+    assert main(["verify", str(cert), str(out)]) == 0
+    assert len(data["history"]) >= 1 and len(data["history"][0]) > 1
+
+
+def test_the_self_delayed_margin_scales_as_one_over_the_weight(tmp_path):
+    """x_i' = w sum_j (x_j(t - tau) - x_i(t - tau)) on a ring of three: margin
+    pi / (2 w lambda_max(L)) with lambda_max = 3; the design meets H with the common weight
+    closest to the file's, pi / (6 H') (H' the internal aim, H raised 2 %)."""
+    ring = tmp_path / "ring.yaml"
+    ring.write_text((PATH.read_text()
+                     .replace("    - {between: [R2, R3], weight: 2.0}",
+                              "    - {between: [R2, R3], weight: 1.0}\n"
+                              "    - {between: [R3, R1], weight: 1.0}")
+                     .replace("  pinning: {R1: 0.5}\n", "")))
+    H = 0.7
+    r = design(ring, f"margin={H}")
+    w = [a for _, _, a in r.gains]
+    aim = H * 1.02
+    np.testing.assert_allclose(w, math.pi / (6 * aim), rtol=2e-3)
+    assert r.certified and r.after["delay_margin"] == pytest.approx(aim, rel=2e-3)
+
+
+def test_a_target_out_of_reach_is_not_certified(capsys):
+    assert main(["design", str(PATH), "--target", "decay=50", "--max-gain", "3"]) == 1
+    out = capsys.readouterr().out
+    assert "NOT certified" in out and "does not meet the target" in out
+
+
+def test_the_gains_keep_their_structure():
+    """mixed_weights_pinned: a scalar, a diagonal and a full weight, a scalar pinning gain."""
+    from delaystab.sweep.axes import plain_data
+    path = EXAMPLES / "mixed_weights_pinned.yaml"
+    net = delaystab.load(path)
+    gains = tunable(net, "all", 10.0)
+    assert [g.structure for g in gains] == ["scalar", "diagonal", "diagonal", "diagonal",
+                                            "full", "scalar"]
+    p = [1.5, 2.5, 2.5, 0.5, 2.0, 0.75]
+    data = plain_data(path.read_text(), str(path))
+    write_values(data, gains, p)
+    edges = data["coupling"]["edges"]
+    assert edges[0]["weight"] == 1.5 and edges[1]["weight"] == [2.5, 2.5, 0.5]
+    assert edges[2]["weight"] == [[4.0, 1.0, 0.0], [1.0, 4.0, 0.0], [0.0, 0.0, 4.0]]
+    assert data["coupling"]["pinning"]["R1"] == 0.75
+    full = next(g for g in gains if g.structure == "full")
+    assert full.upper == pytest.approx(10.0 / 2.5)               # lambda_max of the matrix
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--target", "margin"], "expected margin=H or decay=ALPHA"),
+    (["--target", "speed=3"], "expected margin=H or decay=ALPHA"),
+    (["--target", "margin=-1"], "must be a positive finite number"),
+    (["--target", "margin=1", "--tau", "0.5"], "--tau is for a decay target"),
+    (["--target", "decay=1", "--tau", "-1"], "must be a positive delay"),
+    (["--target", "margin=1", "--max-gain", "0.5"], "above --max-gain"),
+    (["--target", "margin=1", "--max-gain", "nan"], "positive number"),
+])
+def test_bad_designs_get_one_line_and_exit_2(argv, says, capsys):
+    assert main(["design", str(PATH)] + argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and len(err.splitlines()) == 1
+
+
+def test_a_raw_system_or_a_file_without_pinning_is_refused(capsys):
+    assert main(["design", str(EXAMPLES / "benchmarks" / "gu_p192.yaml"), "--target",
+                 "margin=1"]) == 2
+    assert "raw system" in capsys.readouterr().err
+    assert main(["design", str(EXAMPLES / "self_delayed_ring.yaml"), "--target", "margin=1",
+                 "--tune", "pinning"]) == 2
+    assert "no pinning gains" in capsys.readouterr().err
