@@ -127,8 +127,7 @@ def test_verify_bad_files(tmp_path, capsys):
 
 
 COMMANDS = ["derive", "exact", "certify", "verify", "validate", "simulate", "sweep", "design",
-            "proofs",
-            "report"]
+            "proofs", "report"]
 
 
 @pytest.mark.parametrize("command", COMMANDS)
