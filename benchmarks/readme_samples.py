@@ -88,6 +88,7 @@ SAMPLES = {
     "delaystab certify examples/benchmarks/gu_p192.yaml": Sample(False,
                                                                  drop_columns("solves", "seconds")),
     "delaystab validate examples/self_delayed_ring.yaml": Sample(False),
+    "delaystab design examples/self_delayed_ring.yaml --target margin=0.6": Sample(False),
 }
 
 

@@ -93,9 +93,9 @@ class DesignResult:
                              f"{_fmt(self.after.get(key)):>12}")
         for name, b, a in self.gains:
             lines.append(f"  {name:<24} {_fmt(b):>12} {_fmt(a):>12}")
-        lines.append(f"  optimisation: {sum(len(h) for h in self.history)} iterations in "
-                     f"{self.rounds} round{'s' if self.rounds != 1 else ''}, "
-                     f"{self.seconds:.1f} s")
+        lines.append(f"  optimisation: {sum(len(h) - 1 for h in self.history)} iterations in "
+                     f"{self.rounds} round{'s' if self.rounds != 1 else ''} (the objective per "
+                     "iteration: --json's history)")
         for n in self.notes:
             lines.append(f"  note: {n}")
         if self.certified:
