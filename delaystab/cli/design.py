@@ -54,9 +54,7 @@ def run(args) -> int:
     finally:
         closing(bar)
     if args.out:
-        Path(args.out).write_text(f"# designed by delaystab design {args.file} --target "
-                                  f"{args.target} --tune {args.tune}\n" + result.text,
-                                  encoding="utf-8")
+        Path(args.out).write_text(result.text, encoding="utf-8")
     if args.certificate and result.certify_result is not None:
         from ..certificate_bundle import write_bundle
         write_bundle(result.certify_result, args.certificate)

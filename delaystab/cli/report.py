@@ -38,6 +38,9 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--sweep", action="append", default=[], metavar="SWEEP.nc",
                    help="include a stored sweep of this file (delaystab sweep --out): its "
                         "chart and summary (repeatable)")
+    p.add_argument("--design", action="append", default=[], metavar="DESIGN.json",
+                   help="include a design of this file (the --json of delaystab design whose "
+                        "--out is this file): before/after and the trajectory (repeatable)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
     p.add_argument("--json", action="store_true",
                    help='print {"ok", "file", "out", "pdf", "verdict", "verdict_ok", "seconds", "bytes"}')
@@ -60,6 +63,7 @@ def run(args) -> int:
                      + (["--thorough"] if args.thorough else [])
                      + [f"--set {s}" for s in (args.set or [])]
                      + [f"--sweep {s}" for s in args.sweep]
+                     + [f"--design {s}" for s in args.design]
                      + (["--pdf", args.pdf] if args.pdf else [])
                      + (["--paper", args.paper] if args.pdf and args.paper != "a4" else []))
     bar = progress(args, "report")
@@ -72,7 +76,8 @@ def run(args) -> int:
 
     try:
         data = build(args.file, values=set_values, quick=args.quick, progress=report_progress,
-                     command=shown, thorough=args.thorough, sweeps=args.sweep)
+                     command=shown, thorough=args.thorough, sweeps=args.sweep,
+                     designs=args.design)
     finally:
         closing(bar)
     html_text = render(data)

@@ -24,6 +24,7 @@ lambda_min to the decay target when the loop's slowest mode is the surface's.
 
 from __future__ import annotations
 
+import hashlib
 import math
 import time
 from dataclasses import dataclass, field
@@ -77,7 +78,9 @@ class DesignResult:
                          "certified": self.certified, "certified_by": self.certified_by,
                          "certified_value": self.certified_value,
                          "history": [list(h) for h in self.history], "rounds": self.rounds,
-                         "notes": list(self.notes), "seconds": self.seconds})
+                         "notes": list(self.notes), "seconds": self.seconds,
+                         "designed_sha256": None if self.text is None else
+                         hashlib.sha256(self.text.encode()).hexdigest()})
 
     def to_text(self) -> str:
         what = "delay margin [s]" if self.target == "margin" else "decay rate [1/s]"
@@ -206,7 +209,8 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
             p = np.clip(_rounded(result.p), lower, upper)
         lam = _lambda(net, tune, kind, aim, max_gain, notes)
         # the designed file is the one source: what is certified is what it says
-        data = _designed_yaml(text, str(path), gains, p, lam)
+        data = (f"# designed by delaystab design from {path.name}: target {target}, tune "
+                f"{tune}, max gain {max_gain:g}\n" + _designed_yaml(text, str(path), gains, p, lam))
         designed = specs.with_values(specs.loads(data, file=str(path)), values or {})
         checked = designed if kind == "margin" or abs(at - scale) <= 1e-12 * scale \
             else specs.at_factor(designed, at / scale)     # certify at the target's delay

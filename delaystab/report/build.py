@@ -107,7 +107,8 @@ QUICK_CHART_ROWS = 600
 
 
 def build(source, *, values: dict | None = None, quick: bool = False, progress=None,
-          command: str | None = None, thorough: bool = False, sweeps=()) -> ReportData:
+          command: str | None = None, thorough: bool = False, sweeps=(),
+          designs=()) -> ReportData:
     """Run every stage for a network file (path) and collect the report's content.
 
     Parameters
@@ -119,6 +120,8 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     thorough: certify with the whole LMI hierarchy (`delaystab.lmi.certify`'s ``thorough``).
     sweeps: stored sweeps of this file (``delaystab sweep --out``, .nc or .zarr) whose charts
         and summaries the report includes; a sweep of another file is refused (`SpecError`).
+    designs: ``delaystab design --json`` outputs whose designed file this file is (SHA-256
+        checked): the report shows each design's before/after and its trajectory.
     progress: called with (stage name, fraction done) as the stages run.
     """
     from .. import spec as specs
@@ -219,6 +222,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
                                              exact=analysis, certified=certified)
     seconds["simulate"] = time.perf_counter() - t0
     data.sections["sweeps"] = _sweeps(sweeps, path, data.figures)
+    data.sections["designs"] = _designs(designs, path, data.figures)
 
     # 6. proofs
     step("proofs", 4)
@@ -382,6 +386,31 @@ def _sweeps(paths, file: str, figures: dict) -> list[dict]:
         figures[f"sweep{k}"] = png_data_uri(figure(ds))
         out.append({"path": str(p), "figure": f"sweep{k}", "text": to_text(ds),
                     "command": ds.attrs.get("command", "")})
+    return out
+
+
+def _designs(paths, file: str, figures: dict) -> list[dict]:
+    """Each design (its ``--json``): the objective per iteration as a figure, the gains and
+    quantities before and after; it must have designed this very file (SHA-256)."""
+    import hashlib
+    from pathlib import Path
+
+    from .figures import design_trajectory, png_data_uri
+    out = []
+    digest = hashlib.sha256(Path(file).read_text(encoding="utf-8").encode()).hexdigest()
+    for k, p in enumerate(paths):
+        try:
+            d = json.loads(Path(p).read_text(encoding="utf-8"))
+        except (OSError, ValueError) as err:
+            raise SpecError(f"{p}: not a design's JSON ({type(err).__name__})",
+                            key="--design") from None
+        if not isinstance(d, dict) or "history" not in d or "designed_sha256" not in d:
+            raise SpecError(f"{p}: not the --json of delaystab design", key="--design")
+        if d["designed_sha256"] != digest:
+            raise SpecError(f"{p} designed another file (its designed file's SHA-256 "
+                            "differs from this file's)", key="--design")
+        figures[f"design{k}"] = png_data_uri(design_trajectory(d["history"]))
+        out.append({"path": str(p), "figure": f"design{k}", "json": d})
     return out
 
 

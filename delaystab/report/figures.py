@@ -202,3 +202,21 @@ def abscissa_against_gain(analysis, name, gains, values, ax=None):
     ax.set_ylabel("spectral abscissa [1/s]")
     ax.set_title(f"(c) against {name} at tau = {_nominal(analysis):.4g} s", fontsize=10)
     return ax
+
+
+def design_trajectory(history):
+    """The design's objective per iteration, one line per round (`delaystab design`'s
+    history: the target's relative shortfall plus the pull towards the file's gains)."""
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.0, 2.8))
+    start = 0
+    for k, h in enumerate(history):
+        h = [v for v in h if v is not None]
+        ax.semilogy(range(start, start + len(h)), [max(v, 1e-12) for v in h], "-o", ms=2.5,
+                    label=f"round {k + 1}")
+        start += len(h)
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("objective")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return fig

@@ -208,3 +208,23 @@ def test_a_stored_sweep_of_the_file_is_included_and_one_of_another_refused(tmp_p
                  str(tmp_path / "r.html"), "--quick", "--quiet", "--sweep", str(out)]) == 2
     err = capsys.readouterr().err
     assert "sweep of another file" in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_design_of_the_file_is_included_and_one_of_another_refused(tmp_path, capsys):
+    """report --design: the --json of the design whose --out this file is gets a section
+    (before/after, the trajectory); given with another file it is refused, exit 2."""
+    from delaystab.jsonio import dumps
+    from delaystab.design import design
+    r = design(DATA / "design_pinned_path.yaml", "margin=0.8")
+    designed = tmp_path / "designed.yaml"
+    designed.write_text(r.text)
+    record = tmp_path / "design.json"
+    record.write_text(dumps(r.to_json()))
+    data = build(designed, quick=True, designs=[record])
+    (section,) = data.sections["designs"]
+    assert section["json"]["certified"] and data.figures[section["figure"]].startswith("data:image/png")
+    html = render(data)
+    assert 'id="designs"' in html and "met and certified" in html
+    assert main(["report", str(DATA / "design_pinned_path.yaml"), "-o", str(tmp_path / "r.html"),
+                 "--quick", "--quiet", "--design", str(record)]) == 2
+    assert "designed another file" in capsys.readouterr().err
