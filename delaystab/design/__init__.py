@@ -206,6 +206,11 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
             f = _objective(family, kind, aim, at, p0)
             result = minimize(f, p, lower, upper, max_iter=max_iter)
             history.append(tuple(float(v) for v in result.history))
+            if _objective(family, kind, aim, at, p0, 0.0)(result.p)[0] > 0:
+                # the aim is not reached: the best the gains can do, without the pull
+                result = minimize(_objective(family, kind, aim, at, p0, 0.0), result.p,
+                                  lower, upper, max_iter=max_iter)
+                history.append(tuple(float(v) for v in result.history))
             p = np.clip(_rounded(result.p), lower, upper)
         lam = _lambda(net, tune, kind, aim, max_gain, notes)
         # the designed file is the one source: what is certified is what it says
@@ -247,13 +252,14 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
 PULL = 1e-2
 
 
-def _objective(family, kind, aim, at, p0):
+def _objective(family, kind, aim, at, p0, pull=PULL):
     """f(p) -> (value, gradient) to minimise: the target's relative shortfall
     max(aim - q(p), 0) / aim (q the margin or the decay rate) plus ``PULL`` times the squared
     distance from the file's gains ``p0`` (each relative to its range). An exact penalty: its
     minimum meets the aim with the gains closest to the file's, rather than driving them to
     whatever extreme overshoots the target most (a margin grows without bound as the
-    weights shrink, at the cost of the decay rate)."""
+    weights shrink, at the cost of the decay rate). ``pull=0``: the shortfall alone (the
+    best the gains can do, for a target out of reach)."""
     from .objectives import abscissa, delay_margin
     top = max(10.0, 4.0 * aim) if kind == "margin" else None
     width = np.maximum(family.upper - family.lower, 1e-300)
@@ -261,7 +267,7 @@ def _objective(family, kind, aim, at, p0):
     def f(p):
         p = np.asarray(p, dtype=float)
         d = (p - p0) / width
-        value, grad = PULL * float(d @ d), 2.0 * PULL * d / width
+        value, grad = pull * float(d @ d), 2.0 * pull * d / width
         if kind == "margin":
             q, g = delay_margin(family, p, top)[:2]
         else:

@@ -112,3 +112,15 @@ def test_a_raw_system_or_a_file_without_pinning_is_refused(capsys):
     assert main(["design", str(EXAMPLES / "self_delayed_ring.yaml"), "--target", "margin=1",
                  "--tune", "pinning"]) == 2
     assert "no pinning gains" in capsys.readouterr().err
+
+
+def test_the_best_pinning_gain_is_the_one_a_sweep_finds():
+    """The pinned path with only its pinning gain tuned and a decay target out of reach: the
+    design's gain gives the best decay a fine sweep of the gain finds (to 2 %, the pull
+    towards the file's gain), and says the target is not met."""
+    from delaystab.sweep import sweep
+    r = design(PATH, "decay=5", tune="pinning", max_gain=4.0)
+    assert not r.certified and any("does not meet" in n for n in r.notes)
+    ds = sweep(PATH, ["coupling.pinning.R1=0.004:4:200"], scheduler="serial")
+    best = float(-ds.spectral_abscissa.min())
+    assert r.after["decay"] >= 0.98 * best and r.after["decay"] <= best * (1 + 1e-6) + 1e-9
