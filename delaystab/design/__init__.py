@@ -227,6 +227,13 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
             progress(f"round {rounds}", rounds / ROUNDS)
         if certified or family is None:
             break
+        if cert_value is None:         # no criterion certifies this kind of claim at all here:
+            why = next((r.note for r in cert.rows if r.note and r.certificate is None), "")
+            notes.append("certify proves no " + ("range" if kind == "margin" else "decay")
+                         + " certificate of this system at any level" + (f" ({why})" if why
+                                                                          else "")
+                         + ": raising the aim cannot help")
+            break
         reached = _measure(kind, at, goal, derive(designed).numeric())
         if kind == "margin" and reached["delay_margin"] < goal:
             break                     # the exact optimum itself falls short: no use raising
