@@ -7,7 +7,8 @@ written to a temporary name and renamed, so a chunk file is either complete or a
 run finds the chunks already there and computes only the others; when every chunk is in,
 the dataset is written to OUT (its attributes carry the sweep's hash) and the parts are
 removed. Running the same sweep again with OUT present reads OUT and computes nothing; a
-different sweep aimed at the same OUT or parts is refused (exit 2), never mixed in.
+different sweep aimed at the same OUT or parts is refused (exit 2), never mixed in; a chunk
+file that cannot be read is deleted and its chunk computed again.
 """
 
 from __future__ import annotations
@@ -79,9 +80,16 @@ class Store:
         out = set()
         for p in self.parts.glob("chunk-*.npz"):
             try:
-                out.add(int(p.stem.split("-")[1]))
+                index = int(p.stem.split("-")[1])
             except ValueError:
+                continue                       # not a chunk of ours (a temporary file)
+            try:
+                with np.load(p) as f:
+                    int(f["start"])
+            except Exception:                  # unreadable (damaged by hand or by a disk):
+                p.unlink(missing_ok=True)      # computed again, never trusted
                 continue
+            out.add(index)
         return out
 
     def write(self, result: ChunkResult) -> None:

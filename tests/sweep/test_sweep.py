@@ -94,6 +94,16 @@ def test_an_interrupted_sweep_resumes_without_recomputing(tmp_path, monkeypatch)
     assert ds.attrs["chunks_reused"] == 3 and ds.attrs["failed_points"] == 0
     assert all(stamps[n] == (parts / n).stat().st_mtime_ns for n in stamps if (parts / n).exists())
     full = sweep(HAYES, ["tau=0.2:2.4:16"], scheduler="serial", chunk=4)
+    # a damaged chunk file is not trusted: it is computed again
+    with pytest.raises(KeyboardInterrupt):
+        sweep(HAYES, ["tau=0.2:2.4:16"], scheduler="serial", chunk=2, out=tmp_path / "d.nc",
+              progress=stop_after_three)
+    damaged = sorted((tmp_path / "d.nc.parts").glob("chunk-*.npz"))[1]
+    damaged.write_bytes(b"not a chunk")
+    calls.clear()
+    again = sweep(HAYES, ["tau=0.2:2.4:16"], scheduler="serial", chunk=2, out=tmp_path / "d.nc")
+    assert sorted(calls) == [1, 3, 4, 5, 6, 7]
+    np.testing.assert_array_equal(again.spectral_abscissa.values, full.spectral_abscissa.values)
     np.testing.assert_array_equal(ds.spectral_abscissa.values, full.spectral_abscissa.values)
     # the finished sweep run again reads the file and computes nothing
     calls.clear()
