@@ -90,7 +90,8 @@ class DesignResult:
                  f"\n  {'':<24} {'before':>12} {'after':>12}"]
         for key, label in (("delay_margin", "delay margin [s]"),
                            ("decay", "decay at tau [1/s]"),
-                           ("loop_decay", "whole loop decay [1/s]")):
+                           ("loop_decay", "whole loop decay [1/s]"),
+                           ("tracking_gain", "tracking gain q_d->zeta")):
             if key in self.before or key in self.after:
                 lines.append(f"  {label:<24} {_fmt(self.before.get(key)):>12} "
                              f"{_fmt(self.after.get(key)):>12}")
@@ -290,13 +291,19 @@ def _objective(family, kind, aim, at, p0, pull=PULL):
 
 
 def _measure(kind, at, goal, num) -> dict:
-    """The exact delay margin [s] and the decay rate [1/s] at ``at`` of the system."""
+    """The exact delay margin [s], the decay rate [1/s] at ``at`` and, where the reference
+    forces the error DDE (the cross-coupled scheme), the exact tracking gain: the L2 gain from
+    q_d to zeta = q - q_d (`delaystab.frequency.peak_gain`; shown, not designed for)."""
     from ..exact_analysis import roots_at, stability_set
     st = stability_set(num, max(10.0, 4.0 * goal) / max(num.taus) if kind == "margin" else None)
     margin = st.delay_margin
     spectrum = roots_at(num, at)
-    return {"delay_margin": math.inf if margin is None else float(margin),
-            "decay": -float(spectrum.spectral_abscissa)}
+    out = {"delay_margin": math.inf if margin is None else float(margin),
+           "decay": -float(spectrum.spectral_abscissa)}
+    if num.forcing:          # the exact L2 gain from the reference q_d to the error zeta
+        from ..frequency import peak_gain
+        out["tracking_gain"] = float(peak_gain(num, input="reference", output="state").value)
+    return out
 
 
 def _lambda(net, tune, kind, aim, max_gain, notes):

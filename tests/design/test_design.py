@@ -124,3 +124,20 @@ def test_the_best_pinning_gain_is_the_one_a_sweep_finds():
     ds = sweep(PATH, ["coupling.pinning.R1=0.004:4:200"], scheduler="serial")
     best = float(-ds.spectral_abscissa.min())
     assert r.after["decay"] >= 0.98 * best and r.after["decay"] <= best * (1 + 1e-6) + 1e-9
+
+
+def test_a_cross_coupled_design_keeps_the_structure_and_reports_the_tracking_gain():
+    """mixed_weights_pinned (cross-coupled, a scalar, a diagonal and a full weight, pinning):
+    the decay target is met and certified; the designed file writes each weight as the file
+    did; the exact tracking gain q_d -> zeta is in the table before and after."""
+    from delaystab.frequency import peak_gain
+    r = design(EXAMPLES / "mixed_weights_pinned.yaml", "decay=0.3", tune="all")
+    assert r.certified and r.after["decay"] >= 0.3
+    import yaml
+    edges = yaml.safe_load(r.text)["coupling"]["edges"]
+    assert isinstance(edges[0]["weight"], float) and len(edges[1]["weight"]) == 3
+    assert len(edges[2]["weight"]) == 3 and len(edges[2]["weight"][0]) == 3
+    net = delaystab.load(EXAMPLES / "mixed_weights_pinned.yaml")
+    exact = peak_gain(delaystab.derive(net).numeric(), input="reference", output="state").value
+    assert r.before["tracking_gain"] == pytest.approx(exact, rel=1e-12)
+    assert "tracking gain" in r.to_text() and math.isfinite(r.after["tracking_gain"])
