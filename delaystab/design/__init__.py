@@ -242,6 +242,13 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
             break
     after = _measure(kind, at, goal, derive(designed).numeric())
     _loop_decay(designed, before, after, net)
+    loop = after.get("loop_decay", math.inf)
+    if kind == "decay" and loop < goal * (1 - 1e-9) and loop < after["decay"] * (1 - 1e-9):
+        notes.append(f"the whole loop decays at {after['loop_decay']:.6g} 1/s only: its slowest "
+                     "mode is the sliding surface's -lambda or the boundary layer's -K/phi, "
+                     "which the coupling gains do not move"
+                     + ("" if tune in ("lambda", "all") else " (--tune lambda or all raises "
+                        "lambda)"))
     if not certified:
         exact_met = (after["delay_margin"] >= goal if kind == "margin"
                      else min(after["decay"], after.get("loop_decay", math.inf)) >= goal)

@@ -141,3 +141,17 @@ def test_a_cross_coupled_design_keeps_the_structure_and_reports_the_tracking_gai
     exact = peak_gain(delaystab.derive(net).numeric(), input="reference", output="state").value
     assert r.before["tracking_gain"] == pytest.approx(exact, rel=1e-12)
     assert "tracking gain" in r.to_text() and math.isfinite(r.after["tracking_gain"])
+
+
+def test_a_decay_the_surface_gain_limits_is_said(tmp_path):
+    """lambda = 0.1 below the decay asked (0.12, which the coupling already has): certified
+    for the error DDE, and the note says the whole loop decays at 0.1 (the surface) and how
+    to raise it; with --tune all lambda is raised and the loop decays at the target."""
+    slow = tmp_path / "slow.yaml"
+    slow.write_text(PATH.read_text().replace("lambda: 0.3", "lambda: 0.1"))
+    r = design(slow, "decay=0.12")
+    assert r.certified and r.after["loop_decay"] == pytest.approx(0.1)
+    assert any("whole loop decays at 0.1 1/s" in n and "--tune lambda" in n for n in r.notes)
+    r = design(slow, "decay=0.12", tune="all")
+    assert r.after["loop_decay"] >= 0.12 and not any("whole loop decays" in n for n in r.notes)
+    assert any("lambda raised from 0.1 to 0.1224" in n for n in r.notes)
