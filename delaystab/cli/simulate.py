@@ -57,7 +57,7 @@ def run(args) -> int:
     if getattr(args, "verbose", False):
         from ..sim import c_kernel
         if c_kernel.last_choice:
-            print(f"delaystab simulate: closed-loop kernel {c_kernel.last_choice}",
+            print(f"delaystab simulate: {c_kernel.last_kind} kernel {c_kernel.last_choice}",
                   file=sys.stderr)
     if args.out:
         result.save(args.out)

@@ -41,14 +41,17 @@ from . import compiled
 
 #: the fixed C text: helpers (with the marker where the generated code goes), then the
 #: right-hand side and the step loop
-TEMPLATES = ("kernel_parts.c", "closed_loop.c")
+TEMPLATES = ("dense_history.c", "kernel_parts.c", "closed_loop.c", "rk4_loop.c")
+#: the same for the linear DDE (`delaystab.sim.linear_dde`): no generated part
+LINEAR_TEMPLATES = ("dense_history.c", "linear_dde.c", "rk4_loop.c")
 _MARKER = "/*@GENERATED@*/"
 FLAGS = ("-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math")
 _LOADED: dict[str, "CKernel"] = {}
 #: why the last `kernel` call found no C kernel (None: it did, or it was not asked)
 unavailable: str | None = None
-#: the kernel `delaystab.sim.closed_loop.kernel` chose last and why (for ``--verbose``)
+#: the kernel `select` chose last and why (for ``--verbose``), and which one it was
 last_choice: str | None = None
+last_kind: str = "closed-loop"
 
 
 def _template(name: str) -> str:
@@ -197,6 +200,15 @@ class CKernel:
         if last is not None and last[0] is params:
             return last[1]
         keep = [np.ascontiguousarray(params[k], dtype=dt) for dt, k in self._ARRAYS]
+        ints, phi = self._scalars(params, keep)
+        pointers = (ctypes.c_void_p * len(keep))(*[a.ctypes.data for a in keep])
+        converted = (keep, ints, phi, pointers)
+        self._last = (params, converted)
+        return converted
+
+    @staticmethod
+    def _scalars(params, keep):
+        """The ints (p, n, scheme, law, E, C, J, ncol, npar) and phi of the C unpack."""
         p, n = int(params[0]), int(params[1])
         E, C, J = len(keep[0]), len(keep[4]), keep[8].shape[0]
         ncol = keep[5].shape[1]
@@ -205,10 +217,7 @@ class CKernel:
             raise ValueError("the parameter tuple does not fit the C kernel")
         ints = np.array([p, n, int(params[2]), int(params[3]), E, C, J, ncol, npar],
                         dtype=np.int64)
-        pointers = (ctypes.c_void_p * len(keep))(*[a.ctypes.data for a in keep])
-        converted = (keep, ints, float(params[4]), pointers)
-        self._last = (params, converted)
-        return converted
+        return ints, float(params[4])
 
     def __call__(self, k0, k1, n_steps, h, t0, Lh, rec, x, Y, D, Hy, Hd, out_x, out_aux,
                  status, blowup, params, nv_rows, nv_len, nm_count, nm_size):
@@ -231,45 +240,114 @@ class CKernel:
             raise MemoryError("the C kernel could not allocate its workspace")
 
 
-def kernel(n: int) -> CKernel | None:
-    """The C kernel for n-link arms (compiled on the first run for n, then loaded from the
-    cache folder), or None when no compiler is found or the compilation fails (the reason
-    is kept in `unavailable`)."""
+class LinearCKernel(CKernel):
+    """The compiled ``integrate_chunk`` of the linear DDE (`delaystab.sim.linear_dde`):
+    the parameter tuple (A, B, varying, tau_const, tau_table, F, forcing_term, qd, dqd) of
+    `delaystab.sim.linear_dde.integrate`."""
+
+    _ARRAYS = [("float64", 0), ("float64", 1), ("int8", 2), ("float64", 3), ("float64", 4),
+               ("float64", 5), ("int64", 6), ("float64", 7), ("float64", 8)]
+
+    @staticmethod
+    def _scalars(params, keep):
+        """The ints (N, K, M, nq, J) of the C unpack (phi is not used)."""
+        A, B, varying, tau_const, tau_table, F, term, qd, dqd = keep
+        N, K, M, J = A.shape[0], B.shape[0], F.shape[0], qd.shape[0]
+        nq = qd.shape[1]
+        if (A.shape != (N, N) or B.shape[1:] != (N, N) or varying.shape != (K,)
+                or tau_const.shape[1:] != (K,) or tau_table.shape != (J, K)
+                or F.shape[1:] != (N, nq) or term.shape != (M,) or dqd.shape != qd.shape):
+            raise ValueError("the parameter tuple does not fit the C kernel")
+        return np.array([N, K, M, nq, J], dtype=np.int64), 0.0
+
+
+def linear_source() -> str:
+    """The whole C text of the linear DDE's kernel."""
+    return "\n".join(_template(name) for name in LINEAR_TEMPLATES)
+
+
+def linear_kernel() -> LinearCKernel | None:
+    """The C kernel of the linear DDE (compiled once, then loaded from the cache folder), or
+    None when no compiler is found or the compilation fails (see `unavailable`)."""
+    return library("linear_dde", [sys.modules[__name__]], LINEAR_TEMPLATES, linear_source,
+                   LinearCKernel)
+
+
+def library(stem: str, inputs, templates, make_source, factory):
+    """The kernel ``factory(path)`` of the shared library ``make_source()`` compiles to (the
+    first time, then loaded from the cache folder of `delaystab.sim.compiled`), or None when
+    no compiler is found or the compilation fails (the reason is kept in `unavailable`).
+
+    The library is named ``{stem}_{hash of the text}.so``; a key file ``{stem}_k{hash}.key``,
+    the hash of the compiler's path, the sources of the modules ``inputs`` and the texts of
+    the ``templates``, names it, so a later process loads it without building the text."""
     global unavailable
     unavailable = None
     cc = compiler()
     if cc is None:
         unavailable = "no C compiler (cc, gcc) on the PATH"
         return None
-    from ..symbolic import arm, smc
     h = hashlib.sha256(cc.encode())
-    for item in (arm, smc, sys.modules[__name__]):
+    for item in inputs:
         h.update(inspect.getsource(item).encode())
-    for name in TEMPLATES:
+    for name in templates:
         h.update(_template(name).encode())
-    key = f"closed_loop_{n}_c_k{h.hexdigest()[:16]}"
+    key = f"{stem}_c_k{h.hexdigest()[:16]}"
     if key in _LOADED:
         return _LOADED[key]
-    folder = compiled.cache_dir()
-    index = folder / f"{key}.key"
     try:
+        folder = compiled.cache_dir()
+        index = folder / f"{key}.key"
         target = None
         if index.exists():
             name = index.read_text().strip()
             if (folder / name).exists():
                 target = folder / name
         if target is None:
-            text = source(n)
+            text = make_source()
             digest = hashlib.sha256(text.encode()).hexdigest()[:20]
-            target = folder / f"closed_loop_{n}_{digest}.so"
+            target = folder / f"{stem}_{digest}.so"
             if not target.exists():
                 _compile(text, target, cc)
             tmp = index.with_suffix(f".tmp{os.getpid()}")
             tmp.write_text(target.name)
             os.replace(tmp, index)
-        loaded = CKernel(target)
+        loaded = factory(target)
     except (OSError, RuntimeError, subprocess.SubprocessError) as err:
         unavailable = f"the C kernel could not be built: {err}"
         return None
     _LOADED[key] = loaded
     return loaded
+
+
+def kernel(n: int) -> CKernel | None:
+    """The C kernel for n-link arms (compiled on the first run for n, then loaded from the
+    cache folder), or None when no compiler is found or the compilation fails (the reason
+    is kept in `unavailable`)."""
+    from ..symbolic import arm, smc
+    return library(f"closed_loop_{n}", [arm, smc, sys.modules[__name__]], TEMPLATES,
+                   lambda: source(n), CKernel)
+
+
+def select(kind: str, c_build, numba_build):
+    """The kernel ``$DELAYSTAB_KERNEL`` asks for: ``c`` the one ``c_build()`` returns
+    (RuntimeError when it is None), ``numba`` the one ``numba_build()`` returns; unset, C
+    when ``c_build()`` finds one, else numba. `last_choice` and `last_kind` (``kind``) say
+    which and why."""
+    global unavailable, last_choice, last_kind
+    choice = os.environ.get("DELAYSTAB_KERNEL", "").strip().lower()
+    if choice not in ("", "c", "numba"):
+        raise ValueError(f"DELAYSTAB_KERNEL must be 'c' or 'numba', got {choice!r}")
+    last_kind = kind
+    if choice == "numba":
+        unavailable = "DELAYSTAB_KERNEL=numba"
+        last_choice = "numba (DELAYSTAB_KERNEL=numba)"
+        return numba_build()
+    found = c_build()
+    if found is not None:
+        last_choice = f"C ({found.path})"
+        return found
+    if choice == "c":
+        raise RuntimeError(f"DELAYSTAB_KERNEL=c, but {unavailable}")
+    last_choice = f"numba ({unavailable})"
+    return numba_build()

@@ -1,13 +1,14 @@
 /* The closed loop of the networked SMC arms, part 2: the right-hand side (numba's
- * closed_loop_rhs of delaystab.sim.closed_loop) and the RK4 step loop (integrate_chunk of
- * delaystab.sim.integrator), same operations in the same order. Follows kernel_parts.c
- * (delaystab.sim.c_kernel concatenates the two with the generated code). */
+ * closed_loop_rhs of delaystab.sim.closed_loop), same operations in the same order, and
+ * unpack. Follows kernel_parts.c; rk4_loop.c (the step loop) follows (delaystab.sim.c_kernel
+ * concatenates dense_history.c, kernel_parts.c with the generated code, this and rk4_loop.c). */
 /* f(t, x) of the closed loop for scenario b; aux gets u (p n) then s (p n) */
 static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, int right,
                 const double *x, double *dx, double *aux, double h, double t0, int64_t Lh,
                 int64_t L, int64_t NC, const double *Y, const double *D, const double *Hy,
-                const double *Hd, double *vec, double *mat)
+                const double *Hd, double *vec, double *mat, int64_t nv_len)
 {
+    (void)nv_len;
     const int64_t p = P->p, n = P->n, pn = p * n, C = P->C, E = P->E;
     const double tmin = t0 - (double)Lh * h;
     double *pm = vec, *vm = vec + n, *z1 = vec + 2 * n, *dz1 = vec + 3 * n;
@@ -163,96 +164,22 @@ static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, 
     }
 }
 
-/* RK4 steps k0 .. k1 - 1 of every running scenario (at k1 == n_steps the final node is
- * evaluated and recorded too); status[b] = the step at which scenario b blew up.
- * ints: p, n, scheme, law, E, C, J, ncol, npar; arrays: the parameter arrays in the order
- * of the Params fields. Returns 0, or -1 when the workspace cannot be allocated. */
-int integrate_chunk(int64_t k0, int64_t k1, int64_t n_steps, double h, double t0, int64_t Lh,
-                    int64_t rec, int64_t S, int64_t NX, int64_t NC, int64_t L, int64_t NA,
-                    double *x, double *Y, double *D, const double *Hy, const double *Hd,
-                    double *out_x, double *out_aux, int64_t *status, double blowup,
-                    const int64_t *ints, double phi, void **arrays, int64_t nv_rows,
-                    int64_t nv_len, int64_t nm_count, int64_t nm_size)
+/* the Params of integrate_chunk's ints (p, n, scheme, law, E, C, J, ncol, npar), phi and
+ * arrays (the parameter arrays in the order of the Params fields) */
+static void unpack(Params *P, const int64_t *ints, double phi, void **arrays)
 {
-    Params P;
-    P.p = ints[0]; P.n = ints[1]; P.scheme = ints[2]; P.law = ints[3]; P.E = ints[4];
-    P.C = ints[5]; P.J = ints[6]; P.ncol = ints[7]; P.npar = ints[8];
-    P.phi = phi;
+    P->p = ints[0]; P->n = ints[1]; P->scheme = ints[2]; P->law = ints[3]; P->E = ints[4];
+    P->C = ints[5]; P->J = ints[6]; P->ncol = ints[7]; P->npar = ints[8];
+    P->phi = phi;
     int q = 0;
-    P.edge_i = arrays[q++]; P.edge_j = arrays[q++]; P.W = arrays[q++];
-    P.edge_class = arrays[q++]; P.class_rep = arrays[q++]; P.needed = arrays[q++];
-    P.varying = arrays[q++]; P.tau_const = arrays[q++]; P.tau_table = arrays[q++];
-    P.dtau_table = arrays[q++]; P.pinned = arrays[q++]; P.Kpin = arrays[q++];
-    P.lam = arrays[q++]; P.K = arrays[q++]; P.qd = arrays[q++]; P.dqd = arrays[q++];
-    P.ddqd = arrays[q++]; P.torque = arrays[q++]; P.gain = arrays[q++];
-    P.noise_std = arrays[q++]; P.noise_seed = arrays[q++]; P.model = arrays[q++];
-    P.arm_par = arrays[q++]; P.umax = arrays[q++]; P.error = arrays[q++];
-    P.comm_period = arrays[q++]; P.comm_sampled = arrays[q++]; P.comm_prob = arrays[q++];
-    P.comm_seed = arrays[q++]; P.comm_bound = arrays[q++];
-    int failed = 0;
-    int64_t n_rec = n_steps / rec + 1;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (S > 1) reduction(| : failed)
-#endif
-    for (int64_t b = 0; b < S; b++) {
-        if (status[b] >= 0)
-            continue;
-        double *xb = x + b * NX, *Yb = Y + b * L * NC, *Db = D + b * L * NC;
-        double *work = malloc(sizeof(double) * (nv_rows * nv_len + nm_count * nm_size * nm_size
-                                                + 5 * NX + NA));
-        if (work == NULL) {
-            failed = 1;
-            continue;
-        }
-        double *vec = work, *mat = vec + nv_rows * nv_len;
-        double *k1v = mat + nm_count * nm_size * nm_size, *k2v = k1v + NX, *k3v = k2v + NX;
-        double *k4v = k3v + NX, *xs = k4v + NX, *aux = xs + NX;
-        int64_t last = k1 == n_steps ? k1 + 1 : k1;
-        for (int64_t k = k0; k < last; k++) {
-            double t = t0 + (double)k * h;
-            int64_t j = 2 * (k + Lh);
-            rhs(&P, b, t, j, k - 1, 1, xb, k1v, aux, h, t0, Lh, L, NC, Yb, Db, Hy, Hd, vec, mat);
-            int64_t slot = k % L;
-            for (int64_t c = 0; c < NC; c++)
-                Db[slot * NC + c] = k1v[c];
-            if (k % rec == 0) {
-                int64_t r = k / rec;
-                double *ox = out_x + (b * n_rec + r) * NX, *oa = out_aux + (b * n_rec + r) * NA;
-                for (int64_t c = 0; c < NX; c++)
-                    ox[c] = xb[c];
-                for (int64_t c = 0; c < NA; c++)
-                    oa[c] = aux[c];
-            }
-            if (k == n_steps)
-                break;
-            for (int64_t c = 0; c < NX; c++)
-                xs[c] = xb[c] + 0.5 * h * k1v[c];
-            rhs(&P, b, t + 0.5 * h, j + 1, k, 0, xs, k2v, aux, h, t0, Lh, L, NC, Yb, Db, Hy, Hd,
-                vec, mat);
-            for (int64_t c = 0; c < NX; c++)
-                xs[c] = xb[c] + 0.5 * h * k2v[c];
-            rhs(&P, b, t + 0.5 * h, j + 1, k, 0, xs, k3v, aux, h, t0, Lh, L, NC, Yb, Db, Hy, Hd,
-                vec, mat);
-            for (int64_t c = 0; c < NX; c++)
-                xs[c] = xb[c] + h * k3v[c];
-            rhs(&P, b, t + h, j + 2, k, 0, xs, k4v, aux, h, t0, Lh, L, NC, Yb, Db, Hy, Hd, vec,
-                mat);
-            int bad = 0;
-            for (int64_t c = 0; c < NX; c++) {
-                double v = xb[c] + h / 6.0 * (k1v[c] + 2.0 * k2v[c] + 2.0 * k3v[c] + k4v[c]);
-                xb[c] = v;
-                if (!(fabs(v) <= blowup))
-                    bad = 1;
-            }
-            slot = (k + 1) % L;
-            for (int64_t c = 0; c < NC; c++)
-                Yb[slot * NC + c] = xb[c];
-            if (bad) {
-                status[b] = k + 1;
-                break;
-            }
-        }
-        free(work);
-    }
-    return failed ? -1 : 0;
+    P->edge_i = arrays[q++]; P->edge_j = arrays[q++]; P->W = arrays[q++];
+    P->edge_class = arrays[q++]; P->class_rep = arrays[q++]; P->needed = arrays[q++];
+    P->varying = arrays[q++]; P->tau_const = arrays[q++]; P->tau_table = arrays[q++];
+    P->dtau_table = arrays[q++]; P->pinned = arrays[q++]; P->Kpin = arrays[q++];
+    P->lam = arrays[q++]; P->K = arrays[q++]; P->qd = arrays[q++]; P->dqd = arrays[q++];
+    P->ddqd = arrays[q++]; P->torque = arrays[q++]; P->gain = arrays[q++];
+    P->noise_std = arrays[q++]; P->noise_seed = arrays[q++]; P->model = arrays[q++];
+    P->arm_par = arrays[q++]; P->umax = arrays[q++]; P->error = arrays[q++];
+    P->comm_period = arrays[q++]; P->comm_sampled = arrays[q++]; P->comm_prob = arrays[q++];
+    P->comm_seed = arrays[q++]; P->comm_bound = arrays[q++];
 }

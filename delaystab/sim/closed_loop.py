@@ -29,7 +29,6 @@ see `kernel`); it gives the same numbers, and its path does not import numba.
 from __future__ import annotations
 
 import math
-import os
 import sys
 
 import numpy as np
@@ -289,21 +288,7 @@ def kernel(n: int):
     says (``c`` or ``numba``); unset, C when a compiler is found and the compilation
     succeeds, else numba (`delaystab.sim.c_kernel.unavailable` says why)."""
     from . import c_kernel
-    choice = os.environ.get("DELAYSTAB_KERNEL", "").strip().lower()
-    if choice not in ("", "c", "numba"):
-        raise ValueError(f"DELAYSTAB_KERNEL must be 'c' or 'numba', got {choice!r}")
-    if choice == "numba":
-        c_kernel.unavailable = "DELAYSTAB_KERNEL=numba"
-        c_kernel.last_choice = "numba (DELAYSTAB_KERNEL=numba)"
-        return numba_kernel(n)
-    found = c_kernel.kernel(n)
-    if found is not None:
-        c_kernel.last_choice = f"C ({found.path})"
-        return found
-    if choice == "c":
-        raise RuntimeError(f"DELAYSTAB_KERNEL=c, but {c_kernel.unavailable}")
-    c_kernel.last_choice = f"numba ({c_kernel.unavailable})"
-    return numba_kernel(n)
+    return c_kernel.select("closed-loop", lambda: c_kernel.kernel(n), lambda: numba_kernel(n))
 
 
 def numba_kernel(n: int):

@@ -79,7 +79,16 @@ def linear_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, P, ve
 # -------------------------------------------------------------------------------------------
 
 def kernel():
-    """The compiled ``integrate_chunk`` for linear DDEs (built and cached once)."""
+    """The compiled ``integrate_chunk`` for linear DDEs: the C kernel
+    (`delaystab.sim.c_kernel.linear_kernel`) or the numba one (`numba_kernel`), as
+    ``$DELAYSTAB_KERNEL`` says (``c`` or ``numba``); unset, C when a compiler is found and
+    the compilation succeeds, else numba (`delaystab.sim.c_kernel.unavailable` says why)."""
+    from . import c_kernel
+    return c_kernel.select("linear DDE", c_kernel.linear_kernel, numba_kernel)
+
+
+def numba_kernel():
+    """The numba-compiled ``integrate_chunk`` for linear DDEs (built and cached once)."""
     def build():
         return compiled.assemble(
             [integrator.hermite, integrator.locate, integrator.lookup_pair, integrator.lookup,
