@@ -1,16 +1,22 @@
-"""The arms' closed-loop kernel in C, compiled with the system's C compiler.
+"""The simulator's kernels in C, compiled with the system's C compiler: the arms' closed
+loop (`kernel`) and the linear DDE of `delaystab.sim.linear_dde` (`linear_kernel`, the
+templates ``dense_history.c``, ``linear_dde.c`` and ``rk4_loop.c``, nothing generated). Both
+share the templates of the dense history and the RK4 step loop, and `library` (compile,
+cache, load) and `select` (``$DELAYSTAB_KERNEL``, fallback to numba).
 
-The same computation as the numba kernel of `delaystab.sim.closed_loop` (the RK4 loop of
-`delaystab.sim.integrator.integrate_chunk` with its dense Hermite history, the right-hand
-side, the channel's SplitMix64 draws of `delaystab.sim.channel`, the Cholesky solve) with
-the same floating-point operations in the same order: the fixed part is the templates
-``kernel_parts.c`` and ``closed_loop.c`` beside this file; the arm terms (M, C q', G of
-every model, `delaystab.symbolic.arm`, after the same common-subexpression elimination as
-the numba source) and the sliding variable and control law (`delaystab.symbolic.smc`)
-are printed into it with sympy's C printer, integer powers multiplied out as numba does.
+The closed loop: the same computation as the numba kernel of `delaystab.sim.closed_loop`
+(the RK4 loop of `delaystab.sim.integrator.integrate_chunk` with its dense Hermite history,
+the right-hand side, the channel's SplitMix64 draws of `delaystab.sim.channel`, the Cholesky
+solve) with the same floating-point operations in the same order: the fixed part is the
+templates ``dense_history.c``, ``kernel_parts.c``, ``closed_loop.c`` and ``rk4_loop.c``
+beside this file; the arm terms (M, C q', G of every model, `delaystab.symbolic.arm`, after
+the same common-subexpression elimination as the numba source) and the sliding variable and
+control law (`delaystab.symbolic.smc`) are printed into it with sympy's C printer, integer
+powers multiplied out as numba does.
 So the two kernels agree up to differences of libm (the tests ask 1e-10 relative; on every
 shipped example they are equal bit for bit); the random draws are integer arithmetic and
-bit-identical.
+bit-identical. The linear DDE's kernel is a line-by-line translation too, equal bit for
+bit on the shipped examples.
 
 The text is compiled with ``cc -O2 -shared -fPIC -ffp-contract=off`` (with ``-fopenmp``
 when that compiles: a batch runs one thread per scenario) into the cache folder of
