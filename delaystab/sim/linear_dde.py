@@ -138,7 +138,8 @@ def integrate(dde: LinearDDE, *, x0, history, grid_h: float, t_end: float, t0: f
     varying = np.array([t.delay.varying for t in dde.terms], dtype=np.bool_)
     if taus is None:
         taus = np.array([[np.nan if t.delay.varying else t.tau for t in dde.terms]])
-    taus = np.array(taus, dtype=float).reshape(-1, K)
+    taus = np.array(taus, dtype=float)
+    taus = taus.reshape(-1, K) if K else taus.reshape(max(1, len(taus)), 0)
     n_steps = int(round((t_end - t0) / grid_h))
     # the longest delay sets the history; a time-varying one is bounded by its max
     longest = max([float(np.nanmax(taus)) if taus.size and not np.all(np.isnan(taus)) else 0.0]

@@ -171,8 +171,8 @@ def _linear(net: Network, setup: Setup, taus, progress) -> SimulationResult:
     name = net.name
     p, n = len(net.agents), net.dof
     reference = setup.reference.expressions(n)
-    if taus is not None:
-        net = _with_constant_delay(net, float(taus[0]))
+    if taus is not None:        # the batch's largest delay: a zero one would drop the terms
+        net = _with_constant_delay(net, float(np.max(taus)))
     dde = derive(net).numeric()
     K = len(dde.terms)
     term_taus = None

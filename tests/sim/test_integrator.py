@@ -7,6 +7,8 @@ from delaystab.dde import ForcingTerm, LinearDDE
 from delaystab.delay import Delay
 from delaystab.sim import linear_dde
 
+from conftest import EXAMPLES
+
 
 def ones(n):
     return lambda t: (np.ones((len(t), n)), np.zeros((len(t), n)))
@@ -103,3 +105,16 @@ def test_nan_is_a_blow_up():
     nan_history = lambda t: (np.full((len(t), 1), np.nan), np.zeros((len(t), 1)))  # noqa: E731
     run = linear_dde.integrate(dde, x0=[1.0], history=nan_history, grid_h=0.1, t_end=1.0)
     assert run.status[0] == 1
+
+
+def test_a_zero_delay_in_a_linear_batch_runs_like_alone():
+    """A linear batch whose first (or only) delay is 0 keeps its delayed terms (derived at the
+    batch's largest delay) and each scenario equals its single run."""
+    import delaystab
+    ring = EXAMPLES / "self_delayed_ring.yaml"
+    batch = delaystab.simulate(ring, linear=True, sweep=[0.0, 0.2], t_end=1.0)
+    alone0 = delaystab.simulate(ring, linear=True, sweep=[0.0], t_end=1.0)
+    alone2 = delaystab.simulate(ring, linear=True, tau=0.2, t_end=1.0)
+    assert (batch.status == -1).all()
+    np.testing.assert_allclose(batch.q[0], alone0.q[0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(batch.q[1], alone2.q[0], rtol=0, atol=1e-12)
