@@ -377,12 +377,9 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
 def shortest_delay(setup, t_end: float) -> float:
     """The smallest value [s] of the setup's tau(t) (simulation.tau) on [0, t_end], sampled
     every millisecond (for the step of a run with the file's time-varying delay)."""
-    import sympy as sp
-
-    from .expression import TIME
+    from .sim.signals import tabulate
     t = np.linspace(0.0, t_end, int(t_end * 1000) + 1)
-    values = np.broadcast_to(sp.lambdify(TIME, setup.simulation.tau, "numpy")(t), t.shape)
-    return float(np.min(values))
+    return float(np.min(tabulate([setup.simulation.tau], t)[0]))
 
 
 def varying_certificate(result, tau: float):

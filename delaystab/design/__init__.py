@@ -197,8 +197,6 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
                                             name=net.name)
     before = _measure(kind, at, goal, base)
     history, rounds, p = [], 0, p0.copy()
-    designed = net
-    cert = None
     cert_by, cert_value, certified = None, None, False
     data = text
     for rounds in range(1, ROUNDS + 1):

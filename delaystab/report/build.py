@@ -8,7 +8,7 @@ it is installed (the optional extra ``pdf``).
 
 Each analysis runs once: certify and validate take the exact analysis (and validate
 certify's result, whose best certificate it tests) from the stages before them. Size: about
-480 lines because it still re-phrases the stages' results for the template (the peak-gain
+490 lines because it still re-phrases the stages' results for the template (the peak-gain
 labels, the crossings' directions, the verdict sentence); those belong with the results'
 own text.
 """
@@ -129,6 +129,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     from ..exact_analysis import exact
     from ..lmi import certify
     from ..symbolic.error_dde import derive
+    from . import inclusions
     from .figures import network_graph, png_data_uri, stability_figure
 
     def step(name, k):
@@ -221,8 +222,8 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     data.sections["simulate"] = _simulations(spec, dde, quick, data.figures, values,
                                              exact=analysis, certified=certified)
     seconds["simulate"] = time.perf_counter() - t0
-    data.sections["sweeps"] = _sweeps(sweeps, path, data.figures)
-    data.sections["designs"] = _designs(designs, path, data.figures)
+    data.sections["sweeps"] = inclusions.sweeps(sweeps, path, data.figures)
+    data.sections["designs"] = inclusions.designs(designs, path, data.figures)
 
     # 6. proofs
     step("proofs", 4)
@@ -356,61 +357,6 @@ def _simulations(spec, dde, quick, figures, values, exact=None, certified=None) 
             out["validation"] = v.to_json()
         except DelaystabError as err:
             out["validation_error"] = getattr(err, "problem", None) or str(err)
-    return out
-
-
-def _sweeps(paths, file: str, figures: dict) -> list[dict]:
-    """Each stored sweep's chart and summary; it must be a sweep of this very file (same
-    SHA-256), else `SpecError` (key ``--sweep``)."""
-    import hashlib
-    from pathlib import Path
-
-    from ..sweep import open_dataset
-    from ..sweep.plot import figure
-    from ..sweep.report import to_text
-    from .figures import png_data_uri
-    if not paths:
-        return []
-    digest = hashlib.sha256(Path(file).read_text(encoding="utf-8").encode()).hexdigest()
-    out = []
-    for k, p in enumerate(paths):
-        if not Path(p).exists():
-            raise SpecError(f"{p}: no such sweep", key="--sweep")
-        try:
-            ds = open_dataset(p)
-        except Exception as err:
-            raise SpecError(f"{p}: not a stored sweep ({type(err).__name__})", key="--sweep") from None
-        if ds.attrs.get("file_sha256") != digest:
-            raise SpecError(f"{p} is a sweep of another file (or of this file before it "
-                            "changed): its SHA-256 differs", key="--sweep")
-        figures[f"sweep{k}"] = png_data_uri(figure(ds))
-        out.append({"path": str(p), "figure": f"sweep{k}", "text": to_text(ds),
-                    "command": ds.attrs.get("command", "")})
-    return out
-
-
-def _designs(paths, file: str, figures: dict) -> list[dict]:
-    """Each design (its ``--json``): the objective per iteration as a figure, the gains and
-    quantities before and after; it must have designed this very file (SHA-256)."""
-    import hashlib
-    from pathlib import Path
-
-    from .figures import design_trajectory, png_data_uri
-    out = []
-    digest = hashlib.sha256(Path(file).read_text(encoding="utf-8").encode()).hexdigest()
-    for k, p in enumerate(paths):
-        try:
-            d = json.loads(Path(p).read_text(encoding="utf-8"))
-        except (OSError, ValueError) as err:
-            raise SpecError(f"{p}: not a design's JSON ({type(err).__name__})",
-                            key="--design") from None
-        if not isinstance(d, dict) or "history" not in d or "designed_sha256" not in d:
-            raise SpecError(f"{p}: not the --json of delaystab design", key="--design")
-        if d["designed_sha256"] != digest:
-            raise SpecError(f"{p} designed another file (its designed file's SHA-256 "
-                            "differs from this file's)", key="--design")
-        figures[f"design{k}"] = png_data_uri(design_trajectory(d["history"]))
-        out.append({"path": str(p), "figure": f"design{k}", "json": d})
     return out
 
 

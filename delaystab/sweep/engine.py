@@ -31,7 +31,7 @@ def run(tasks: list[Task], store, *, scheduler=None, workers: int | None = None,
     done = store.done()
     todo = [t for t in tasks if t.index not in done]
     total = total_points or sum(len(t.points) for t in tasks)
-    counted = sum(len(t.points) for t in tasks if t.index in done)
+    counted = stored = sum(len(t.points) for t in tasks if t.index in done)
     start = time.perf_counter()
     info = {"computed": len(todo), "reused": len(tasks) - len(todo), "workers": 1,
             "scheduler": "serial" if scheduler == "serial" else (scheduler or "local")}
@@ -41,7 +41,7 @@ def run(tasks: list[Task], store, *, scheduler=None, workers: int | None = None,
         counted += n
         if progress:
             elapsed = time.perf_counter() - start
-            fresh = counted - sum(len(t.points) for t in tasks if t.index in done)
+            fresh = counted - stored
             left = (total - counted) * elapsed / fresh if fresh else float("nan")
             progress(f"{counted}/{total} points, {_eta(left)} left", counted / total)
 

@@ -6,10 +6,6 @@ libm is the same); the C path imports no numba; without a compiler the numba ker
 """
 
 import dataclasses
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +13,7 @@ import pytest
 import delaystab
 from delaystab.sim import c_kernel, closed_loop, simulate
 
+from numba_free import imports_numba
 from conftest import EXAMPLES
 
 pytestmark = pytest.mark.skipif(c_kernel.compiler() is None, reason="no C compiler")
@@ -101,13 +98,8 @@ def test_c_path_imports_no_numba(tmp_path):
     """A whole run on the C path leaves numba unimported."""
     code = ("import sys; from delaystab.sim import simulate; "
             f"r = simulate({str(SEED)!r}, t_end=0.2); "
-            "assert r.status[0] == -1; print('numba' in sys.modules)")
-    root = Path(delaystab.__file__).resolve().parent.parent
-    env = dict(os.environ, DELAYSTAB_KERNEL="c",
-               PYTHONPATH=os.pathsep.join([str(root), os.environ.get("PYTHONPATH", "")]))
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                         text=True, check=True)
-    assert out.stdout.strip() == "False"
+            "assert r.status[0] == -1")
+    assert not imports_numba(code)
 
 
 def test_default_falls_back_to_numba_without_compiler(monkeypatch):

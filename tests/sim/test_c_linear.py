@@ -7,10 +7,6 @@ with its forcing by the delayed reference, a time-varying delay, a batch and a b
 C path through `linear_dde.integrate` imports no numba.
 """
 
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,6 +15,7 @@ import delaystab
 from delaystab.sim import c_kernel, linear_dde, simulate
 from delaystab.symbolic.error_dde import derive
 
+from numba_free import imports_numba
 from conftest import EXAMPLES, ROOT
 
 pytestmark = pytest.mark.skipif(c_kernel.compiler() is None, reason="no C compiler")
@@ -97,13 +94,8 @@ def test_c_path_imports_no_numba():
             "t_end=0.2); "
             f"s = simulate({str(EXAMPLES / 'benchmarks' / 'gu_p192.yaml')!r}, tau=1.0, "
             "t_end=0.2); "
-            "assert r.status[0] == -1 and s.status[0] == -1; print('numba' in sys.modules)")
-    root = Path(delaystab.__file__).resolve().parent.parent
-    env = dict(os.environ, DELAYSTAB_KERNEL="c",
-               PYTHONPATH=os.pathsep.join([str(root), os.environ.get("PYTHONPATH", "")]))
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                         text=True, check=True)
-    assert out.stdout.strip() == "False"
+            "assert r.status[0] == -1 and s.status[0] == -1")
+    assert not imports_numba(code)
 
 
 def test_falls_back_to_numba(monkeypatch, tmp_path):
