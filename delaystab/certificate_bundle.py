@@ -25,9 +25,12 @@ BUNDLE_FORMAT = "delaystab-certificates/1"
 
 
 def bundle(report) -> dict:
-    """The bundle of a `CertifyResult`: its verified certificates, in the table's order."""
-    certs = [r.certificate.to_json() for r in report.rows if r.certificate is not None]
-    return {"format": BUNDLE_FORMAT, "name": report.name, "certificates": certs}
+    """The bundle of a `CertifyResult` (or of several, in turn: a design's at two delays):
+    their verified certificates, in the tables' order."""
+    reports = list(report) if isinstance(report, (list, tuple)) else [report]
+    certs = [r.certificate.to_json() for rep in reports for r in rep.rows
+             if r.certificate is not None]
+    return {"format": BUNDLE_FORMAT, "name": reports[0].name, "certificates": certs}
 
 
 def write_bundle(report, path) -> None:
@@ -125,14 +128,22 @@ def verify_bundle(path, model=None, values: dict | None = None) -> BundleVerific
         raise SpecError(f"malformed certificate: {err}", file=str(path)) from None
     mismatches = (None,) * len(results)
     if model:
-        exact = model_of_file(model, values or {})
-        mismatches = tuple(first_difference(r.model, exact) for r in results)
+        exact = {}                  # the file's model, with its reference forcing or without
+
+        def of_file(forcing: bool):
+            if forcing not in exact:
+                exact[forcing] = model_of_file(model, values or {}, forcing)
+            return exact[forcing]
+        mismatches = tuple(None if r.model is None else
+                           first_difference(r.model, of_file(bool(r.model.forcing)))
+                           for r in results)
     return BundleVerification(str(path), None if model is None else str(model), results,
                               mismatches)
 
 
-def model_of_file(path, values: dict):
-    """The exact model of a network or raw-system file, as certify converts it."""
+def model_of_file(path, values: dict, forcing: bool = False):
+    """The exact model of a network or raw-system file, as certify converts it (with the
+    reference forcing for a tracking claim's model: ``forcing``)."""
     from .exact_model import model_of
     from .spec import load
     from .symbolic.error_dde import derive
@@ -143,6 +154,6 @@ def model_of_file(path, values: dict):
         raise SpecError("parameters " + ", ".join(missing) + " need values (--set)",
                         file=str(path))
     try:
-        return model_of(dde)
+        return model_of(dde, forcing)
     except ValueError as err:
         raise SpecError(str(err), file=str(path)) from None

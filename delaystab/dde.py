@@ -251,8 +251,14 @@ class LinearDDE:
             self, terms=tuple(DelayTerm(t.B, Delay(float(tau))) for t, tau in zip(self.terms, taus)))
 
     def scaled(self, factor: float) -> "LinearDDE":
-        """All delays multiplied by ``factor`` (the ray of the several-delay margin)."""
-        return self.with_delays([factor * tau for tau in self.taus])
+        """All delays multiplied by ``factor`` (the ray of the several-delay margin), the
+        reference forcing's delays (the links' delays, seed eqs. 25-27) with them."""
+        out = self.with_delays([factor * tau for tau in self.taus])
+        if not self.forcing:
+            return out
+        return dataclasses.replace(out, forcing=tuple(
+            ForcingTerm(f.F, None if f.delay is None or f.tau == 0 else Delay(factor * f.tau))
+            for f in self.forcing))
 
     def with_gain(self, gain: float, *, undelayed: bool = False) -> "LinearDDE":
         """Every B_k (and A too when ``undelayed``) multiplied by ``gain``: for a network,

@@ -48,10 +48,13 @@ def fractions_of(M) -> np.ndarray:
     return arr.reshape(len(M), -1) if len(M) else np.zeros((0, 0), dtype=object)
 
 
-def model_of(dde) -> Model:
+def model_of(dde, forcing: bool = False) -> Model:
     """The exact model of an `ErrorDDE` or a `LinearDDE` (what `certify` certifies):
     delay-free terms dropped from the list (the derivation has already summed them into A),
-    delays ascending, time-varying bounds exact."""
+    delays ascending, time-varying bounds exact. ``forcing``: with the reference forcing
+    d(t) = sum_m F_m q_d(t - s_m) (seed eqs. 25-27; terms of one input delay summed, s_m
+    ascending), the model of a tracking claim; `SpecError` when the system has none or a
+    forcing delay is time-varying."""
     terms = [(fractions_of(t.B), t.delay) for t in dde.terms if not t.delay.is_zero]
     delays = []
     for B, d in terms:
@@ -60,4 +63,21 @@ def model_of(dde) -> Model:
             v = (to_fraction(d.min), to_fraction(d.max), None if d.rate is None else to_fraction(d.rate))
         delays.append((to_fraction(d.max), B, v))
     delays.sort(key=lambda t: t[0])
-    return Model(fractions_of(dde.A), tuple(delays))
+    return Model(fractions_of(dde.A), tuple(delays), _forcing(dde) if forcing else ())
+
+
+def _forcing(dde) -> tuple:
+    """((s_m, F_m), ...) exact, one term per input delay s_m [s], ascending."""
+    if not getattr(dde, "forcing", ()):
+        raise SpecError("the system has no reference forcing (a raw system, or the "
+                        "self-delayed scheme, where the reference cancels): no tracking gain")
+    terms: dict = {}
+    for f in dde.forcing:
+        d = f.delay
+        if d is not None and d.varying:
+            raise SpecError("a tracking claim needs constant delays (the reference's delay "
+                            "is time-varying)")
+        s = Fraction(0) if d is None or d.is_zero else to_fraction(d.max)
+        F = fractions_of(f.F)
+        terms[s] = F if s not in terms else terms[s] + F
+    return tuple(sorted(terms.items(), key=lambda t: t[0]))

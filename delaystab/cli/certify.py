@@ -43,9 +43,10 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--decay", type=float, metavar="ALPHA",
                    help="also certify a decay rate e^(-ALPHA t): the largest delay with it, "
                         "and the best rate at the nominal delay [1/s]")
-    p.add_argument("--l2", action="store_true",
-                   help="also certify a bound on the L2 gain from d(t) to zeta at the nominal "
-                        "delay, beside the exact peak gain")
+    p.add_argument("--l2", nargs="?", const="d", choices=["d", "reference"], default=None,
+                   help="also certify a bound on the L2 gain to zeta at the nominal delay, "
+                        "beside the exact peak gain: from d(t) (the default), or from the "
+                        "reference q_d (--l2 reference: the tracking gain)")
     p.add_argument("--solver", choices=["auto", "clarabel", "scs"], default="auto",
                    help="SDP solver (auto: Clarabel for small problems; SCS, warm-started, with "
                         "Clarabel as the fallback for large ones)")

@@ -1,5 +1,5 @@
-"""``delaystab design``: the gains that meet a delay margin or a decay rate, certified
-(`delaystab.design`; delays in s, rates in 1/s)."""
+"""``delaystab design``: the gains that meet a delay margin, a decay rate or a tracking gain,
+certified (`delaystab.design`; delays in s, rates in 1/s)."""
 
 from __future__ import annotations
 
@@ -11,11 +11,11 @@ from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, progress, values
 
 def add_parser(sub, common) -> argparse.ArgumentParser:
     p = sub.add_parser(
-        parents=[common], name="design", help="choose gains for a delay margin or a decay rate",
+        parents=[common], name="design", help="choose gains for a delay margin, a decay rate or a tracking gain",
         description="Tune the file's coupling weights and/or pinning gains (their structure "
                     "kept: scalar, diagonal, or a full matrix scaled; positive, at most "
-                    "--max-gain) by nonsmooth optimisation of the exact delay margin or decay "
-                    "rate, then certify the target on the designed network (certify's table; "
+                    "--max-gain) by nonsmooth optimisation of the exact delay margin, decay "
+                    "rate or tracking gain, then certify the target on the designed network (certify's table; "
                     "the target raised internally when the certificate falls short). Writes the "
                     "designed file (--out) and its certificates (--certificate). Exit code 0 "
                     "when the target is met and certified, 1 when not.",
@@ -27,11 +27,13 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                "--tune pinning",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("file", help="a network file (YAML)")
-    p.add_argument("--target", required=True, metavar="margin=H|decay=ALPHA",
-                   help="a delay margin H [s] (every constant delay in [0, H]) or a decay "
-                        "rate ALPHA [1/s] at the delay --tau")
-    p.add_argument("--tau", type=float, help="the delay [s] of a decay target (default: the "
-                                             "file's largest delay)")
+    p.add_argument("--target", required=True, metavar="margin=H|decay=ALPHA|tracking=E",
+                   help="a delay margin H [s] (every constant delay in [0, H]), a decay rate "
+                        "ALPHA [1/s] at the delay --tau, a tracking gain E (the L2 gain from "
+                        "q_d to zeta at --tau at most E), or several, comma-separated, each "
+                        "with an optional weight W* (decay=0.5,2*tracking=1.1)")
+    p.add_argument("--tau", type=float, help="the delay [s] of a decay or tracking target "
+                                             "(default: the file's largest delay)")
     p.add_argument("--tune", default="weights", choices=("weights", "pinning", "lambda", "all"),
                    help="what to tune (default: weights)")
     p.add_argument("--max-gain", type=float, default=10.0,
@@ -55,8 +57,8 @@ def run(args) -> int:
         closing(bar)
     if args.out:
         Path(args.out).write_text(result.text, encoding="utf-8")
-    if args.certificate and result.certify_result is not None:
+    if args.certificate and result.certify_results:
         from ..certificate_bundle import write_bundle
-        write_bundle(result.certify_result, args.certificate)
+        write_bundle(result.certify_results, args.certificate)
     emit(result, args)
     return EXIT_OK if result.ok else EXIT_NEGATIVE

@@ -1,4 +1,5 @@
-"""Design: choose a network's gains for a delay margin or a decay rate, with a certificate.
+"""Design: choose a network's gains for a delay margin, a decay rate or a tracking gain, with
+a certificate.
 
 >>> from delaystab.design import design
 >>> r = design("examples/self_delayed_ring.yaml", target="margin=0.6")   # doctest: +SKIP
@@ -8,14 +9,17 @@ The tunable gains are the file's coupling weights and pinning gains, their struc
 (`delaystab.design.gains`: a scalar weight stays scalar, a diagonal one diagonal, a full
 one is scaled), positive and bounded by ``max_gain``. The error DDE is affine in them, so the
 design works on an `AffineFamily` (`delaystab.design.family`) and optimises the exact
-quantity (`delaystab.design.objectives`: the delay margin, or minus the spectral abscissa of
-the disagreement dynamics at a delay) by nonsmooth quasi-Newton steps with gradient sampling
-(`delaystab.design.optimize`; Burke, Lewis & Overton; the method behind HIFOO and
-TDS-CONTROL): the objective is the target's shortfall plus a small pull towards the file's
-gains (`_objective`), so the design meets the target with the gains closest to the file's. The optimum is then certified by certify's table on the designed network: a
-range certificate of [0, H] (or of every delay) for ``margin=H``, a decay certificate at the
-delay for ``decay=ALPHA``. When the certificate falls short, the target is raised internally
-(the LMIs are conservative) and the optimisation repeated, up to `ROUNDS` times.
+quantities (`delaystab.design.objectives`: the delay margin, minus the spectral abscissa of
+the disagreement dynamics at a delay, the H-infinity norm from q_d to zeta) by nonsmooth
+quasi-Newton steps with gradient sampling (`delaystab.design.optimize`; Burke, Lewis &
+Overton; the method behind HIFOO and TDS-CONTROL): the objective is the targets' weighted
+shortfalls plus a small pull towards the file's gains (`delaystab.design.targets`), so the
+design meets the targets with the gains closest to the file's. The optimum is then certified
+by certify's table on the designed network: a range certificate of [0, H] (or of every
+delay) for ``margin=H``, a decay certificate at the delay for ``decay=ALPHA``, an L2-gain
+certificate from the reference (`delaystab.lmi.frequency_bound`) for ``tracking=E``. When a
+certificate falls short, its target is raised internally (the LMIs are conservative) and the
+optimisation repeated, up to `ROUNDS` times.
 
 The surface gain lambda does not enter the error DDE; it bounds the whole loop's decay
 (-lambda, `delaystab.symbolic.sliding_loop`): ``tune="lambda"`` (or ``all``) raises
@@ -34,6 +38,7 @@ import numpy as np
 
 from ..errors import SpecError
 from .gains import TUNE, apply, bounds, tunable, write_values
+from .targets import QUANTITY, Target, certified, measure, objective, parse_targets
 
 #: how many times the internal target is raised when the certificate falls short, and by
 #: what factor each time (on the margin or the decay rate asked for)
@@ -43,8 +48,12 @@ ROUNDS, RAISE = 3, (1.02, 1.06, 1.15)
 @dataclass(frozen=True, eq=False)
 class DesignResult:
     """A design: the gains before and after, the exact quantities before and after, the
-    certificate of the target (certify's `CertifyResult` on the designed network) and the
-    optimisation's trajectory (objective per iteration, every round)."""
+    certificates of the targets (certify's `CertifyResult` on the designed network; one per
+    delay examined) and the optimisation's trajectory (objective per iteration, every round).
+
+    ``targets``: one dict per target (kind, goal, weight, certified, certified_by,
+    certified_value); ``target``/``goal``/``certified_by``/``certified_value`` are the first
+    target's (``target`` the kinds joined by "+" when there are several)."""
 
     name: str
     target: str
@@ -64,6 +73,8 @@ class DesignResult:
     seconds: float = 0.0
     text: str | None = None           # the designed file's YAML
     extra: dict = field(default_factory=dict)
+    targets: tuple = ()
+    certify_results: tuple = ()
 
     @property
     def ok(self) -> bool:
@@ -72,7 +83,7 @@ class DesignResult:
     def to_json(self) -> dict:
         from ..jsonio import jsonable
         return jsonable({"ok": self.ok, "name": self.name, "target": self.target,
-                         "goal": self.goal, "tau": self.tau,
+                         "goal": self.goal, "tau": self.tau, "targets": list(self.targets),
                          "gains": [{"name": n, "before": b, "after": a} for n, b, a in self.gains],
                          "before": self.before, "after": self.after,
                          "certified": self.certified, "certified_by": self.certified_by,
@@ -83,11 +94,14 @@ class DesignResult:
                          hashlib.sha256(self.text.encode()).hexdigest()})
 
     def to_text(self) -> str:
-        what = "delay margin [s]" if self.target == "margin" else "decay rate [1/s]"
-        lines = [self.name,
-                 f"  target: {what} >= {self.goal:.6g}"
-                 + (f" at tau = {self.tau:.6g} s" if self.tau is not None else ""),
-                 f"\n  {'':<24} {'before':>12} {'after':>12}"]
+        at = f" at tau = {self.tau:.6g} s" if self.tau is not None else ""
+        lines = [self.name]
+        for t in self.targets:
+            sign = "<=" if t["kind"] == "tracking" else ">="
+            w = "" if t["weight"] == 1.0 else f" (weight {t['weight']:g})"
+            lines.append(f"  target: {Target(t['kind'], t['goal']).label} {sign} "
+                         f"{t['goal']:.6g}{at if t['kind'] != 'margin' else ''}{w}")
+        lines.append(f"\n  {'':<24} {'before':>12} {'after':>12}")
         for key, label in (("delay_margin", "delay margin [s]"),
                            ("decay", "decay at tau [1/s]"),
                            ("loop_decay", "whole loop decay [1/s]"),
@@ -102,13 +116,23 @@ class DesignResult:
                      "iteration: --json's history)")
         for n in self.notes:
             lines.append(f"  note: {n}")
+        for t in self.targets:
+            if len(self.targets) > 1 or not t["certified"]:
+                state = "certified" if t["certified"] else "NOT certified"
+                lines.append(f"  {t['kind']}: {state}" + (
+                    f" ({t['certified_by']}: {_fmt(t['certified_value'])})"
+                    if t["certified_value"] is not None else ""))
         if self.certified:
-            lines.append(f"Verdict: target met and certified ({self.certified_by}: "
-                         f"{_fmt(self.certified_value)}).")
+            lines.append("Verdict: " + ("every target" if len(self.targets) > 1 else "target")
+                         + " met and certified" + (
+                             f" ({self.certified_by}: {_fmt(self.certified_value)})."
+                             if len(self.targets) == 1 else "."))
         else:
-            lines.append("Verdict: the target is NOT certified"
+            lines.append("Verdict: " + ("the targets are" if len(self.targets) > 1 else
+                                        "the target is") + " NOT certified"
                          + (f" (best certified {_fmt(self.certified_value)})"
-                            if self.certified_value is not None else "") + ".")
+                            if len(self.targets) == 1 and self.certified_value is not None
+                            else "") + ".")
         return "\n".join(lines)
 
 
@@ -121,42 +145,36 @@ def _fmt(v) -> str:
 
 
 def parse_target(text: str) -> tuple[str, float]:
-    """``"margin=0.6"`` -> ("margin", 0.6); ``"decay=0.5"`` -> ("decay", 0.5)."""
-    kind, sep, value = str(text).partition("=")
-    kind = kind.strip()
-    if not sep or kind not in ("margin", "decay"):
-        raise SpecError(f"expected margin=H or decay=ALPHA, got {text!r}", key="--target")
-    try:
-        v = float(value)
-    except ValueError:
-        raise SpecError(f"{kind}: expected a number, got {value.strip()!r}",
-                        key="--target") from None
-    if not (math.isfinite(v) and v > 0):
-        raise SpecError(f"{kind}: must be a positive finite number, got {value.strip()!r}",
-                        key="--target")
-    return kind, v
+    """The kind and goal of a single target (`parse_targets`): ``"margin=0.6"`` ->
+    ("margin", 0.6)."""
+    targets = parse_targets(text)
+    if len(targets) != 1:
+        raise SpecError("expected one target", key="--target")
+    return targets[0].kind, targets[0].goal
 
 
 def design(source, target: str = "margin=1", *, tau: float | None = None,
            tune: str = "weights", max_gain: float = 10.0, values: dict | None = None,
            max_iter: int = 60, progress=None) -> DesignResult:
-    """Design the gains of a network file for ``target`` (module docstring).
+    """Design the gains of a network file for ``target`` (module docstring;
+    `delaystab.design.targets`).
 
     target: ``margin=H`` (every constant delay in [0, H] [s], along the ray of the file's
-        delays) or ``decay=ALPHA`` (every solution decays like e^{-ALPHA t} [1/s] at the delay
-        ``tau``, default the file's largest delay).
+        delays), ``decay=ALPHA`` (every solution decays like e^{-ALPHA t} [1/s] at the delay
+        ``tau``, default the file's largest delay), ``tracking=E`` (the L2 gain from q_d to
+        zeta at ``tau`` at most E), or several, comma-separated, each with a weight ``W*``.
     tune: ``weights`` | ``pinning`` | ``lambda`` | ``all``.
     max_gain: the bound on every gain (its matrix's largest eigenvalue).
     values: the file's parameters (``--set``).
     """
     from .. import spec as specs
-    from ..lmi.table import certify
     from ..network import Network
     from ..symbolic.error_dde import derive
     from .family import AffineFamily
     from .optimize import minimize
     t0 = time.perf_counter()
-    kind, goal = parse_target(target)
+    targets = parse_targets(target)
+    kinds = {t.kind for t in targets}
     path = Path(source)
     text = path.read_text(encoding="utf-8")
     net = specs.with_values(specs.loads(text, file=str(path)), values or {})
@@ -167,9 +185,9 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
         raise SpecError(f"unknown {tune!r}: one of {', '.join(TUNE)}", key="--tune")
     if tau is not None and not (math.isfinite(tau) and tau > 0):
         raise SpecError(f"must be a positive delay, got {tau!r}", key="--tau")
-    if kind == "margin" and tau is not None:
-        raise SpecError("--tau is for a decay target (a margin is over every delay up to H)",
-                        key="--tau")
+    if kinds == {"margin"} and tau is not None:
+        raise SpecError("--tau is for a decay or tracking target (a margin is over every "
+                        "delay up to H)", key="--tau")
     gains = tunable(net, tune, max_gain) if tune != "lambda" else []
     if not gains and tune != "lambda":
         raise SpecError(f"the file has no {'pinning gains' if tune == 'pinning' else 'gains'} "
@@ -178,6 +196,13 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
     if not base.terms:
         raise SpecError("the system has no delayed term: nothing to design for",
                         file=str(path))
+    if "tracking" in kinds and not base.forcing:
+        raise SpecError("a tracking target needs the reference forcing of the cross-coupled "
+                        "scheme (the self-delayed scheme's error does not see q_d)",
+                        key="--target", file=str(path))
+    if "tracking" in kinds and tune == "lambda":
+        raise SpecError("lambda does not enter the tracking gain of the error DDE: tune "
+                        "weights, pinning or all", key="--tune")
     scale = max(base.taus)
     at = tau if tau is not None else scale
     p0 = np.array([g.value for g in gains])
@@ -195,127 +220,131 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
                                             lower, upper,
                                             consensus_dimension=base.consensus_dimension,
                                             name=net.name)
-    before = _measure(kind, at, goal, base)
+    before = measure(targets, at, base, scale)
     history, rounds, p = [], 0, p0.copy()
-    cert_by, cert_value, certified = None, None, False
+    raise_by = {t.kind: RAISE[0] for t in targets}
+    status = {}
     data = text
     for rounds in range(1, ROUNDS + 1):
-        aim = goal * RAISE[rounds - 1]
+        aims = tuple(t.raised(raise_by[t.kind]) for t in targets)
         if family is not None:
-            f = _objective(family, kind, aim, at, p0)
-            result = minimize(f, p, lower, upper, max_iter=max_iter)
+            result = minimize(objective(family, aims, at, p0, PULL), p, lower, upper,
+                              max_iter=max_iter)
             history.append(tuple(float(v) for v in result.history))
-            if _objective(family, kind, aim, at, p0, 0.0)(result.p)[0] > 0:
-                # the aim is not reached: the best the gains can do, without the pull
-                result = minimize(_objective(family, kind, aim, at, p0, 0.0), result.p,
+            if objective(family, aims, at, p0, 0.0)(result.p)[0] > 0:
+                # an aim is not reached: the best the gains can do, without the pull
+                result = minimize(objective(family, aims, at, p0, 0.0), result.p,
                                   lower, upper, max_iter=max_iter)
                 history.append(tuple(float(v) for v in result.history))
             p = np.clip(_rounded(result.p), lower, upper)
-        lam = _lambda(net, tune, kind, aim, max_gain, notes)
+        decay_aim = next((a.goal for a in aims if a.kind == "decay"), None)
+        lam = _lambda(net, tune, decay_aim, max_gain, notes)
         # the designed file is the one source: what is certified is what it says
         data = (f"# designed by delaystab design from {path.name}: target {target}, tune "
                 f"{tune}, max gain {max_gain:g}\n" + _designed_yaml(text, str(path), gains, p, lam))
         designed = specs.with_values(specs.loads(data, file=str(path)), values or {})
-        checked = designed if kind == "margin" or abs(at - scale) <= 1e-12 * scale \
-            else specs.at_factor(designed, at / scale)     # certify at the target's delay
-        dde = derive(checked)
-        cert = certify(dde, decay=goal if kind == "decay" else None,
-                       tau_max=None if kind == "decay" else max(10.0, 2 * goal))
-        certified, cert_by, cert_value = _certified(cert, kind, goal, at)
+        status, results = _certify(designed, targets, at, scale)
         if progress:
             progress(f"round {rounds}", rounds / ROUNDS)
-        if certified or family is None:
+        if all(ok for ok, _, _ in status.values()) or family is None:
             break
-        if cert_value is None:         # no criterion certifies this kind of claim at all here:
-            why = next((r.note for r in cert.rows if r.note and r.certificate is None), "")
-            notes.append("certify proves no " + ("range" if kind == "margin" else "decay")
-                         + " certificate of this system at any level" + (f" ({why})" if why
-                                                                          else "")
-                         + ": raising the aim cannot help")
+        reached = measure(targets, at, derive(designed).numeric(), scale)
+        hopeless = False
+        for t in targets:
+            ok, _, value = status[t.kind]
+            if ok:
+                continue
+            if value is None:          # no criterion certifies this kind of claim at all here
+                why = next((r.note for res in results for r in res.rows
+                            if r.note and r.certificate is None), "")
+                notes.append(f"certify proves no {t.kind} certificate of this system at any "
+                             "level" + (f" ({why})" if why else "") + ": raising the aim "
+                             "cannot help")
+                hopeless = True
+            elif not t.met(reached[QUANTITY[t.kind]]):
+                hopeless = True        # the exact optimum itself falls short: no use raising
+            else:
+                raise_by[t.kind] = RAISE[min(rounds, len(RAISE) - 1)]
+        if hopeless:
             break
-        reached = _measure(kind, at, goal, derive(designed).numeric())
-        if kind == "margin" and reached["delay_margin"] < goal:
-            break                     # the exact optimum itself falls short: no use raising
-        if kind == "decay" and reached["decay"] < goal:
-            break
-    after = _measure(kind, at, goal, derive(designed).numeric())
+    after = measure(targets, at, derive(designed).numeric(), scale)
     _loop_decay(designed, before, after, net)
     loop = after.get("loop_decay", math.inf)
-    if kind == "decay" and loop < goal * (1 - 1e-9) and loop < after["decay"] * (1 - 1e-9):
+    goal_decay = next((t.goal for t in targets if t.kind == "decay"), None)
+    if goal_decay is not None and loop < goal_decay * (1 - 1e-9) \
+            and loop < after["decay"] * (1 - 1e-9):
         notes.append(f"the whole loop decays at {after['loop_decay']:.6g} 1/s only: its slowest "
                      "mode is the sliding surface's -lambda or the boundary layer's -K/phi, "
                      "which the coupling gains do not move"
                      + ("" if tune in ("lambda", "all") else " (--tune lambda or all raises "
                         "lambda)"))
-    if not certified:
-        exact_met = (after["delay_margin"] >= goal if kind == "margin"
-                     else min(after["decay"], after.get("loop_decay", math.inf)) >= goal)
-        notes.append("the exact optimum meets the target but no certificate reaches it"
-                     if exact_met else
-                     f"the exact optimum within --max-gain {max_gain:g} does not meet the target")
+    for t in targets:
+        if status.get(t.kind, (False,))[0]:
+            continue
+        value = after[QUANTITY[t.kind]]
+        if t.kind == "decay":
+            value = min(value, after.get("loop_decay", math.inf))
+        notes.append(f"{t.kind}: the exact optimum meets the target but no certificate reaches "
+                     "it" if t.met(value) else
+                     f"{t.kind}: the exact optimum within --max-gain {max_gain:g} does not meet "
+                     "the target")
+    rows = tuple({"kind": t.kind, "goal": t.goal, "weight": t.weight,
+                  "certified": status[t.kind][0], "certified_by": status[t.kind][1],
+                  "certified_value": status[t.kind][2]} for t in targets)
+    first = rows[0]
     return DesignResult(
-        name=net.name, target=kind, goal=goal, tau=at if kind == "decay" else None,
+        name=net.name, target="+".join(t.kind for t in targets), goal=targets[0].goal,
+        tau=at if kinds != {"margin"} else None,
         gains=tuple((g.name, g.value, float(v)) for g, v in zip(gains, p)),
-        before=before, after=after, certified=certified, certified_by=cert_by,
-        certified_value=cert_value, history=tuple(history), rounds=rounds, network=designed,
-        certify_result=cert, notes=tuple(notes), seconds=time.perf_counter() - t0, text=data)
+        before=before, after=after, certified=all(r["certified"] for r in rows),
+        certified_by=first["certified_by"], certified_value=first["certified_value"],
+        history=tuple(history), rounds=rounds, network=designed,
+        certify_result=results[0] if results else None, notes=tuple(notes),
+        seconds=time.perf_counter() - t0, text=data, targets=rows,
+        certify_results=tuple(results))
 
 
-#: the weight of the pull towards the file's gains (relative to the target's shortfall)
+#: the weight of the pull towards the file's gains (relative to the targets' shortfalls)
 PULL = 1e-2
 
 
 def _objective(family, kind, aim, at, p0, pull=PULL):
-    """f(p) -> (value, gradient) to minimise: the target's relative shortfall
-    max(aim - q(p), 0) / aim (q the margin or the decay rate) plus ``PULL`` times the squared
-    distance from the file's gains ``p0`` (each relative to its range). An exact penalty: its
-    minimum meets the aim with the gains closest to the file's, rather than driving them to
-    whatever extreme overshoots the target most (a margin grows without bound as the
-    weights shrink, at the cost of the decay rate). ``pull=0``: the shortfall alone (the
-    best the gains can do, for a target out of reach)."""
-    from .objectives import abscissa, delay_margin
-    top = max(10.0, 4.0 * aim) if kind == "margin" else None
-    width = np.maximum(family.upper - family.lower, 1e-300)
-
-    def f(p):
-        p = np.asarray(p, dtype=float)
-        d = (p - p0) / width
-        value, grad = pull * float(d @ d), 2.0 * pull * d / width
-        if kind == "margin":
-            q, g = delay_margin(family, p, top)[:2]
-        else:
-            a, g = abscissa(family, p, at)[:2]
-            q, g = -a, None if g is None else -np.asarray(g, dtype=float)
-        if q < aim:
-            if g is None:
-                return value + (aim - min(q, aim)) / aim, None       # finite differences
-            value += (aim - q) / aim
-            grad = grad - np.asarray(g, dtype=float) / aim
-        return value, grad
-    return f
+    """The objective of one target (`delaystab.design.targets.objective`)."""
+    return objective(family, (Target(kind, aim),), at, p0, pull)
 
 
-def _measure(kind, at, goal, num) -> dict:
-    """The exact delay margin [s], the decay rate [1/s] at ``at`` and, where the reference
-    forces the error DDE (the cross-coupled scheme), the exact tracking gain: the L2 gain from
-    q_d to zeta = q - q_d (`delaystab.frequency.peak_gain`; shown, not designed for)."""
-    from ..exact_analysis import roots_at, stability_set
-    st = stability_set(num, max(10.0, 4.0 * goal) / max(num.taus) if kind == "margin" else None)
-    margin = st.delay_margin
-    spectrum = roots_at(num, at)
-    out = {"delay_margin": math.inf if margin is None else float(margin),
-           "decay": -float(spectrum.spectral_abscissa)}
-    if num.forcing:          # the exact L2 gain from the reference q_d to the error zeta
-        from ..frequency import peak_gain
-        out["tracking_gain"] = float(peak_gain(num, input="reference", output="state").value)
-    return out
+def _certify(designed, targets, at, scale):
+    """({kind: (certified, by, value)}, [CertifyResult, ...]): certify's table on the
+    designed network (a margin target), and at the design's delay ``at`` (decay and
+    tracking targets; the same run when ``at`` is the file's delay)."""
+    from .. import spec as specs
+    from ..lmi.table import certify
+    from ..symbolic.error_dde import derive
+    kinds = {t.kind for t in targets}
+    same = abs(at - scale) <= 1e-12 * scale
+    decay = next((t.goal for t in targets if t.kind == "decay"), None)
+    track = "reference" if "tracking" in kinds else False
+    runs = []
+    if "margin" in kinds:
+        goal = next(t.goal for t in targets if t.kind == "margin")
+        runs.append((designed, {"tau_max": max(10.0, 2 * goal)} | (
+            {"decay": decay, "l2": track} if same else {})))
+    if (kinds - {"margin"}) and not (same and "margin" in kinds):
+        checked = designed if same else specs.at_factor(designed, at / scale)
+        runs.append((checked, {"decay": decay, "l2": track}))
+    results = [certify(derive(net), **options) for net, options in runs]
+    status = {}
+    for t in targets:
+        found = [certified(r, t, at) for r in results]
+        status[t.kind] = max(found, key=lambda f: (f[0], f[2] is not None))
+    return status, results
 
 
-def _lambda(net, tune, kind, aim, max_gain, notes):
+def _lambda(net, tune, aim, max_gain, notes):
     """The controller's lambda per joint raised to ``aim`` for a decay target (tune lambda or
-    all), or None to keep the file's."""
+    all; ``aim`` None: no decay target), or None to keep the file's."""
     setup = getattr(net, "setup", None)
-    if tune not in ("lambda", "all") or kind != "decay" or setup is None \
+    if tune not in ("lambda", "all") or aim is None or setup is None \
             or not setup.has_robots:
         return None
     lam = np.asarray(setup.controller.lam, dtype=float)
@@ -343,29 +372,6 @@ def _loop_decay(designed, before, after, original) -> None:
             loop = None
         if loop is not None:
             out["loop_decay"] = -float(slowest_mode(loop, -out["decay"])[0])
-
-
-def _certified(cert, kind, goal, at):
-    """(target certified, by which criterion, the certified value) from certify's table."""
-    best, by = None, None
-    for row in cert.rows:
-        c = row.certificate
-        if c is None or not row.applies:
-            continue
-        if kind == "margin" and row.kind in ("range", "delay-independent"):
-            iv = row.exact_interval
-            if row.kind == "delay-independent":
-                return True, row.label, math.inf
-            if iv[0] == 0:
-                h = row.tau_certified
-                if best is None or h > best:
-                    best, by = h, row.label
-        if kind == "decay" and row.decay is not None and row.kind in ("range", "point"):
-            lo, hi = (float(x) for x in row.exact_interval)   # decay proven at these delays
-            tol = 1e-9 * at
-            if lo - tol <= at <= hi + tol and (best is None or row.decay > best):
-                best, by = float(row.decay), f"{row.label}, decay"
-    return (best is not None and best >= goal * (1 - 1e-12)), by, best
 
 
 def _designed_yaml(text, file, gains, p, lam) -> str:

@@ -13,6 +13,10 @@ H-infinity optimization", IFAC ROCOND 2006; W. Michiels, "Spectrum-based stabili
 and stabilisation of systems described by delay differential algebraic equations", IET
 Control Theory Appl. 5, 2011).
 
+The reference forcing d(t) = sum_m F_m(p) q_d(t - s_m) of the cross-coupled scheme (seed
+eqs. 25-27) is affine in the gains too, F_m(p) = F0_m + sum_i p_i F_im: the tracking gain's
+gradient uses the F_im.
+
 A consensus family (every A(p) + sum_k B_k(p) singular with the same kernel dimension, e.g.
 Laplacian coupling) declares ``consensus_dimension``: the zero root of that multiplicity is
 present for every p and is excluded from the spectral abscissa, as `delaystab.spectrum`
@@ -25,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dde import DelayTerm, LinearDDE
+from ..dde import DelayTerm, ForcingTerm, LinearDDE
 from ..delay import Delay
 
 #: Largest accepted relative residual of the affinity check in `AffineFamily.from_function`.
@@ -60,6 +64,9 @@ class AffineFamily:
     consensus_dimension: multiplicity of the zero root present for every p (0: none); it
         is excluded from the spectral abscissa and the delay margin.
     name: for display.
+    F0: one n x q matrix per term of the reference forcing (empty: no forcing).
+    F: per parameter, a tuple with one n x q matrix per forcing term (dF_m/dp_i).
+    input_delays: the forcing terms' delays s_m [s] (0 for q_d(t) itself).
     """
 
     A0: np.ndarray
@@ -72,6 +79,9 @@ class AffineFamily:
     names: tuple
     consensus_dimension: int = 0
     name: str = ""
+    F0: tuple = ()
+    F: tuple = ()
+    input_delays: tuple = ()
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -117,6 +127,17 @@ class AffineFamily:
         if not 0 <= c <= n:
             raise ValueError(f"consensus_dimension must be in [0, {n}], got {c}")
         set_(self, "consensus_dimension", c)
+        F0 = tuple(_frozen(M) for M in self.F0)
+        if any(M.shape[0] != n or M.shape[1] != F0[0].shape[1] for M in F0):
+            raise ValueError(f"every forcing matrix must be {n} x q with one q")
+        if len(self.input_delays) != len(F0):
+            raise ValueError("one input delay per forcing matrix")
+        set_(self, "F0", F0)
+        set_(self, "input_delays", tuple(float(t) for t in self.input_delays))
+        F = tuple(tuple(_frozen(M, F0[0].shape) for M in row) for row in self.F) if F0 else ()
+        if F0 and (len(F) != m or any(len(row) != len(F0) for row in F)):
+            raise ValueError("F: one tuple per parameter, one matrix per forcing term")
+        set_(self, "F", F)
 
     def __repr__(self) -> str:
         name = f"{self.name!r}, " if self.name else ""
@@ -155,7 +176,19 @@ class AffineFamily:
         S = A + sum(Bs, np.zeros_like(A))
         C = np.linalg.svd(S)[2][self.n_states - c:].T if c else np.zeros((self.n_states, 0))
         return LinearDDE(A=A, terms=tuple(DelayTerm(B, Delay(t)) for B, t in zip(Bs, self.taus)),
+                         forcing=tuple(ForcingTerm(F, None if s == 0 else Delay(s))
+                                       for F, s in zip(self.forcing(p), self.input_delays)),
                          consensus_basis=C, name=self.name)
+
+    def forcing(self, p) -> tuple[np.ndarray, ...]:
+        """(F_1(p), ..., F_M(p)): the reference forcing's matrices at p."""
+        p = self._params(p)
+        return tuple(F0m + sum((pi * self.F[i][k] for i, pi in enumerate(p)), np.zeros_like(F0m))
+                     for k, F0m in enumerate(self.F0))
+
+    def forcing_derivatives(self, i: int) -> tuple[np.ndarray, ...]:
+        """(dF_m/dp_i)_m: constant."""
+        return self.F[i] if self.F else ()
 
     def derivatives(self, i: int) -> tuple[np.ndarray, tuple[np.ndarray, ...]]:
         """(dA/dp_i, (dB_k/dp_i)_k): constant, the family being affine."""
@@ -178,21 +211,27 @@ class AffineFamily:
         base = build(p0)
         taus = base.taus
         A0, B0 = np.array(base.A), [np.array(B) for B in base.Bs]
-        A, B = [], []
+        s_in = tuple(f.tau for f in base.forcing)
+        F0 = [np.array(f.F) for f in base.forcing]
+        A, B, F = [], [], []
         for i in range(m):
             e = np.zeros(m)
             e[i] = 1.0
             d = build(p0 + e)
-            if tuple(d.taus) != tuple(taus):
+            if tuple(d.taus) != tuple(taus) or tuple(f.tau for f in d.forcing) != s_in:
                 raise ValueError(f"the delays change with parameter {i}: {taus} -> {d.taus}")
             A.append(d.A - A0)
             B.append(tuple(Bk - B0k for Bk, B0k in zip(d.Bs, B0)))
+            F.append(tuple(f.F - F0m for f, F0m in zip(d.forcing, F0)))
         A0 = A0 - sum((pi * Ai for pi, Ai in zip(p0, A)), np.zeros_like(A0))
         B0 = [B0k - sum((p0[i] * B[i][k] for i in range(m)), np.zeros_like(B0k))
               for k, B0k in enumerate(B0)]
+        F0 = [F0m - sum((p0[i] * F[i][k] for i in range(m)), np.zeros_like(F0m))
+              for k, F0m in enumerate(F0)]
         c = base.consensus_dimension if consensus_dimension is None else consensus_dimension
         family = cls(A0=A0, A=tuple(A), B0=tuple(B0), B=tuple(B), taus=taus, lower=lower,
-                     upper=upper, names=tuple(names), consensus_dimension=c, name=name)
+                     upper=upper, names=tuple(names), consensus_dimension=c, name=name,
+                     F0=tuple(F0), F=tuple(F) if F0 else (), input_delays=s_in)
         rng = np.random.default_rng(seed)
         lo, hi = family.lower, family.upper
         finite = np.isfinite(lo) & np.isfinite(hi)
@@ -201,9 +240,12 @@ class AffineFamily:
         if tuple(want.taus) != tuple(taus):
             raise ValueError(f"the delays change with p: {taus} -> {want.taus}")
         got_A, got_B = family.matrices(pr)
-        scale = max(1.0, np.linalg.norm(want.A), *(np.linalg.norm(Bk) for Bk in want.Bs))
+        scale = max(1.0, np.linalg.norm(want.A), *(np.linalg.norm(Bk) for Bk in want.Bs),
+                    *(np.linalg.norm(f.F) for f in want.forcing))
         res = max(np.linalg.norm(want.A - got_A),
-                  *(np.linalg.norm(w - g) for w, g in zip(want.Bs, got_B)), 0.0) / scale
+                  *(np.linalg.norm(w - g) for w, g in zip(want.Bs, got_B)),
+                  *(np.linalg.norm(w.F - g) for w, g in zip(want.forcing, family.forcing(pr))),
+                  0.0) / scale
         if res > AFFINE_RTOL:
             raise ValueError(f"build(p) is not affine in p: relative residual {res:.3g} at "
                              f"p = {pr.tolist()} (tolerance {AFFINE_RTOL:g})")

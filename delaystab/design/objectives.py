@@ -210,3 +210,59 @@ def delay_margin(family: AffineFamily, p, tau_max: float) -> ObjectiveValue:
     if not active:
         return ObjectiveValue(margin, None, taus=taus)
     return ObjectiveValue(margin, grads[0], active, grads, 1j * active[0][1], taus)
+
+
+def tracking_output(family: AffineFamily) -> str:
+    """The tracking gain's output: the error zeta itself, or its disagreement part when the
+    family has a consensus mode (whose own component the coupling does not act on)."""
+    return "disagreement" if family.consensus_dimension else "state"
+
+
+def tracking_gain(family: AffineFamily, p, tau: float | None = None) -> ObjectiveValue:
+    """The exact tracking gain: the L2 gain from the reference q_d to the error zeta (its
+    disagreement part for a consensus family), sup_omega sigma_max(H(j omega)) with
+    H = C Delta^{-1} F(s), F(s) = sum_m F_m(p) e^{-s s_m} (seed eqs. 25-27;
+    `delaystab.frequency.peak_gain`), at the delays scaled so that the largest equals
+    ``tau`` [s] (the input delays with them), and its gradient [per unit of p_i].
+
+    At the peak (omega*, with singular vectors u, v of H(j omega*)), for a simple largest
+    singular value and a unique peak, d sigma/dp_i = Re u^H dH/dp_i v with
+    dH/dp_i = C Delta^{-1} (M_i Delta^{-1} F + dF/dp_i), M_i = A_i + sum_k B_ik e^{-s tau_k}
+    (the peak being stationary in omega, or at omega = 0, its shift does not enter: the
+    envelope theorem). Returns (inf, None) when the system is not asymptotically stable (the
+    gain is then not a gain at all), and a None gradient at a tie of singular values."""
+    from ..frequency import peak_gain
+    p = np.asarray(p, dtype=float).reshape(-1)
+    if not family.F0:
+        raise ValueError("the family has no reference forcing: no tracking gain")
+    taus = ray_taus(family, tau)
+    scale = 1.0 if tau is None or not family.taus else float(tau) / max(family.taus)
+    dde = family.system(p)
+    if scale != 1.0:
+        dde = dde.scaled(scale)
+    out = tracking_output(family)
+    peak = peak_gain(dde, input="reference", output=out)
+    if not math.isfinite(peak.value):
+        return ObjectiveValue(math.inf, None, taus=taus)
+    w = float(peak.omega)
+    s = 1j * w
+    D = dde.characteristic_matrix(s)
+    s_in = [x * scale for x in family.input_delays]
+    F = sum(Fm * np.exp(-s * sm) for Fm, sm in zip(family.forcing(p), s_in))
+    C = dde.disagreement_basis.T if out == "disagreement" else np.eye(family.n_states)
+    X = np.linalg.solve(D, F)
+    U, sig, Vh = np.linalg.svd(C @ X)
+    if len(sig) > 1 and sig[0] - sig[1] <= 1e-9 * max(1.0, sig[0]):
+        return ObjectiveValue(peak.value, None, ((w, peak.value),), (None,), s, taus)
+    u, v = U[:, 0], Vh[0].conj()
+    grad = np.empty(family.n_params)
+    for i in range(family.n_params):
+        dA, dB = family.derivatives(i)
+        M = dA.astype(complex)
+        for Bk, tk in zip(dB, taus):
+            M = M + Bk * np.exp(-s * tk)
+        dF = sum((Fim * np.exp(-s * sm) for Fim, sm in zip(family.forcing_derivatives(i), s_in)),
+                 np.zeros_like(F))
+        dH = C @ np.linalg.solve(D, M @ X + dF)
+        grad[i] = float(np.real(u.conj() @ dH @ v))
+    return ObjectiveValue(peak.value, grad, ((w, peak.value),), (grad,), s, taus)

@@ -46,7 +46,14 @@ def program(system, ops, order: int = 2, l2: bool = False) -> Program:
     ``l2``: the L2-gain variant for x' = ... + E w, z = C x (``system.io``): xi gains the
     block w, x' = F xi gains E w, and Phi gains C^T C on x and -g w^T w, g = gamma^2 a
     decision variable; Phi < 0 gives V' + |z|^2 - g |w|^2 < 0, so the gain from w to z is
-    below sqrt(g) (zero initial history)."""
+    below sqrt(g) (zero initial history).
+
+    With a reference forcing (``system.io[0]`` a tuple of (s_m, E_m):
+    x' = ... + sum_m E_m w(t - s_m), input delays s_m) xi gains one block w(t - s_m) per s_m > 0, and V the
+    input's storage sum_m int_{t - s_m}^t w^T T_m w (T_m > 0 decision matrices), whose
+    derivative adds w^T T_m w - w(t - s_m)^T T_m w(t - s_m) to Phi. From zero initial
+    history of x and w, V + storage >= 0 starts at 0, so int |z|^2 <= g int |w|^2 again;
+    the storage's derivative does not depend on the s_m, so neither does the bound."""
     if order < 0:
         raise ValueError("the order must be >= 0")
     n, K, N = system.n, len(system.delays), order
@@ -56,16 +63,27 @@ def program(system, ops, order: int = 2, l2: bool = False) -> Program:
     d = [c[k] - c[k - 1] for k in range(1, K + 1)]           # nominal piece lengths
     m0 = 1 + K + K * N                                      # state blocks of xi
     mz = 1 + K * N                                          # blocks of z
+    inputs = ()                                             # (s_m, E_m) of the inputs
     if l2:
-        E_in, C_out = (ops.mat(M) for M in system.io)
-        q = system.io[0].shape[1]
-        width = m0 * n + q                                  # xi = [state blocks; w]
+        E_io, C_out = system.io[0], ops.mat(system.io[1])
+        if isinstance(E_io, tuple):                         # a reference forcing (tracking)
+            inputs = tuple((s, ops.mat(E)) for s, E in E_io)
+            q = E_io[0][1].shape[1]
+        else:
+            inputs = ((0, ops.mat(E_io)),)
+            q = E_io.shape[1]
+        delayed = [s for s, _ in inputs if s != 0]          # blocks w(t - s_m), s_m > 0
+        nw = 1 + len(delayed)
+        width = m0 * n + nw * q                             # xi = [state blocks; w; w(t-s_m)]
     else:
         width = m0 * n
 
     def e(i):
         E = ops.selector(i, m0, n)
-        return ops.blocks([[E, ops.zeros(n, q)]]) if l2 else E
+        return ops.blocks([[E, ops.zeros(n, nw * q)]]) if l2 else E
+
+    def e_in(j):                                            # the input block j (0: w(t))
+        return ops.blocks([[ops.zeros(q, m0 * n), ops.selector(j, nw, q)]])
 
     def w(k, j):                                            # index of Omega_{k,j}/delta_k in xi
         return 1 + K + (k - 1) * N + j
@@ -74,9 +92,8 @@ def program(system, ops, order: int = 2, l2: bool = False) -> Program:
     F = ops.mul(A, e(0))
     for k in range(K):
         F = ops.add(F, ops.mul(Bs[k], e(k + 1)))
-    if l2:
-        e_w = ops.blocks([[ops.zeros(q, m0 * n), ops.eye(q)]])
-        F = ops.add(F, ops.mul(E_in, e_w))
+    for s_m, E_m in inputs:
+        F = ops.add(F, ops.mul(E_m, e_in(0 if s_m == 0 else 1 + delayed.index(s_m))))
 
     def gamma(k, j):
         row = ops.add(e(k - 1), ops.scale(-((-1) ** j), e(k)))
@@ -109,8 +126,12 @@ def program(system, ops, order: int = 2, l2: bool = False) -> Program:
         Cx = ops.mul(C_out, e(0))
         phi.append(Term(0, ops.mul(ops.T(Cx), Cx)))              # + z^T z
         for i in range(q):
-            row = ops.blocks([[ops.zeros(1, m0 * n), ops.selector(i, q, 1)]])
+            row = ops.blocks([[ops.zeros(1, m0 * n), ops.selector(i, nw * q, 1)]])
             phi.append(Term(0, ops.scale(-1, row), "g", row))
+        for j in range(1, nw):                              # the input's storage
+            variables.append(Var(f"T{j}", q))
+            phi += [Term(0, e_in(0), f"T{j}", e_in(0)),
+                    Term(0, ops.scale(-1, e_in(j)), f"T{j}", e_in(j))]
     eye_z = ops.eye(mz * n)
     pos = [Term(0, eye_z, "P", eye_z)]
     for k in range(1, K + 1):
@@ -123,6 +144,10 @@ def program(system, ops, order: int = 2, l2: bool = False) -> Program:
         I = ops.eye(n)
         blocks += [Block(f"S{k}", n, (Term(0, I, f"S{k}", I),), "pos", "static"),
                    Block(f"R{k}", n, (Term(0, I, f"R{k}", I),), "pos", "static")]
+    if l2:
+        I = ops.eye(q)
+        blocks += [Block(f"T{j}", q, (Term(0, I, f"T{j}", I),), "pos", "static")
+                   for j in range(1, nw)]
     return Program("bessel-legendre" + ("-l2" if l2 else ""), tuple(variables), tuple(blocks),
                    {"order": order, "l2": l2})
 

@@ -15,7 +15,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from . import bessel_legendre, consensus, delay_independent, multiple_delay, time_varying
+from . import (bessel_legendre, consensus, delay_independent, frequency_cover, multiple_delay,
+               time_varying)
 from .model import FormatError, Model, fields, matrix, rational
 from .ops import ball
 from .program import check_blocks, evaluate_blocks, proof_ops
@@ -51,6 +52,7 @@ class Claim:
     gamma: Fraction | None
     Q: tuple | None
     pieces: tuple
+    frequencies: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -163,13 +165,32 @@ def read(data) -> Claim:
     W = None if red is None else matrix(red["W"], "reduction.W")
     if W is not None and (W.shape[0] != n or method == "consensus-explicit"):
         raise FormatError("reduction.W: must have one row per state (and no explicit certificate)")
-    dec, l2 = _block(data, "decay", ["alpha"]), _block(data, "l2", ["gamma"])
+    dec = _block(data, "decay", ["alpha"])
+    l2 = None
+    if "l2" in data:
+        l2 = data["l2"]
+        fields(l2, {"gamma"}, {"frequencies"}, "l2")
     alpha = None if dec is None else _positive(rational(dec["alpha"], "decay.alpha"), "decay.alpha")
     gamma = None if l2 is None else _positive(rational(l2["gamma"], "l2.gamma"), "l2.gamma")
+    freqs = None
+    if l2 is not None and "frequencies" in l2:
+        if not isinstance(l2["frequencies"], list):
+            raise FormatError("l2.frequencies: expected a list of frequencies [rad/s]")
+        freqs = tuple(rational(v, "l2.frequencies") for v in l2["frequencies"])
+        if not 2 <= len(freqs) <= frequency_cover.MAX_INTERVALS + 1 or freqs[0] != 0 or \
+                any(a >= b for a, b in zip(freqs, freqs[1:])):
+            raise FormatError("l2.frequencies: from 0, strictly increasing, 2 to "
+                              f"{frequency_cover.MAX_INTERVALS + 1} frequencies")
+        if factors != (Fraction(1), Fraction(1)):
+            raise FormatError("l2.frequencies: a frequency-domain bound is for the nominal "
+                              "delays (factors [1, 1])")
     if (alpha is not None or gamma is not None) and (kind != "point" or method not in BL):
         raise FormatError("decay and l2: only for a point claim of jensen, wirtinger or bessel-legendre")
     if alpha is not None and gamma is not None:
         raise FormatError("decay and l2: one certificate states one of them")
+    if model.forcing and gamma is None:
+        raise FormatError("model.forcing: a reference forcing belongs to an l2 (tracking) "
+                          "claim only")
     ex = _block(data, "explicit", ["delays"])
     if (ex is not None) != (method == "consensus-explicit"):
         raise FormatError("explicit: present exactly for the criterion consensus-explicit")
@@ -181,7 +202,7 @@ def read(data) -> Claim:
             fields(q, {"Q"}, set(), f"explicit.delays[{k}]")
         Q = tuple(matrix(q["Q"], f"explicit.delays[{k}].Q", (n, n)) for k, q in enumerate(ex["delays"]))
     return Claim(model, method, order, rate, kind, factors, W, alpha, gamma, Q,
-                 _pieces(data["pieces"]))
+                 _pieces(data["pieces"]), freqs)
 
 
 def _num(q: Fraction) -> str:
@@ -218,6 +239,11 @@ def theorem(c: Claim) -> dict:
            "largest_delay": None if c.factors is None else [str(f * taus[-1]) for f in c.factors],
            "decay": None if c.alpha is None else str(c.alpha),
            "l2_gain": None if c.gamma is None else str(c.gamma)}
+    if m.forcing:                   # a tracking claim: the gain is from the reference q_d
+        out["l2_input"] = "reference"
+        out["model"]["input_delays"] = [str(s) for s, _ in m.forcing]
+    if c.frequencies is not None:
+        out["l2_proof"] = "frequency-cover"
     out["statement"] = _statement(c, taus, dim)
     return out
 
@@ -260,11 +286,23 @@ def _statement(c: Claim, taus, dim) -> str:
         return head + (f"{what} decays at least like e^(-{_num(c.alpha)} t)"
                        + (f" ({cons})" if cons else ""))
     if c.gamma is not None:
+        how = "" if c.frequencies is None else (
+            f" (the bound proven as sup_omega sigma_max(H(j omega)) on "
+            f"{len(c.frequencies) - 1} frequency intervals and the tail above "
+            f"{_num(c.frequencies[-1])} rad/s; stability by the criterion's matrices)")
         z = ("z the orthogonal projection of x onto the complement of the consensus subspace"
              if cons else "z = x")
-        return head + ((cons + ", and") if cons else "the system is asymptotically stable, and") + (
+        stable = (cons + ", and") if cons else "the system is asymptotically stable, and"
+        if m.forcing:
+            s = ", ".join(_num(s) for s, _ in m.forcing)
+            return head + stable + (
+                f" from zero initial history of x and of the reference q_d (q_d = 0 before "
+                f"t = 0) the forced system x' = A x + sum_k B_k x(t - tau_k) + sum_m F_m "
+                f"q_d(t - s_m) of the model's forcing ({len(m.forcing)} term"
+                f"{'s' if len(m.forcing) > 1 else ''}, s_m = {s} s) has ||z||_2 <= {_num(c.gamma)} ||q_d||_2, {z}{how}")
+        return head + stable + (
             f" from zero initial history the forced system x' = A x + sum_k B_k x(t - tau_k) + d(t) "
-            f"has ||z||_2 <= {_num(c.gamma)} ||d||_2, {z}")
+            f"has ||z||_2 <= {_num(c.gamma)} ||d||_2, {z}{how}")
     return head + (cons or "the system is asymptotically stable (every solution tends to 0)")
 
 
@@ -279,7 +317,9 @@ def _builder(c: Claim):
     if c.method == COUPLED:
         return lambda system, ops: multiple_delay.program(system, ops, c.order)
     order = {"jensen": 0, "wirtinger": 1}.get(c.method, c.order)
-    return lambda system, ops: bessel_legendre.program(system, ops, order, c.gamma is not None)
+    # a frequency-cover L2 bound: the pieces prove stability only (`frequency_cover`)
+    l2 = c.gamma is not None and c.frequencies is None
+    return lambda system, ops: bessel_legendre.program(system, ops, order, l2)
 
 
 def _program(c: Claim, system: CertSystem):
@@ -320,7 +360,7 @@ def _prove_piece(c: Claim, system: CertSystem, k: int, points, mats, built: dict
     where = f"piece {k} at factors [{', '.join(str(p) for p in points)}]"
     checks = [(f"{where}: {name}", ok)
               for name, ok in check_blocks(evaluate_blocks(program, mats, list(points), ops), ops)]
-    if c.gamma is not None:
+    if c.gamma is not None and c.frequencies is None:
         g = ball(float(mats["g"][0, 0]))
         checks.append((f"{where}: g <= gamma^2 (the certified squared gain)",
                        bool(g <= ball(c.gamma) * ball(c.gamma))))
@@ -365,6 +405,8 @@ def check(data) -> Result:
                 checks += _prove_piece(c, system, k, points, mats, built)
             except (ArithmeticError, ValueError) as err:
                 checks.append((f"piece {k}: the criterion could not be evaluated ({err})", False))
+    if c.frequencies is not None:
+        checks += frequency_cover.check(system, c.gamma, c.frequencies)
     return Result(all(ok for _, ok in checks), thm, tuple(checks), c.model)
 
 

@@ -10,6 +10,12 @@ every q an exact rational in lowest terms as Python's ``str(Fraction)`` writes i
 "2", "0"), the delays in increasing tau, V null for a constant delay and
 {"max": q, "min": q, "rate": q or null} for a time-varying one (rate null: unknown). The
 model hash is the SHA-256 of that text's UTF-8 bytes, in hex.
+
+A model of a tracking claim (an L2 gain from the reference q_d, seed eqs. 25-27) also has
+the reference forcing d(t) = sum_m F_m q_d(t - s_m), as the key ``"forcing"``:
+[{"F": [[q, ...], ...], "tau": q}, ...] (s_m >= 0 increasing, every F_m with the same
+number of columns); a model without forcing has no such key, so its text and hash are those
+of a model without it.
 """
 
 from __future__ import annotations
@@ -59,10 +65,12 @@ def _rows(M) -> list:
 @dataclass(frozen=True, eq=False)
 class Model:
     """The exact original system: A, and per delay (tau, B, varying), tau ascending;
-    varying is None or (min, max, rate or None), exact."""
+    varying is None or (min, max, rate or None), exact; ``forcing``: the reference forcing
+    as (s_m, F_m) pairs, s_m ascending (empty: none, as for every claim but a tracking one)."""
 
     A: np.ndarray
     delays: tuple
+    forcing: tuple = ()
 
     @property
     def n(self) -> int:
@@ -72,8 +80,11 @@ class Model:
         def varying(v):
             return None if v is None else {"min": str(v[0]), "max": str(v[1]),
                                            "rate": None if v[2] is None else str(v[2])}
-        return {"A": _rows(self.A), "delays": [{"tau": str(t), "B": _rows(B), "varying": varying(v)}
-                                               for t, B, v in self.delays]}
+        out = {"A": _rows(self.A), "delays": [{"tau": str(t), "B": _rows(B), "varying": varying(v)}
+                                              for t, B, v in self.delays]}
+        if self.forcing:
+            out["forcing"] = [{"tau": str(s), "F": _rows(F)} for s, F in self.forcing]
+        return out
 
     def sha256(self) -> str:
         text = json.dumps(self.canonical(), sort_keys=True, separators=(",", ":"), ensure_ascii=True)
@@ -84,7 +95,7 @@ class Model:
 
     @classmethod
     def from_json(cls, data) -> "Model":
-        fields(data, {"states", "A", "delays", "sha256"}, set(), "model")
+        fields(data, {"states", "A", "delays", "sha256"}, {"forcing"}, "model")
         n = data["states"]
         if type(n) is not int or n < 1:
             raise FormatError("model.states: expected a positive integer")
@@ -104,10 +115,33 @@ class Model:
         taus = [t for t, _, _ in delays]
         if taus[0] <= 0 or any(a >= b for a, b in zip(taus, taus[1:])):
             raise FormatError("model.delays: the delays must be positive and strictly increasing")
-        model = cls(A, tuple(delays))
+        model = cls(A, tuple(delays), _forcing(data, n))
         if not isinstance(data["sha256"], str) or data["sha256"] != model.sha256():
             raise FormatError("model.sha256 is not the SHA-256 of the model's canonical form")
         return model
+
+
+def _forcing(data, n) -> tuple:
+    """The optional reference forcing of a model's JSON: ((s_m, F_m), ...), checked."""
+    if "forcing" not in data:
+        return ()
+    terms = data["forcing"]
+    if not isinstance(terms, list) or not terms:
+        raise FormatError("model.forcing: expected a non-empty list (or no key at all)")
+    out = []
+    for m, f in enumerate(terms):
+        where = f"model.forcing[{m}]"
+        fields(f, {"tau", "F"}, set(), where)
+        s = rational(f["tau"], where + ".tau")
+        F = matrix(f["F"], where + ".F")
+        if F.shape[0] != n or F.shape[1] < 1:
+            raise FormatError(f"{where}.F: expected {n} rows and at least one column")
+        out.append((s, F))
+    if out[0][0] < 0 or any(a[0] >= b[0] for a, b in zip(out, out[1:])):
+        raise FormatError("model.forcing: the input delays must be >= 0 and strictly increasing")
+    if len({F.shape[1] for _, F in out}) != 1:
+        raise FormatError("model.forcing: every F must have the same number of columns")
+    return tuple(out)
 
 
 def fields(data, required: set, optional: set, where: str) -> None:
@@ -137,6 +171,15 @@ def first_difference(a: Model, b: Model) -> str | None:
         if da["varying"] != db["varying"]:
             return f"delay {k + 1}: time-varying bounds {da['varying']}, not {db['varying']}"
         pairs.append((f"B_{k + 1}", da["B"], db["B"]))
+    fa, fb = ca.get("forcing", []), cb.get("forcing", [])
+    if len(fa) != len(fb):
+        return f"{len(fa)} reference forcing terms, not {len(fb)}"
+    for m, (xa, xb) in enumerate(zip(fa, fb)):
+        if xa["tau"] != xb["tau"]:
+            return f"forcing term {m + 1}: input delay {xa['tau']}, not {xb['tau']}"
+        if len(xa["F"][0]) != len(xb["F"][0]):
+            return f"forcing term {m + 1}: {len(xa['F'][0])} inputs, not {len(xb['F'][0])}"
+        pairs.append((f"F_{m + 1}", xa["F"], xb["F"]))
     for name, Ma, Mb in pairs:
         for i, (ra, rb) in enumerate(zip(Ma, Mb)):
             for j, (x, y) in enumerate(zip(ra, rb)):

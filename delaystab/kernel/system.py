@@ -80,6 +80,9 @@ class CertSystem:
     io: (E, C) exact, for an L2-gain certificate of x' = ... + E w, z = C x: E = C = I for a
         system, and for the disagreement dynamics E = (W^T W)^{-1} W^T, C = W, so that w is the
         original forcing d and |z| the size of the disagreement part of the original state.
+        For a model with a reference forcing (a tracking claim) E is a tuple of (s_m, E_m),
+        one per forcing term of ``model.forcing`` (input delays s_m [s]):
+        x' = ... + sum_m E_m w(t - s_m) with E_m = F_m (or (W^T W)^{-1} W^T F_m), w = q_d.
     decay: (alpha, r) exact: the criteria then see z = e^{alpha t} x, the system
         z' = (A + alpha I) z + sum_k e^{alpha r c_k} B_k z(t - r c_k) at the factor r, whose
         stability means every solution of the original decays at least like e^{-alpha t}
@@ -165,16 +168,22 @@ def reduce(model, W: np.ndarray, name: str = "", cls=CertSystem) -> CertSystem:
             raise ValueError(f"{'A' if k == 0 else f'B_{k}'} does not leave W and the consensus "
                              "subspace invariant: the disagreement is not an autonomous DDE")
         reduced.append(fractions_from_fmpq(R))
+    E = G.solve(Wq.transpose())
+    if model.forcing:
+        E = tuple((s, fractions_from_fmpq(E * fmpq_of(F))) for s, F in model.forcing)
+    else:
+        E = fractions_from_fmpq(E)
     return cls(name, reduced[0], tuple(reduced[1:]), tuple(t for t, _, _ in model.delays),
-                      "disagreement", n, C.ncols(), _bounds(model),
-                      {"A": model.A, "Bs": mats[1:], "W": W},
-                      io=(fractions_from_fmpq(G.solve(Wq.transpose())), W), model=model)
+               "disagreement", n, C.ncols(), _bounds(model),
+               {"A": model.A, "Bs": mats[1:], "W": W}, io=(E, W), model=model)
 
 
 def full(model, name: str = "", cls=CertSystem) -> CertSystem:
-    """The model itself as a certified system (no reduction; E = C = I for L2 gains)."""
+    """The model itself as a certified system (no reduction; E = C = I for L2 gains, or
+    E = (F_m)_m for a model with a reference forcing)."""
     n = model.n
     eye = np.array([[Fraction(int(i == j)) for j in range(n)] for i in range(n)], dtype=object)
+    E = tuple(model.forcing) if model.forcing else eye
     return cls(name, model.A, tuple(B for _, B, _ in model.delays),
-                      tuple(t for t, _, _ in model.delays), "none", n, 0, _bounds(model), io=(eye, eye),
-                      model=model)
+               tuple(t for t, _, _ in model.delays), "none", n, 0, _bounds(model), io=(E, eye),
+               model=model)

@@ -140,7 +140,10 @@ class Certificate:
         if s.decay is not None:
             out["decay"] = {"alpha": str(s.decay[0])}
         if self.extra.get("l2"):
-            out["l2"] = {"gamma": str(rational_up(self.extra["gamma"]))}
+            gamma = self.extra.get("gamma_exact") or rational_up(self.extra["gamma"])
+            out["l2"] = {"gamma": str(gamma)}
+            if "frequencies" in self.extra:       # a frequency-cover bound
+                out["l2"]["frequencies"] = [str(w) for w in self.extra["frequencies"]]
         if self.method == "consensus-explicit":
             out["explicit"] = self.extra["explicit"]
         out["pieces"] = [p.to_json() for p in self.pieces]

@@ -138,18 +138,24 @@ def rate_bound(rate, file_tv):
     return str(mu), True, None
 
 
-def l2_gain(system, method, order, solver) -> Row:
+def l2_gain(system, method, order, solver, exact: float | None = None) -> Row:
     """A certified bound gamma on the L2 gain from d to the state (or the disagreement) at the
     nominal delays, beside the exact peak gain of `delaystab.frequency.peak_gain`: the
     criterion's ``l2`` program, its gain g = gamma^2 minimised (`Certifier`'s ``gain``
-    objective)."""
+    objective). A system whose input is the reference (``cert_system(dde, reference=True)``:
+    the tracking gain from q_d) needs ``exact``, the exact gain of the original system from
+    q_d to the same output (`delaystab.frequency.peak_gain(dde, input="reference")`)."""
     from ..frequency import peak_gain
     t0 = time.perf_counter()
+    reference = isinstance(system.io[0], tuple)
+    if reference and exact is None:
+        raise ValueError("the tracking gain's row needs the exact gain from q_d")
     params = {"l2": True} | ({} if order is None else {"order": order})
     used = "clarabel" if solver == "auto" else solver        # a gain needs accuracy
     cert = Certifier(system, builder(method), 1, used, params, objective="gain")
     a = cert.attempt([Fraction(1)])
-    exact = peak_gain(linear(system)).value
+    if exact is None:
+        exact = peak_gain(linear(system)).value
     if not a.verified:
         why = ("the proof failed" if a.failed else f"solver: {a.status}")
         return Row(method, order, ClaimKind.L2_GAIN, None, time.perf_counter() - t0, cert.solves,
@@ -163,9 +169,10 @@ def l2_gain(system, method, order, solver) -> Row:
                     time.perf_counter() - t0, cert.solves,
                     extra={"l2": True, "gamma": gamma, "exact_gain": exact})
     out = "disagreement" if system.reduction == "disagreement" else "state"
+    source = "the reference q_d" if reference else "d"
     return Row(method, order, ClaimKind.L2_GAIN, c, time.perf_counter() - t0, cert.solves,
-               f"L2 gain from d to the {out} <= {fmt_up(Fraction(gamma))} (rounded up; exact "
-               f"peak gain {exact:.8g})")
+               f"L2 gain from {source} to the {out} <= {fmt_up(Fraction(gamma))} (rounded up; "
+               f"exact peak gain {exact:.8g})")
 
 
 def _of(system: CertSystem) -> str:

@@ -58,7 +58,10 @@ class CertSystem(_kernel.CertSystem):
         if self.decay is not None:
             out["decay"] = {"alpha": str(self.decay[0]), "factor": str(self.decay[1])}
         if self.io is not None:
-            out["io"] = {"E": mat(self.io[0]), "C": mat(self.io[1])}
+            E = self.io[0]
+            out["io"] = {"C": mat(self.io[1]), **(
+                {"inputs": [{"tau": str(s), "E": mat(M)} for s, M in E]}
+                if isinstance(E, tuple) else {"E": mat(E)})}
         return out
 
     @classmethod
@@ -74,7 +77,14 @@ class CertSystem(_kernel.CertSystem):
                    consensus_dimension=int(data.get("consensus_dimension", 0)),
                    decay=None if "decay" not in data else (Fraction(data["decay"]["alpha"]),
                                                            Fraction(data["decay"]["factor"])),
-                   io=None if "io" not in data else (mat(data["io"]["E"]), mat(data["io"]["C"])))
+                   io=None if "io" not in data else (_inputs(data["io"], mat), mat(data["io"]["C"])))
+
+
+def _inputs(io: dict, mat):
+    """The input matrix E, or the tuple of (s_m, E_m) of a reference forcing, of `to_json`."""
+    if "inputs" in io:
+        return tuple((Fraction(t["tau"]), mat(t["E"])) for t in io["inputs"])
+    return mat(io["E"])
 
 
 def to_fraction(v):
@@ -83,11 +93,13 @@ def to_fraction(v):
     return _to_fraction(v)
 
 
-def cert_system(dde) -> CertSystem:
+def cert_system(dde, reference: bool = False) -> CertSystem:
     """The `CertSystem` of an `ErrorDDE` (exact) or a `LinearDDE` (its floats, exactly),
     reduced to the disagreement dynamics when there is a consensus mode. The exact model is
     `delaystab.exact_model.model_of` (what a certificate stores and `verify MODEL`
     re-derives); the reduction is `delaystab.kernel.system.reduce` (what the kernel checks).
+    ``reference``: the model keeps the reference forcing, and the system's input is q_d
+    (a tracking claim's system, `delaystab.kernel.system.CertSystem.io`).
 
     Raises `CertificationError` when there is a consensus mode but the system does not
     decouple (then the disagreement is not an autonomous DDE and this reduction would be
@@ -95,7 +107,7 @@ def cert_system(dde) -> CertSystem:
     missing = getattr(dde, "free_parameters", None)
     if missing:
         raise SpecError("parameters " + ", ".join(missing) + " need values (--set)")
-    model = model_of(dde)            # a SpecError for irrational or non-finite entries
+    model = model_of(dde, reference)  # a SpecError for irrational or non-finite entries
     Bs = [B for _, B, _ in model.delays]
     C = consensus_basis(model.A, Bs)
     if C.ncols() == 0:

@@ -33,7 +33,7 @@ import numpy as np
 
 from ..crossings import stability_intervals
 from ..exact_analysis import stability_set
-from ..errors import CertificationError
+from ..errors import CertificationError, SpecError
 from .blocks import analysed, structured
 from .hierarchy import lower_point, monotone
 from .claims import (LOWEST, best_decay, decay_delay, delay_independent_row, exact_rate,
@@ -73,7 +73,9 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     rate: the bound mu on the delay's rate for time-varying claims: a number, None (unknown
         rate), or "file" (the file's, unknown if it gives none).
     l2: also certify a bound on the L2 gain from the forcing d(t) to the state (to the
-        disagreement for a consensus mode) at the nominal delay, beside the exact peak gain.
+        disagreement for a consensus mode) at the nominal delay, beside the exact peak gain;
+        ``"reference"``: from the reference q_d instead (the tracking gain: d(t) =
+        sum_m F_m q_d(t - s_m), seed eqs. 25-27; the certificate's model keeps the F_m).
     tau_max: the largest delay [s] searched when the exact margin is infinite (default the
         larger of 10 s and ten times the nominal delay).
     decay: a decay rate alpha [1/s]: also find the largest delay at which every solution is
@@ -218,6 +220,8 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
             finished.append(1)
             notes.append(f"L2-gain row not computed by default ({row_label(method, order)}: "
                          f"matrix inequalities over {QUICK_ROWS} rows); ask with --thorough")
+        elif l2 == "reference":
+            add(_tracking_rows(source, method, order, solver))
         else:
             add([l2_gain(system, method, order, solver)])
     if with_decay:
@@ -508,3 +512,18 @@ def _lasalle_only(source, explicit: Row, t_start) -> CertifyResult:
     return CertifyResult(source.name, system, float(max(num.taus)), exact, tuple(rows),
                          by is not None, by, time.perf_counter() - t_start, (), consensus)
 
+
+def _tracking_rows(source, method, order, solver):
+    """The L2-gain rows from the reference q_d on ``cert_system(source, reference=True)``:
+    the Lyapunov-Krasovskii bound (`l2_gain`) and the frequency cover within a slack of the
+    exact gain (`delaystab.lmi.frequency_bound`), beside the exact gain."""
+    from ..frequency import peak_gain
+    from .frequency_bound import frequency_gain
+    if isinstance(source, CertSystem):
+        raise SpecError("a tracking-gain row needs the derived system (its reference forcing)")
+    system = cert_system(source, reference=True)
+    num = source.numeric() if hasattr(source, "numeric") else source
+    out = "disagreement" if system.reduction == "disagreement" else "state"
+    exact = peak_gain(num, input="reference", output=out).value
+    return [l2_gain(system, method, order, solver, exact=exact),
+            frequency_gain(system, exact, method, order, solver)]

@@ -91,10 +91,10 @@ def test_the_gains_keep_their_structure():
 
 
 @pytest.mark.parametrize("argv, says", [
-    (["--target", "margin"], "expected margin=H or decay=ALPHA"),
-    (["--target", "speed=3"], "expected margin=H or decay=ALPHA"),
+    (["--target", "margin"], "expected margin=H, decay=ALPHA or tracking=E"),
+    (["--target", "speed=3"], "expected margin=H, decay=ALPHA or tracking=E"),
     (["--target", "margin=-1"], "must be a positive finite number"),
-    (["--target", "margin=1", "--tau", "0.5"], "--tau is for a decay target"),
+    (["--target", "margin=1", "--tau", "0.5"], "--tau is for a decay or tracking target"),
     (["--target", "decay=1", "--tau", "-1"], "must be a positive delay"),
     (["--target", "margin=1", "--max-gain", "0.5"], "above --max-gain"),
     (["--target", "margin=1", "--max-gain", "nan"], "positive number"),

@@ -31,6 +31,19 @@ delay: {tau: 0.5}
 """
 
 
+PAIR = """
+name: pinned cross-coupled pair
+dof: 1
+agents: [A, B]
+coupling:
+  scheme: cross-coupled
+  edges:
+    - {between: [A, B], weight: 1.5}
+  pinning: {A: 1.0}
+delay: {tau: 0.3}
+"""
+
+
 def _rows(report):
     return [r for r in report.rows if r.certificate is not None]
 
@@ -71,4 +84,8 @@ def make(examples):
     out["consensus"] = _one(r, lambda r: r.kind == "point")
     r = certify(delaystab.derive(delaystab.loads(STAR)), methods=[("jensen", None)], kinds=("point",))
     out["explicit"] = _one(r, lambda r: r.method == "consensus-explicit")
+    r = certify(delaystab.derive(delaystab.loads(PAIR)), methods=[("jensen", None)], kinds=(),
+                l2="reference")
+    out["tracking-lmi"] = _one(r, lambda r: "frequencies" not in r.certificate.extra)
+    out["tracking-frequency"] = _one(r, lambda r: "frequencies" in r.certificate.extra)
     return out

@@ -16,6 +16,8 @@ import pytest
 
 import delaystab
 from delaystab.crossings import stability_intervals
+from delaystab.dde import ForcingTerm
+from delaystab.delay import Delay
 from delaystab.frequency import peak_gain
 from delaystab.kernel import FormatError, Model, check
 from delaystab.kernel.checker import KINDS, TV
@@ -95,12 +97,20 @@ def _assert_true(result, data):
         assert _abscissa(lin, [t * Fraction(th["factors"][1]) for t in taus]) <= \
             -float(Fraction(th["decay"])) + 1e-9, th
     if th["l2_gain"] is not None and th["subject"] == "stability":
-        assert float(Fraction(th["l2_gain"])) >= peak_gain(lin).value * (1 - 1e-9), th
+        if result.model.forcing:          # a tracking claim: the gain from q_d
+            lin = delaystab.LinearDDE(A=lin.A, terms=lin.terms, forcing=tuple(
+                ForcingTerm(F.astype(float), None if s == 0 else Delay(float(s)))
+                for s, F in result.model.forcing))
+            exact = peak_gain(lin, input="reference", output="state").value
+        else:
+            exact = peak_gain(lin).value
+        assert float(Fraction(th["l2_gain"])) >= exact * (1 - 1e-9), th
 
 
 LABELS_OF_CERTIFICATES = ["range", "point", "interval", "tv-one-sided", "tv-two-sided",
                           "tv-any-rate", "several", "delay-independent", "decay", "l2",
-                          "consensus", "explicit", "scalar-point"]
+                          "consensus", "explicit", "scalar-point", "tracking-lmi",
+                          "tracking-frequency"]
 
 # --- mutations ------------------------------------------------------------------------------
 
@@ -166,7 +176,8 @@ def _hash_of(m):
             (Fraction(d["tau"]), matrix(d["B"], "B"), None if d["varying"] is None else
              tuple(None if d["varying"][k] is None else Fraction(d["varying"][k])
                    for k in ("min", "max", "rate")))
-            for d in m["delays"])).sha256()
+            for d in m["delays"]), tuple((Fraction(f["tau"]), matrix(f["F"], "F"))
+                                         for f in m.get("forcing", []))).sha256()
     except Exception:
         return ""
 
@@ -181,7 +192,8 @@ def mutations(data, others, rng):
             continue
         deep = (len(path) >= 4 and path[0] in ("pieces", "model", "reduction", "explicit") and
                 not isinstance(value, (dict, list))) or (len(path) >= 5 and isinstance(value, list)) \
-            or (path[0] == "pieces" and len(path) > 1 and path[1] >= 2)
+            or (path[0] == "pieces" and len(path) > 1 and path[1] >= 2) \
+            or (path[:2] == ("l2", "frequencies") and len(path) == 3)
         bucket = entries if deep else generic
         for v in _replacements(value):
             bucket.append((path, v))
@@ -353,9 +365,9 @@ def _code_lines(path):
 def test_the_kernel_is_small():
     files = list((ROOT / "delaystab" / "kernel").glob("*.py"))
     code = sum(_code_lines(p) for p in files)
-    # README: "What verify proves" (1,266 with the coupled criterion of several delays and
-    # the rigorous float proof of large programmes)
-    assert code < 1300, code
+    # README: "What verify proves" (1,455 with the coupled criterion of several delays,
+    # the rigorous float proof of large programmes and the frequency cover of L2 gains)
+    assert code < 1500, code
 
 
 def test_canonical_form_and_hash():
