@@ -89,6 +89,10 @@ SAMPLES = {
                                                                  drop_columns("solves", "seconds")),
     "delaystab validate examples/self_delayed_ring.yaml": Sample(False),
     "delaystab design examples/self_delayed_ring.yaml --target margin=0.6": Sample(False),
+    "delaystab certify examples/mixed_weights_pinned.yaml --l2 reference":
+        Sample(False, drop_columns("solves", "seconds")),
+    "delaystab design examples/mixed_weights_pinned.yaml --target tracking=1.1 --tune all":
+        Sample(False),
 }
 
 

@@ -115,10 +115,13 @@ class BundleVerification:
         return "\n".join(lines)
 
 
-def verify_bundle(path, model=None, values: dict | None = None) -> BundleVerification:
+def verify_bundle(path, model=None, values: dict | None = None,
+                  tau: float | None = None) -> BundleVerification:
     """Re-check every certificate of the file ``path`` with the trusted kernel; with
     ``model`` (a network or raw-system file, ``values`` its parameters) require each to be
-    about exactly that file's system. `SpecError` for an unreadable or malformed file."""
+    about exactly that file's system (at its delays scaled so that the largest is ``tau``
+    [s], when given: a design's certificate at a delay other than the file's). `SpecError`
+    for an unreadable or malformed file."""
     from .kernel import FormatError, check, first_difference
 
     certs = read_bundle(path)
@@ -132,7 +135,7 @@ def verify_bundle(path, model=None, values: dict | None = None) -> BundleVerific
 
         def of_file(forcing: bool):
             if forcing not in exact:
-                exact[forcing] = model_of_file(model, values or {}, forcing)
+                exact[forcing] = model_of_file(model, values or {}, forcing, tau)
             return exact[forcing]
         mismatches = tuple(None if r.model is None else
                            first_difference(r.model, of_file(bool(r.model.forcing)))
@@ -141,14 +144,23 @@ def verify_bundle(path, model=None, values: dict | None = None) -> BundleVerific
                               mismatches)
 
 
-def model_of_file(path, values: dict, forcing: bool = False):
+def model_of_file(path, values: dict, forcing: bool = False, tau: float | None = None):
     """The exact model of a network or raw-system file, as certify converts it (with the
-    reference forcing for a tracking claim's model: ``forcing``)."""
+    reference forcing for a tracking claim's model: ``forcing``; every delay scaled so that
+    the largest is ``tau`` [s], when given, as `delaystab.spec.at_factor` does)."""
+    import math
+
     from .exact_model import model_of
-    from .spec import load
+    from .spec import at_factor, largest_delay, load, with_values
     from .symbolic.error_dde import derive
 
-    dde = derive(load(path), values)
+    spec = load(path)
+    if tau is not None:
+        if not (isinstance(tau, (int, float)) and math.isfinite(tau) and tau > 0):
+            raise SpecError(f"must be a positive delay, got {tau!r}", key="--tau")
+        spec = with_values(spec, values)
+        spec = at_factor(spec, tau / largest_delay(spec))
+    dde = derive(spec, values)
     missing = getattr(dde, "free_parameters", None)
     if missing:
         raise SpecError("parameters " + ", ".join(missing) + " need values (--set)",

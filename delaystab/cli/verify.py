@@ -24,6 +24,9 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                    "must be about (re-derived exactly and compared)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter value for MODEL")
+    p.add_argument("--tau", type=float, metavar="T",
+                   help="compare with MODEL at its delays scaled so that the largest is T [s] "
+                        "(the certificates of a design at a delay other than the file's)")
     p.add_argument("--json", action="store_true")
     return p
 
@@ -34,6 +37,10 @@ def run(args) -> int:
     kernel derives, never a stored text."""
     from ..certificate_bundle import verify_bundle
 
-    result = verify_bundle(args.file, args.model, values(args.set) if args.model else None)
+    if args.tau is not None and not args.model:
+        from ..errors import SpecError
+        raise SpecError("--tau scales MODEL's delays: give MODEL", key="--tau")
+    result = verify_bundle(args.file, args.model, values(args.set) if args.model else None,
+                           args.tau)
     emit(result, args, verbose=args.verbose)
     return EXIT_OK if result.ok else EXIT_NEGATIVE

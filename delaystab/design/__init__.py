@@ -288,6 +288,10 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
                      "it" if t.met(value) else
                      f"{t.kind}: the exact optimum within --max-gain {max_gain:g} does not meet "
                      "the target")
+    if kinds - {"margin"} and abs(at - scale) > 1e-12 * scale:
+        notes.append(f"the {' and '.join(sorted(kinds - {'margin'}))} certificates are of the "
+                     f"designed file at tau = {at:.12g} s: delaystab verify CERT DESIGNED "
+                     f"--tau {at:.12g}")
     rows = tuple({"kind": t.kind, "goal": t.goal, "weight": t.weight,
                   "certified": status[t.kind][0], "certified_by": status[t.kind][1],
                   "certified_value": status[t.kind][2]} for t in targets)

@@ -290,8 +290,11 @@ def _statement(c: Claim, taus, dim) -> str:
             f" (the bound proven as sup_omega sigma_max(H(j omega)) on "
             f"{len(c.frequencies) - 1} frequency intervals and the tail above "
             f"{_num(c.frequencies[-1])} rad/s; stability by the criterion's matrices)")
-        z = ("z the orthogonal projection of x onto the complement of the consensus subspace"
-             if cons else "z = x")
+        z = ("z = x" if not cons else
+             "z the orthogonal projection of x onto the complement of the consensus subspace"
+             if _orthogonal(c) else
+             "z = W y the component of x in span W along the consensus subspace (x = W y + c, "
+             "c in ker(A + sum_k B_k), W the certificate's reduction basis)")
         stable = (cons + ", and") if cons else "the system is asymptotically stable, and"
         if m.forcing:
             s = ", ".join(_num(s) for s, _ in m.forcing)
@@ -304,6 +307,14 @@ def _statement(c: Claim, taus, dim) -> str:
             f" from zero initial history the forced system x' = A x + sum_k B_k x(t - tau_k) + d(t) "
             f"has ||z||_2 <= {_num(c.gamma)} ||d||_2, {z}{how}")
     return head + (cons or "the system is asymptotically stable (every solution tends to 0)")
+
+
+def _orthogonal(c: Claim) -> bool:
+    """Whether the claim's reduction basis W is orthogonal to ker(A + sum B_k) (exactly)."""
+    from .system import fmpq_of
+    m = c.model
+    P = consensus_basis(m.A, [B for _, B, _ in m.delays]).transpose() * fmpq_of(c.W)
+    return all(P[i, j] == 0 for i in range(P.nrows()) for j in range(P.ncols()))
 
 
 def _builder(c: Claim):
@@ -394,7 +405,7 @@ def check(data) -> Result:
             system = reduce(model, c.W)
         except (ValueError, ArithmeticError) as err:
             return Result(False, thm, ((f"the exact reduction: {err}", False),), c.model)
-    checks = [("the exact reduction: W of full column rank, orthogonal to ker(A + sum B_k), "
+    checks = [("the exact reduction: W of full column rank, complementary to ker(A + sum B_k), "
                "W and ker(A + sum B_k) invariant under A and every B_k", True)] if c.W is not None else []
     cover = _coverage(c)
     checks.append(cover)

@@ -78,8 +78,9 @@ class CertSystem:
         of the invariant disagreement subspace with A W = W A_reduced).
     model: the original exact `delaystab.kernel.model.Model` (before any reduction).
     io: (E, C) exact, for an L2-gain certificate of x' = ... + E w, z = C x: E = C = I for a
-        system, and for the disagreement dynamics E = (W^T W)^{-1} W^T, C = W, so that w is the
-        original forcing d and |z| the size of the disagreement part of the original state.
+        system, and for the disagreement dynamics E = P (the first m rows of [W C]^{-1}; that
+        is (W^T W)^{-1} W^T when W is orthogonal to C), C = W, so that w is the original
+        forcing d and z = W y the disagreement part of the original state.
         For a model with a reference forcing (a tracking claim) E is a tuple of (s_m, E_m),
         one per forcing term of ``model.forcing`` (input delays s_m [s]):
         x' = ... + sum_m E_m w(t - s_m) with E_m = F_m (or (W^T W)^{-1} W^T F_m), w = q_d.
@@ -145,9 +146,12 @@ def consensus_basis(A, Bs) -> fmpq_mat:
 
 def reduce(model, W: np.ndarray, name: str = "", cls=CertSystem) -> CertSystem:
     """The disagreement dynamics of ``model`` in the basis W (exact Fractions, n x m), after
-    proving exactly: W has full column rank m = n - dim C, C^T W = 0 (so W spans the
-    orthogonal complement of C), and W and C are invariant under A and every B_k. Raises
-    ValueError naming the first condition that fails."""
+    proving exactly: W has full column rank m = n - dim C, W and C are complementary
+    ([W C] is invertible: C^T W = 0 for the orthogonal complement, or an oblique one, e.g.
+    the kernel of the left null vectors of A + sum B_k for a directed graph), and W and C
+    are invariant under A and every B_k. Then x = W y + C a with y = P x, P the first m rows
+    of [W C]^{-1}, and y obeys an autonomous DDE. Raises ValueError naming the first
+    condition that fails."""
     mats = [model.A] + [B for _, B, _ in model.delays]
     C = consensus_basis(model.A, [B for _, B, _ in model.delays])
     Wq = fmpq_of(W)
@@ -157,8 +161,14 @@ def reduce(model, W: np.ndarray, name: str = "", cls=CertSystem) -> CertSystem:
     if m == 0 or Wq.rank() != m or m != n - C.ncols():
         raise ValueError(f"the basis W is not of full column rank {n - C.ncols()} "
                          f"(n - dim ker(A + sum B_k))")
-    if C.transpose() * Wq != fmpq_mat(C.ncols(), m):
-        raise ValueError("W is not orthogonal to the consensus subspace")
+    WC = fmpq_mat(n, n)
+    for i in range(n):
+        for j in range(m):
+            WC[i, j] = Wq[i, j]
+        for j in range(C.ncols()):
+            WC[i, m + j] = C[i, j]
+    if WC.rank() != n:
+        raise ValueError("W and the consensus subspace are not complementary")
     G = Wq.transpose() * Wq
     reduced = []
     for k, M in enumerate(mats):
@@ -168,7 +178,11 @@ def reduce(model, W: np.ndarray, name: str = "", cls=CertSystem) -> CertSystem:
             raise ValueError(f"{'A' if k == 0 else f'B_{k}'} does not leave W and the consensus "
                              "subspace invariant: the disagreement is not an autonomous DDE")
         reduced.append(fractions_from_fmpq(R))
-    E = G.solve(Wq.transpose())
+    inverse = WC.inv()
+    E = fmpq_mat(m, n)                   # P: the y-coordinates of x = W y + C a
+    for i in range(m):
+        for j in range(n):
+            E[i, j] = inverse[i, j]
     if model.forcing:
         E = tuple((s, fractions_from_fmpq(E * fmpq_of(F))) for s, F in model.forcing)
     else:

@@ -28,7 +28,7 @@ from .search import (Attempt, Certifier, rational_up, check_sound, float_down, f
                      fmt_up, largest, rational)
 from .system import CertSystem, to_fraction
 
-__all__ = ["search_window", "time_varying_rows", "rate_bound", "l2_gain", "best_decay",
+__all__ = ["search_window", "time_varying_rows", "rate_bound", "l2_gain", "io_gain", "best_decay",
            "decay_delay", "delay_independent_row", "explicit_consensus", "exact_rate", "linear"]
 
 #: Relative tolerance of the decay-rate searches (each attempt compiles a new problem).
@@ -142,20 +142,17 @@ def l2_gain(system, method, order, solver, exact: float | None = None) -> Row:
     """A certified bound gamma on the L2 gain from d to the state (or the disagreement) at the
     nominal delays, beside the exact peak gain of `delaystab.frequency.peak_gain`: the
     criterion's ``l2`` program, its gain g = gamma^2 minimised (`Certifier`'s ``gain``
-    objective). A system whose input is the reference (``cert_system(dde, reference=True)``:
-    the tracking gain from q_d) needs ``exact``, the exact gain of the original system from
-    q_d to the same output (`delaystab.frequency.peak_gain(dde, input="reference")`)."""
-    from ..frequency import peak_gain
+    objective). A system whose input is the reference (``cert_system(dde, reference=True)``)
+    bounds the tracking gain from q_d. ``exact``: the exact gain of the same input and
+    output (default `io_gain`)."""
     t0 = time.perf_counter()
     reference = isinstance(system.io[0], tuple)
-    if reference and exact is None:
-        raise ValueError("the tracking gain's row needs the exact gain from q_d")
     params = {"l2": True} | ({} if order is None else {"order": order})
     used = "clarabel" if solver == "auto" else solver        # a gain needs accuracy
     cert = Certifier(system, builder(method), 1, used, params, objective="gain")
     a = cert.attempt([Fraction(1)])
     if exact is None:
-        exact = peak_gain(linear(system)).value
+        exact = io_gain(system)
     if not a.verified:
         why = ("the proof failed" if a.failed else f"solver: {a.status}")
         return Row(method, order, ClaimKind.L2_GAIN, None, time.perf_counter() - t0, cert.solves,
@@ -265,6 +262,29 @@ def decay_delay(system, method, order, alpha, cap, solver, rtol) -> Row:
                f"largest delay with a certified decay rate{_of(system)} "
                f"{fmt_down(Fraction(alpha))} 1/s (exact rate there "
                f"{rate:.6g} 1/s)", decay=alpha)
+
+
+def io_gain(system: CertSystem) -> float:
+    """The exact L2 gain of the certified input-output pair of ``system`` (`CertSystem.io`:
+    x' = ... + sum_m E_m w(t - s_m), z = C x), at its nominal delays: in coordinates u = R x
+    of C = Q R (|z| = |u|), the peak gain of the u-system with the forcing R E_m
+    (`delaystab.frequency.peak_gain`; inf when not asymptotically stable)."""
+    from ..dde import DelayTerm, ForcingTerm, LinearDDE
+    from ..delay import Delay
+    from ..frequency import peak_gain
+    E = system.io[0]
+    inputs = E if isinstance(E, tuple) else ((Fraction(0), E),)
+    C = np.asarray(system.io[1], dtype=object).astype(float)
+    _, R = np.linalg.qr(C)
+    Ri = np.linalg.inv(R)
+    u = LinearDDE(A=R @ system.A_float @ Ri,
+                  terms=tuple(DelayTerm(R @ B @ Ri, Delay(float(c)))
+                              for B, c in zip(system.Bs_float, system.delays)),
+                  forcing=tuple(ForcingTerm(R @ np.asarray(M, dtype=object).astype(float),
+                                            None if s == 0 else Delay(float(s)))
+                                for s, M in inputs),
+                  consensus_basis=np.zeros((system.n, 0)))
+    return peak_gain(u, input="reference", output="state").value
 
 
 def linear(system: CertSystem):

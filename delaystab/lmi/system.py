@@ -115,9 +115,9 @@ def cert_system(dde, reference: bool = False) -> CertSystem:
     if C.ncols() == model.n:
         raise CertificationError("A + sum B_k = 0: the consensus subspace is the whole state "
                                  "space, so there is no disagreement to certify")
-    W = rational_nullspace(C.transpose())
     mats = [fmpq_of(model.A)] + [fmpq_of(B) for B in Bs]
-    if not all(in_span(M * C, C) and in_span(M * W, W) for M in mats):
+    W = _invariant_complement(C, mats)
+    if W is None:
         raise CertificationError(
             "the system has a consensus mode (A + sum B_k singular) but does not decouple: "
             "its disagreement dynamics are not an autonomous DDE, so no reduced certificate "
@@ -126,6 +126,27 @@ def cert_system(dde, reference: bool = False) -> CertSystem:
         return reduce(model, fractions_from_fmpq(W), dde.name, CertSystem)
     except ValueError as err:
         raise CertificationError(f"internal: the exact reduction failed ({err})") from None
+
+
+def _invariant_complement(C, mats):
+    """A rational basis of a complement of the consensus subspace C invariant (with C) under
+    every matrix: the orthogonal complement when it is invariant (undirected graphs, the
+    regular ones of the cross-coupled scheme), else the kernel of the left null vectors N of
+    A + sum B_k (N^T M in the span of N^T for every M: a directed graph's self-delayed
+    coupling, whose Laplacian's left null vector weights the agents); None when neither."""
+    if not all(in_span(M * C, C) for M in mats):
+        return None
+    W = rational_nullspace(C.transpose())
+    if all(in_span(M * W, W) for M in mats):
+        return W
+    S = mats[0]
+    for M in mats[1:]:
+        S = S + M
+    N = rational_nullspace(S.transpose())            # left null vectors: N^T S = 0
+    W = rational_nullspace(N.transpose())
+    if W.ncols() + C.ncols() != S.nrows() or not all(in_span(M * W, W) for M in mats):
+        return None
+    return W
 
 
 def consensus_block(system: CertSystem):

@@ -517,13 +517,11 @@ def _tracking_rows(source, method, order, solver):
     """The L2-gain rows from the reference q_d on ``cert_system(source, reference=True)``:
     the Lyapunov-Krasovskii bound (`l2_gain`) and the frequency cover within a slack of the
     exact gain (`delaystab.lmi.frequency_bound`), beside the exact gain."""
-    from ..frequency import peak_gain
+    from .claims import io_gain
     from .frequency_bound import frequency_gain
     if isinstance(source, CertSystem):
         raise SpecError("a tracking-gain row needs the derived system (its reference forcing)")
     system = cert_system(source, reference=True)
-    num = source.numeric() if hasattr(source, "numeric") else source
-    out = "disagreement" if system.reduction == "disagreement" else "state"
-    exact = peak_gain(num, input="reference", output=out).value
+    exact = io_gain(system)
     return [l2_gain(system, method, order, solver, exact=exact),
             frequency_gain(system, exact, method, order, solver)]

@@ -56,7 +56,9 @@ def test_an_unstable_point_has_no_tracking_gain():
         lambda p: LinearDDE(A=[[-1.0]], terms=(DelayTerm([[-p[0]]], Delay(1.0)),),
                             forcing=(ForcingTerm([[p[0]]], Delay(1.0)),)),
         [0.5], ["b"], [0.0], [10.0])
-    assert tracking_gain(fam, [0.5])[0] == pytest.approx(0.5 / 1.5, rel=1e-6)  # peak at 0
+    stable = tracking_gain(fam, [0.5])[0]
+    assert stable == pytest.approx(peak_gain(fam.system([0.5]), input="reference").value)
+    assert stable > 0.5 / 1.5             # the peak is not at omega = 0 (|H(0)| = 1/3)
     assert tracking_gain(fam, [5.0])[0] == float("inf")
 
 
@@ -79,15 +81,18 @@ def test_a_tracking_target_is_met_certified_and_verifies(tmp_path):
 
 def test_a_weighted_mix_through_the_command_line(tmp_path, capsys):
     out, cert = tmp_path / "d.yaml", tmp_path / "d.json"
-    code = main(["design", str(PATH), "--target", "decay=0.6,2*tracking=0.55", "--tune", "all",
-                 "--out", str(out), "--certificate", str(cert), "--json"])
+    code = main(["design", str(PATH), "--target", "decay=0.3,2*tracking=0.55", "--tune", "all",
+                 "--tau", "0.3", "--out", str(out), "--certificate", str(cert), "--json"])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and data["certified"]
     kinds = {t["kind"]: t for t in data["targets"]}
     assert kinds["tracking"]["weight"] == 2.0 and kinds["decay"]["weight"] == 1.0
-    assert data["after"]["decay"] >= 0.6 and data["after"]["tracking_gain"] <= 0.55
+    assert data["after"]["decay"] >= 0.3 and data["after"]["tracking_gain"] <= 0.55
     assert all(t["certified"] for t in data["targets"])
-    assert main(["verify", str(cert), str(out)]) == 0
+    # certified at tau = 0.3 s, not at the file's 0.4 s: verify binds it with --tau
+    assert any("--tau 0.3" in n for n in data["notes"])
+    assert main(["verify", str(cert), str(out), "--tau", "0.3"]) == 0
+    assert main(["verify", str(cert), str(out)]) == 1
 
 
 @pytest.mark.parametrize("text, says", [

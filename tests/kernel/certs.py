@@ -84,6 +84,15 @@ def make(examples):
     out["consensus"] = _one(r, lambda r: r.kind == "point")
     r = certify(delaystab.derive(delaystab.loads(STAR)), methods=[("jensen", None)], kinds=("point",))
     out["explicit"] = _one(r, lambda r: r.method == "consensus-explicit")
+    # a directed, unbalanced self-delayed coupling x' = -L x(t - tau): the invariant
+    # complement of the consensus subspace is oblique (the kernel of L's left null vector)
+    L = [[0.5, 0.0, -0.5], [-1.0, 1.0, 0.0], [-1.0, -2.0, 3.0]]
+    directed = delaystab.LinearDDE.from_matrices([[0.0] * 3] * 3,
+                                                 [([[-v for v in row] for row in L], 0.2)])
+    r = certify(directed, methods=[("jensen", None)], kinds=("point",), l2=True)
+    out["consensus-oblique"] = _one(r, lambda r: r.kind == "point" and r.decay is None
+                                    and not r.certificate.extra.get("l2"))
+    out["l2-oblique"] = _one(r, lambda r: r.certificate.extra.get("l2"))
     r = certify(delaystab.derive(delaystab.loads(PAIR)), methods=[("jensen", None)], kinds=(),
                 l2="reference")
     out["tracking-lmi"] = _one(r, lambda r: "frequencies" not in r.certificate.extra)

@@ -96,6 +96,22 @@ def _assert_true(result, data):
     if th["decay"] is not None:
         assert _abscissa(lin, [t * Fraction(th["factors"][1]) for t in taus]) <= \
             -float(Fraction(th["decay"])) + 1e-9, th
+    if th["l2_gain"] is not None and th["subject"] == "consensus" and "reduction" in data:
+        # the disagreement z = W y of x = W y + c (y = P x, P the first rows of [W C]^-1):
+        # no frequency may have sigma_max(W Delta_W(j w)^-1 P) above the claimed gamma
+        m = result.model
+        s = reduce(m, matrix(data["reduction"]["W"], "W"))
+        E = s.io[0] if not isinstance(s.io[0], tuple) else None
+        if E is not None:
+            W, P = s.io[1].astype(float), E.astype(float)
+            A, Bs = s.A.astype(float), [B.astype(float) for B in s.Bs]
+            taus = [float(t) * float(Fraction(th["factors"][1])) for t, _, _ in m.delays]
+            worst = 0.0
+            for w in np.concatenate([[0.0], np.geomspace(1e-3, 1e3, 3000)]):
+                D = 1j * w * np.eye(len(A)) - A - sum(B * np.exp(-1j * w * t)
+                                                      for B, t in zip(Bs, taus))
+                worst = max(worst, np.linalg.svd(W @ np.linalg.solve(D, P), compute_uv=False)[0])
+            assert float(Fraction(th["l2_gain"])) >= worst * (1 - 1e-9), th
     if th["l2_gain"] is not None and th["subject"] == "stability":
         if result.model.forcing:          # a tracking claim: the gain from q_d
             lin = delaystab.LinearDDE(A=lin.A, terms=lin.terms, forcing=tuple(
@@ -110,7 +126,7 @@ def _assert_true(result, data):
 LABELS_OF_CERTIFICATES = ["range", "point", "interval", "tv-one-sided", "tv-two-sided",
                           "tv-any-rate", "several", "delay-independent", "decay", "l2",
                           "consensus", "explicit", "scalar-point", "tracking-lmi",
-                          "tracking-frequency"]
+                          "tracking-frequency", "consensus-oblique", "l2-oblique"]
 
 # --- mutations ------------------------------------------------------------------------------
 
