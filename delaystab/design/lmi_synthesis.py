@@ -165,7 +165,8 @@ class _Lmi:
     p fixed (slacks free) or step (b) with the slacks fixed (p free). ``solve(h, alpha)``
     -> the solution's p, slacks or None when infeasible."""
 
-    def __init__(self, data: _Data, step: str, kind: str, criterion: str, lower, upper):
+    def __init__(self, data: _Data, step: str, kind: str, criterion: str, lower, upper,
+                 p0=None):
         import cvxpy as cp
         self.cp, self.data, self.step, self.kind = cp, data, step, kind
         n, K, c = data.n, data.K, data.c
@@ -244,10 +245,15 @@ class _Lmi:
             cons.append(self.M0 << -EPS * np.eye(N))
         self.P = P
         self.prob = cp.Problem(cp.Minimize(0), cons)
+        self.pull = None
+        if step == "b" and data.m:      # the gains closest to p0 (each relative to its range)
+            width = np.where(np.isfinite(upper - lower) & (upper > lower), upper - lower, 1.0)
+            self.pull = cp.Problem(cp.Minimize(cp.norm((self.pv - p0) / width)), cons)
         self.check = [P] + S + R
 
-    def solve(self, h, alpha, p=None, slacks=None, solver="CLARABEL"):
+    def solve(self, h, alpha, p=None, slacks=None, solver="CLARABEL", pull=False):
         cp, data = self.cp, self.data
+        prob = self.pull if pull and self.pull is not None else self.prob
         hk = [ck * h for ck in data.c]
         self.h.value, self.h2.value = h, h * h
         if self.step == "a":
@@ -266,12 +272,14 @@ class _Lmi:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")      # "inaccurate": rejected below anyway
-                self.prob.solve(solver=solver)
+                prob.solve(solver=solver)
         except (KeyboardInterrupt, SystemExit):
             raise
         except BaseException:     # cvxpy's SolverError, or a panic of Clarabel's Rust core
             return None
-        if self.prob.status != cp.OPTIMAL:
+        if pull and prob.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+            return np.asarray(self.pv.value, dtype=float), slacks   # on the LMI's boundary:
+        if prob.status != cp.OPTIMAL:                               # the caller confirms
             return None
         # the float check: what the solver returned must satisfy the strict inequalities
         mats = [self.M] + ([self.M0] if self.kind == "margin" else [])
@@ -307,7 +315,7 @@ def _bisect(test, lo, hi, rtol, lo_ok):
 
 def synthesize(family: AffineFamily, kind: str, goal: float, at: float | None = None, *,
                p0, max_iter: int = 10, solver: str = "CLARABEL", criterion: str = "wirtinger",
-               rtol: float = 1e-3) -> LmiSynthesis:
+               rtol: float = 1e-3, pull: bool = True) -> LmiSynthesis:
     """LMI-based synthesis of the gains p of ``family`` (module docstring).
 
     kind: ``"margin"``: maximise h [s], the largest delay of the family's ray (every delay
@@ -317,6 +325,10 @@ def synthesize(family: AffineFamily, kind: str, goal: float, at: float | None = 
     p0: the starting gains (clipped to the box); step (a) at p0 gives the first slacks, so
         p0 must already satisfy the LMI at some value (status says when not).
     criterion: ``"wirtinger"`` (default) or ``"jensen"``.
+    pull: once step (b) reaches the goal, take among the gains that reach it (with those
+        slacks) the ones closest to p0 (Euclidean, each gain relative to its range; as
+        `delaystab.design`'s pull), not whatever the bisection's feasibility solve gave.
+    rtol: relative resolution of the bisections and of "no progress".
     The returned ``lmi_value`` is the solver's float value, unproven (re-certify).
     """
     t0 = time.perf_counter()
@@ -335,7 +347,7 @@ def synthesize(family: AffineFamily, kind: str, goal: float, at: float | None = 
         if not at > 0:
             raise ValueError(f"'at' must be a positive delay, got {at!r}")
     step_a = _Lmi(data, "a", kind, criterion, family.lower, family.upper)
-    step_b = _Lmi(data, "b", kind, criterion, family.lower, family.upper)
+    step_b = _Lmi(data, "b", kind, criterion, family.lower, family.upper, p)
 
     def run(lmi, lo, lo_ok, **kw):
         if kind == "margin":
@@ -371,18 +383,23 @@ def synthesize(family: AffineFamily, kind: str, goal: float, at: float | None = 
             it -= 1
             break
         vb, sb = run(step_b, value, (p, slacks), slacks=slacks)
+        value_b = value
         if vb is not None and vb > value:
-            q = family.clip(sb[0])
-            ok = step_a.solve(*((vb, 0.0) if kind == "margin" else (at, vb)), p=q,
-                              solver=solver)      # the value is step (a)'s, at the gains kept
-            if ok is not None:
-                p, slacks, value_b = q, ok[1], vb
-            else:
-                value_b = value
-        else:
-            value_b = value
-        va, sa = run(step_a, value_b, (p, slacks), p=p)
-        slacks = sa[1]
+            tries = [sb[0]]
+            if vb >= goal and pull:        # at the goal: the gains closest to p0, or nearer
+                sp = step_b.solve(*((goal, 0.0) if kind == "margin" else (at, goal)),
+                                  slacks=slacks, solver=solver, pull=True)
+                if sp is not None:         # (convex: the mixtures are feasible in (b) too)
+                    tries = [sp[0] + w * (sb[0] - sp[0]) for w in (0.0, 0.1, 0.5)] + tries
+            for q in tries:                # the value is step (a)'s, at the gains kept
+                q = family.clip(q)
+                ok = step_a.solve(*((vb, 0.0) if kind == "margin" else (at, vb)), p=q,
+                                  solver=solver)
+                if ok is not None:
+                    p, slacks, value_b = q, ok[1], vb
+                    break
+        va, sa = (value_b, None) if value_b >= goal else run(step_a, value_b, (p, slacks), p=p)
+        slacks = slacks if sa is None else sa[1]
         new = max(value, va)
         history.append(new)
         if new - value <= rtol * max(abs(value), 1e-12):
