@@ -121,6 +121,25 @@ def test_a_consensus_family_that_does_not_decouple_is_refused():
         synthesize(fam, "margin", 1.0, p0=[1.0, 2.0])
 
 
+def test_other_consensus_families_are_refused():
+    """A cross-coupled triangle with one shared weight w: 1-perp is invariant (the graph is
+    regular), but the consensus block -2w + 2w e^{-s tau} has roots besides 0; and a
+    family whose kernel of A(p) + B(p) = u v(p)^T turns with p."""
+    Adj = np.ones((3, 3)) - np.eye(3)
+    Z = np.zeros((3, 3))
+    tri = AffineFamily(A0=Z, A=(-2 * np.eye(3),), B0=(Z,), B=((Adj,),), taus=(0.5,),
+                       lower=[0.1], upper=[5], names=("w",), consensus_dimension=1)
+    with pytest.raises(ValueError, match="consensus block"):
+        synthesize(tri, "margin", 1.0, p0=[1.0])
+    u, v0, v1 = np.array([[-1.0], [-1.0]]), np.array([[1.0, 0.0]]), np.array([[0.0, 1.0]])
+    B0 = -0.1 * np.eye(2)
+    turning = AffineFamily(A0=u @ v0 - B0, A=(u @ v1,), B0=(B0,), B=((np.zeros((2, 2)),),),
+                           taus=(0.5,), lower=[0.0], upper=[2.0], names=("p",),
+                           consensus_dimension=1)
+    with pytest.raises(ValueError, match="changes with p"):
+        synthesize(turning, "margin", 1.0, p0=[0.5])
+
+
 def test_bad_arguments():
     fam = scalar(0.5, 1.0, 3.0)
     with pytest.raises(ValueError, match="kind"):
