@@ -57,6 +57,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -78,8 +79,7 @@ class LmiSynthesis:
         of the ray, every delay in (0, h]) or the decay rate alpha [1/s] at ``at``; None if
         the LMI is infeasible at every value tried.
     history: lmi_value at p0, then after each outer iteration (never decreasing).
-    iterations: outer iterations (a)+(b) done.
-    seconds: wall time.
+    iterations: outer iterations (a)+(b) done; seconds: wall time [s].
     status: why it stopped (text).
     """
 
@@ -268,7 +268,6 @@ class _Lmi:
             for k, t in enumerate(hk):
                 self.P2e[k].value, self.P3e[k].value = math.exp(alpha * t) * P2, \
                     math.exp(alpha * t) * P3
-        import warnings
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")      # "inaccurate": rejected below anyway
@@ -342,38 +341,25 @@ def synthesize(family: AffineFamily, kind: str, goal: float, at: float | None = 
         raise ValueError("'at' is for a decay target (a margin is over every delay up to h)")
     p = family.clip(np.asarray(p0, dtype=float))
     data = _Data(family, p)
-    if kind == "decay":
-        at = float(max(family.taus) if at is None else at)
-        if not at > 0:
-            raise ValueError(f"'at' must be a positive delay, got {at!r}")
+    at = float(max(family.taus) if at is None else at) if kind == "decay" else None
+    if kind == "decay" and not at > 0:
+        raise ValueError(f"'at' must be a positive delay, got {at!r}")
     step_a = _Lmi(data, "a", kind, criterion, family.lower, family.upper)
     step_b = _Lmi(data, "b", kind, criterion, family.lower, family.upper, p)
 
-    def run(lmi, lo, lo_ok, **kw):
-        if kind == "margin":
-            return _bisect(lambda h: lmi.solve(h, 0.0, solver=solver, **kw), lo, goal, rtol,
-                           lo_ok)
-        return _bisect(lambda a: lmi.solve(at, a, solver=solver, **kw), lo, goal, rtol, lo_ok)
+    def run(lmi, lo, lo_ok, **kw):        # bisection on h (margin) or alpha (decay)
+        return _bisect(lambda v: lmi.solve(*((v, 0.0) if kind == "margin" else (at, v)),
+                                           solver=solver, **kw), lo, goal, rtol, lo_ok)
 
-    # the first value: at p0 from a small start (margin) or a feasible rate (decay)
-    if kind == "margin":
-        first = (0.0, None)
-        for h in (1e-3 * goal, 1e-6 * goal):
-            sol = step_a.solve(h, 0.0, p=p, solver=solver)
-            if sol is not None:
-                first = (h, sol)
-                break
-    else:
-        first = (None, None)
-        for a in (0.0, -0.1 * goal, -goal, -10 * goal, -100 * goal):
-            sol = step_a.solve(at, a, p=p, solver=solver)
-            if sol is not None:
-                first = (a, sol)
-                break
+    # the first value at p0: a small delay (margin) or a low enough rate (decay)
+    starts = (1e-3 * goal, 1e-6 * goal) if kind == "margin" else \
+        (0.0, -0.1 * goal, -goal, -10 * goal, -100 * goal)
+    first = next(((v, sol) for v in starts for sol in [step_a.solve(
+        *((v, 0.0) if kind == "margin" else (at, v)), p=p, solver=solver)] if sol), (0, None))
     if first[1] is None:
-        return LmiSynthesis(p, None, (), 0, time.perf_counter() - t0,
-                            "the LMI is infeasible at p0 (the slacks need a start): try "
-                            "another p0", kind, goal, at, criterion)
+        return LmiSynthesis(p, None, (), 0, time.perf_counter() - t0, "the LMI is infeasible "
+                            "at p0 (the slacks need a start): try another p0", kind, goal, at,
+                            criterion)
     value, sol = run(step_a, first[0], first[1], p=p)
     slacks = sol[1]
     history, status, it = [value], f"max_iter {max_iter} reached", 0
@@ -408,7 +394,6 @@ def synthesize(family: AffineFamily, kind: str, goal: float, at: float | None = 
             break
         value = new
     else:
-        if value >= goal:
-            status = "goal reached"
+        status = "goal reached" if value >= goal else status
     return LmiSynthesis(np.asarray(p, dtype=float), float(value), tuple(history), it,
                         time.perf_counter() - t0, status, kind, goal, at, criterion)

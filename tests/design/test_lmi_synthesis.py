@@ -140,6 +140,14 @@ def test_other_consensus_families_are_refused():
         synthesize(turning, "margin", 1.0, p0=[0.5])
 
 
+def test_gains_unstable_at_p0_give_no_start():
+    """x' = 0.5 x - b x(t - tau), b <= 0.3: unstable without delay, no LMI at p0."""
+    fam = AffineFamily(A0=[[0.5]], A=(np.zeros((1, 1)),), B0=(np.zeros((1, 1)),),
+                       B=((-np.eye(1),),), taus=(1.0,), lower=[0.1], upper=[0.3], names=("b",))
+    r = synthesize(fam, "margin", 1.0, p0=[0.2])
+    assert r.lmi_value is None and "infeasible at p0" in r.status and r.iterations == 0
+
+
 def test_bad_arguments():
     fam = scalar(0.5, 1.0, 3.0)
     with pytest.raises(ValueError, match="kind"):
