@@ -54,6 +54,17 @@ def check_common(r: LmiSynthesis, fam):
     assert r.lmi_value == h[-1]
 
 
+def test_the_analysis_lmi_gives_the_literature_values():
+    """Gu, Kharitonov & Chen's benchmark (p. 192; no gains): the largest delay of the
+    Jensen LMI is 4.472 s and of the Wirtinger LMI 6.059 s (Seuret & Gouaisbaut 2013,
+    Table 1), the exact margin 6.1725 s; the range constraint M(0) < 0 costs nothing."""
+    fam = AffineFamily(A0=[[-2, 0], [0, -0.9]], A=(), B0=([[-1, 0], [-1, -1]],), B=(),
+                       taus=(1.0,), lower=[], upper=[], names=())
+    for criterion, value in (("jensen", 4.472), ("wirtinger", 6.059)):
+        r = synthesize(fam, "margin", 7.0, p0=[], criterion=criterion, rtol=1e-4)
+        assert r.lmi_value == pytest.approx(value, rel=3e-4), (criterion, r)
+
+
 def test_margin_scalar_sound_and_near_the_closed_form():
     """b in [1, 3], a = 0.5: the margin arccos(-a/b) / sqrt(b^2 - a^2) is largest at b = 1
     (2.4183 s); the goal 5 s is out of reach, so the synthesis maximises."""
