@@ -15,6 +15,15 @@ certification) / design), the solver's unproven LMI value, and whether certify's
 (`delaystab.lmi.table.certify` on the designed file, exactly as design() does) certifies
 each result. A family the LMI synthesis refuses (a consensus mode that does not decouple)
 is printed as refused, with the reason. Not a test: nothing fails on a slow machine.
+
+Measured 2026-12-22 (2-core machine shared with other jobs; all five problems, 3 min 13 s):
+the exact quantity LMI / design 1.140, 1.014, 1.030, 1.008 on problems 0-3 (both certified
+on all four; the LMI's gains a little further from the file's: objective 0.000205 vs
+0.000174, 0.00172 vs 0.000992, 8.55e-05 vs 7.72e-05, 0.000725 vs 0.000707); time (LMI +
+certification) / design 0.17, 0.20, 0.52, 8.27 (problem 3: 9 states, two delays, a 54-row
+Wirtinger LMI, about 5 s per Clarabel solve); problem 4 (the cross-coupled star) refused:
+its disagreement does not decouple. ``--criterion jensen`` is faster (the ring: 6.7 s) but
+more conservative (problem 1: decay 0.436 after 10 iterations, not certified for 0.5).
 """
 
 from __future__ import annotations
