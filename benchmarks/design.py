@@ -1,11 +1,12 @@
-"""`delaystab design` against a grid search over the same gains, on five design problems.
+"""`delaystab design` against a grid search over the same gains, on seven design problems
+(margin, decay, tracking targets and a weighted mix).
 
     python benchmarks/design.py [--grid 64]
 
 For each problem: the time to a certified design (`delaystab.design.design`, the certificate
 included) and the objective it reaches, against a grid search that evaluates the same
-objective (the target's shortfall plus the pull towards the file's gains,
-`delaystab.design._objective`) at about ``--grid`` points of the same box (an equal number
+objective (the targets' weighted shortfalls plus the pull towards the file's gains,
+`delaystab.design.targets.objective`) at about ``--grid`` points of the same box (an equal number
 of values per gain, log-spaced), measured in the same run: the ratio of the objectives
 (grid / design; > 1: the design is better) and of the times (grid / design; the grid's time
 excludes certification, which the design's includes). Also: whether the designed file's
@@ -32,17 +33,20 @@ PROBLEMS = [
     ("examples/self_delayed_ring.yaml", "margin=0.6", "weights"),
     ("examples/mixed_weights_pinned.yaml", "decay=0.3", "all"),
     ("examples/cross_coupled_star.yaml", "decay=1.2", "weights"),
+    ("examples/mixed_weights_pinned.yaml", "tracking=1.1", "all"),
+    ("tests/data/design_cross_path.yaml", "decay=0.3,2*tracking=0.55", "all"),
 ]
 
 
 def grid_search(path, target, tune, points):
     """The best of the design's own objective over a log-spaced grid of the box."""
     from delaystab import spec as specs
-    from delaystab.design import _objective, parse_target
+    from delaystab.design import PULL, RAISE
     from delaystab.design.family import AffineFamily
     from delaystab.design.gains import apply, bounds, tunable
+    from delaystab.design.targets import objective, parse_targets
     from delaystab.symbolic.error_dde import derive
-    kind, goal = parse_target(target)
+    targets = parse_targets(target)
     net = specs.load(path)
     gains = tunable(net, "all" if tune == "all" else tune, 10.0)
     p0 = np.array([g.value for g in gains])
@@ -51,7 +55,7 @@ def grid_search(path, target, tune, points):
     family = AffineFamily.from_function(lambda p: derive(apply(net, gains, p)).numeric(), p0,
                                         tuple(g.name for g in gains), lower, upper,
                                         consensus_dimension=base.consensus_dimension)
-    f = _objective(family, kind, goal * 1.02, max(base.taus), p0)
+    f = objective(family, tuple(t.raised(RAISE[0]) for t in targets), max(base.taus), p0, PULL)
     per = max(2, int(round(points ** (1 / len(gains)))))
     axes = [np.geomspace(lo, hi, per) for lo, hi in zip(lower, upper)]
     t0 = time.perf_counter()
@@ -78,7 +82,7 @@ def main() -> None:
         t_design = time.perf_counter() - t0
         designed, cert = work / "d.yaml", work / "d.json"
         designed.write_text(r.text)
-        write_bundle(r.certify_result, cert)
+        write_bundle(r.certify_results, cert)
         verified = verify_bundle(cert, designed).ok
         g_best, t_grid, n_grid, f = grid_search(path, target, tune, args.grid)
         f_design = f(np.array([a for _, _, a in r.gains]))[0]

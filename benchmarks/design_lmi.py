@@ -1,8 +1,8 @@
 """The nonsmooth spectral design against the LMI-based synthesis, on design.py's problems.
 
-    python benchmarks/design_lmi.py [--problems 0 2] [--max-iter 10] [--criterion wirtinger]
+    python benchmarks/design_lmi.py [--problems 0 2]
 
-For each problem of `benchmarks/design.py` (``PROBLEMS``, index 0-4): `delaystab.design.
+For each margin or decay problem of `benchmarks/design.py` (``PROBLEMS``, index 0-4): `delaystab.design.
 design` (BFGS with gradient sampling on the exact margin / decay, certification included)
 and `delaystab.design.lmi_synthesis.synthesize` (descriptor Wirtinger LMI, alternating
 slacks and gains) on the same `AffineFamily`, from the same file gains, for the same aim
@@ -48,54 +48,39 @@ def problems():
     return mod.PROBLEMS
 
 
-def lmi_design(path, target, tune, max_iter, criterion):
-    """The LMI synthesis on design()'s family, the gains written and certified as design()
-    writes and certifies them. -> dict."""
+def lmi_design(path, target, tune):
+    """`delaystab.design.design` with ``method="lmi"`` (the synthesis's gains written into the
+    file and certified as the nonsmooth design's are), and the design's own objective on
+    the same family (to compare both results with). -> dict."""
     from delaystab import spec as specs
-    from delaystab.design import (RAISE, _certified, _designed_yaml, _lambda, _measure,
-                                  _objective, _rounded, parse_target)
+    from delaystab.design import PULL, RAISE, design
     from delaystab.design.family import AffineFamily
     from delaystab.design.gains import apply, bounds, tunable
-    from delaystab.design.lmi_synthesis import synthesize
-    from delaystab.lmi.table import certify
+    from delaystab.design.targets import objective, parse_targets
+    from delaystab.errors import SpecError
     from delaystab.symbolic.error_dde import derive
     t0 = time.perf_counter()
-    kind, goal = parse_target(target)
-    text = Path(path).read_text(encoding="utf-8")
-    net = specs.loads(text, file=str(path))
+    targets = parse_targets(target)
+    net = specs.load(path)
     gains = tunable(net, tune, 10.0)
     base = derive(net).numeric()
-    at = scale = max(base.taus)
-    p0 = np.array([g.value for g in gains])
-    lower, upper = bounds(gains)
-    p0 = np.clip(p0, lower, upper)
+    p0 = np.clip(np.array([g.value for g in gains]), *bounds(gains))
     family = AffineFamily.from_function(lambda p: derive(apply(net, gains, p)).numeric(), p0,
-                                        tuple(g.name for g in gains), lower, upper,
-                                        consensus_dimension=base.consensus_dimension,
-                                        name=net.name)
-    aim = goal * RAISE[0]
-    f = _objective(family, kind, aim, at, p0)
+                                        tuple(g.name for g in gains), *bounds(gains),
+                                        consensus_dimension=base.consensus_dimension)
+    f = objective(family, tuple(t.raised(RAISE[0]) for t in targets), max(base.taus), p0, PULL)
     out = {"f_design": lambda p: f(np.asarray(p, dtype=float))[0]}
     try:
-        r = synthesize(family, kind, aim, None if kind == "margin" else at, p0=p0,
-                       max_iter=max_iter, criterion=criterion)
-    except ValueError as e:
+        r = design(path, target, tune=tune, method="lmi")
+    except SpecError as e:
         out.update(refused=str(e), seconds=time.perf_counter() - t0)
         return out
-    t_syn = time.perf_counter() - t0
-    p = np.clip(_rounded(r.p), lower, upper)
-    lam = _lambda(net, tune, kind, aim, 10.0, [])
-    data = _designed_yaml(text, str(path), gains, p, lam)
-    designed = specs.loads(data, file=str(path))
-    checked = designed if kind == "margin" or abs(at - scale) <= 1e-12 * scale \
-        else specs.at_factor(designed, at / scale)
-    cert = certify(derive(checked), decay=goal if kind == "decay" else None,
-                   tau_max=None if kind == "decay" else max(10.0, 2 * goal))
-    certified, by, value = _certified(cert, kind, goal, at)
-    after = _measure(kind, at, goal, derive(designed).numeric())
-    out.update(p=p, lmi=r, seconds_synth=t_syn, seconds=time.perf_counter() - t0,
-               certified=certified, certified_by=by, certified_value=value,
-               q=after["delay_margin" if kind == "margin" else "decay"], f=f(p)[0])
+    kind = targets[0].kind
+    p = np.array([a for _, _, a in r.gains])
+    out.update(p=p, history=r.history[-1], notes=r.notes, seconds_synth=r.extra["optimisation_seconds"],
+               seconds=time.perf_counter() - t0, certified=r.certified,
+               certified_by=r.certified_by, certified_value=r.certified_value,
+               q=r.after["delay_margin" if kind == "margin" else "decay"], f=f(p)[0])
     return out
 
 
@@ -105,11 +90,11 @@ def main() -> None:
     from delaystab.design import design
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--problems", type=int, nargs="*", help="indices into design.py's PROBLEMS")
-    ap.add_argument("--max-iter", type=int, default=10)
-    ap.add_argument("--criterion", default="wirtinger", choices=("wirtinger", "jensen"))
     args = ap.parse_args()
+    # the synthesis designs for one margin or decay target: the tracking ones are skipped
     probs = problems()
-    chosen = range(len(probs)) if args.problems is None else args.problems
+    chosen = [i for i in (range(len(probs)) if args.problems is None else args.problems)
+              if probs[i][1].partition("=")[0] in ("margin", "decay") and "," not in probs[i][1]]
     print(f"{'problem':<44} {'q design':>9} {'q lmi':>9} {'q ratio':>7} {'f design':>9} "
           f"{'f lmi':>9} {'design s':>8} {'lmi s':>7} {'+cert s':>7} {'t ratio':>7} "
           f"{'lmi value':>9} {'iters':>5} {'cert design':>11} {'cert lmi':>8}", flush=True)
@@ -121,7 +106,7 @@ def main() -> None:
         d = design(path, target, tune=tune)
         t_design = time.perf_counter() - t0
         q_d = d.after["delay_margin" if kind == "margin" else "decay"]
-        L = lmi_design(path, target, tune, args.max_iter, args.criterion)
+        L = lmi_design(path, target, tune)
         f_d = L["f_design"]([a for _, _, a in d.gains])
         name = f"{i} {Path(rel).stem} {target} --tune {tune}"
         if "refused" in L:
@@ -130,14 +115,15 @@ def main() -> None:
                   f"{str(d.certified):>11} {'refused':>8}", flush=True)
             print(f"  > refused: {L['refused']}", flush=True)
             continue
-        r = L["lmi"]
+        h = L["history"]
         ratio = L["q"] / q_d if q_d not in (0, math.inf) else math.nan
         print(f"{name:<44} {q_d:>9.4g} {L['q']:>9.4g} {ratio:>7.3f} {f_d:>9.3g} "
               f"{L['f']:>9.3g} {t_design:>8.1f} {L['seconds_synth']:>7.2f} "
               f"{L['seconds']:>7.1f} {L['seconds'] / t_design:>7.2f} "
-              f"{(r.lmi_value if r.lmi_value is not None else math.nan):>9.4g} "
-              f"{r.iterations:>5} {str(d.certified):>11} {str(L['certified']):>8}", flush=True)
-        print(f"  > lmi: {r.status}; history {[round(v, 4) for v in r.history]}; gains "
+              f"{h[-1]:>9.4g} {len(h) - 1:>5} {str(d.certified):>11} "
+              f"{str(L['certified']):>8}", flush=True)
+        print(f"  > lmi: {'; '.join(L['notes']) or 'goal reached'}; LMI value per iteration "
+              f"{[round(v, 4) for v in h]}; gains "
               f"{np.round(L['p'], 4).tolist()}; certified by {L['certified_by']} "
               f"({L['certified_value']}); design: gains "
               f"{[round(a, 4) for _, _, a in d.gains]}, certified by {d.certified_by} "

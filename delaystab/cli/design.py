@@ -36,6 +36,10 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                                              "(default: the file's largest delay)")
     p.add_argument("--tune", default="weights", choices=("weights", "pinning", "lambda", "all"),
                    help="what to tune (default: weights)")
+    p.add_argument("--method", default="nonsmooth", choices=("nonsmooth", "lmi"),
+                   help="nonsmooth optimisation of the exact quantities (default), or the LMI "
+                        "synthesis (descriptor Wirtinger criterion, slacks and gains "
+                        "alternated; one margin or decay target)")
     p.add_argument("--max-gain", type=float, default=10.0,
                    help="the bound on every gain's largest eigenvalue (default 10)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter values")
@@ -52,7 +56,8 @@ def run(args) -> int:
     bar = progress(args, "design")
     try:
         result = design(args.file, args.target, tau=args.tau, tune=args.tune,
-                        max_gain=args.max_gain, values=values(args.set), progress=bar)
+                        max_gain=args.max_gain, values=values(args.set), progress=bar,
+                        method=args.method)
     finally:
         closing(bar)
     if args.out:

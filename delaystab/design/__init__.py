@@ -90,6 +90,7 @@ class DesignResult:
                          "certified_value": self.certified_value,
                          "history": [list(h) for h in self.history], "rounds": self.rounds,
                          "notes": list(self.notes), "seconds": self.seconds,
+                         "method": self.extra.get("method", "nonsmooth"),
                          "designed_sha256": None if self.text is None else
                          hashlib.sha256(self.text.encode()).hexdigest()})
 
@@ -111,9 +112,11 @@ class DesignResult:
                              f"{_fmt(self.after.get(key)):>12}")
         for name, b, a in self.gains:
             lines.append(f"  {name:<24} {_fmt(b):>12} {_fmt(a):>12}")
+        what = ("the LMI value per outer iteration" if self.extra.get("method") == "lmi"
+                else "the objective per iteration")
         lines.append(f"  optimisation: {sum(len(h) - 1 for h in self.history)} iterations in "
-                     f"{self.rounds} round{'s' if self.rounds != 1 else ''} (the objective per "
-                     "iteration: --json's history)")
+                     f"{self.rounds} round{'s' if self.rounds != 1 else ''} ({what}: "
+                     "--json's history)")
         for n in self.notes:
             lines.append(f"  note: {n}")
         for t in self.targets:
@@ -155,7 +158,7 @@ def parse_target(text: str) -> tuple[str, float]:
 
 def design(source, target: str = "margin=1", *, tau: float | None = None,
            tune: str = "weights", max_gain: float = 10.0, values: dict | None = None,
-           max_iter: int = 60, progress=None) -> DesignResult:
+           max_iter: int = 60, progress=None, method: str = "nonsmooth") -> DesignResult:
     """Design the gains of a network file for ``target`` (module docstring;
     `delaystab.design.targets`).
 
@@ -166,6 +169,9 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
     tune: ``weights`` | ``pinning`` | ``lambda`` | ``all``.
     max_gain: the bound on every gain (its matrix's largest eigenvalue).
     values: the file's parameters (``--set``).
+    method: ``nonsmooth`` (the exact quantities, module docstring) or ``lmi`` (the LMI
+        synthesis of `delaystab.design.lmi_synthesis`, for one margin or decay target; its
+        history is the solver's LMI value per outer iteration).
     """
     from .. import spec as specs
     from ..network import Network
@@ -175,6 +181,11 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
     t0 = time.perf_counter()
     targets = parse_targets(target)
     kinds = {t.kind for t in targets}
+    if method not in ("nonsmooth", "lmi"):
+        raise SpecError(f"unknown {method!r}: nonsmooth or lmi", key="--method")
+    if method == "lmi" and (len(targets) != 1 or kinds == {"tracking"}):
+        raise SpecError("the LMI synthesis designs for one margin or decay target",
+                        key="--method")
     path = Path(source)
     text = path.read_text(encoding="utf-8")
     net = specs.with_values(specs.loads(text, file=str(path)), values or {})
@@ -223,11 +234,15 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
     before = measure(targets, at, base, scale)
     history, rounds, p = [], 0, p0.copy()
     raise_by = {t.kind: RAISE[0] for t in targets}
+    optimising = 0.0                   # [s] in the optimiser (the rest: certify, measures)
     status = {}
     data = text
     for rounds in range(1, ROUNDS + 1):
         aims = tuple(t.raised(raise_by[t.kind]) for t in targets)
-        if family is not None:
+        t_opt = time.perf_counter()
+        if family is not None and method == "lmi":
+            p = _lmi_gains(family, aims[0], at, p, notes, history)
+        elif family is not None:
             result = minimize(objective(family, aims, at, p0, PULL), p, lower, upper,
                               max_iter=max_iter)
             history.append(tuple(float(v) for v in result.history))
@@ -237,6 +252,7 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
                                   lower, upper, max_iter=max_iter)
                 history.append(tuple(float(v) for v in result.history))
             p = np.clip(_rounded(result.p), lower, upper)
+        optimising += time.perf_counter() - t_opt
         decay_aim = next((a.goal for a in aims if a.kind == "decay"), None)
         lam = _lambda(net, tune, decay_aim, max_gain, notes)
         # the designed file is the one source: what is certified is what it says
@@ -305,7 +321,8 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
         history=tuple(history), rounds=rounds, network=designed,
         certify_result=results[0] if results else None, notes=tuple(notes),
         seconds=time.perf_counter() - t0, text=data, targets=rows,
-        certify_results=tuple(results))
+        certify_results=tuple(results),
+        extra={"method": method, "optimisation_seconds": optimising})
 
 
 #: the weight of the pull towards the file's gains (relative to the targets' shortfalls)
@@ -315,6 +332,21 @@ PULL = 1e-2
 def _objective(family, kind, aim, at, p0, pull=PULL):
     """The objective of one target (`delaystab.design.targets.objective`)."""
     return objective(family, (Target(kind, aim),), at, p0, pull)
+
+
+def _lmi_gains(family, aim, at, p, notes, history):
+    """The gains of the LMI synthesis for ``aim`` (rounded into the box); its LMI values
+    per outer iteration go to ``history``, its status to ``notes`` when it falls short."""
+    from .lmi_synthesis import synthesize
+    try:
+        synth = synthesize(family, aim.kind, aim.goal, at if aim.kind == "decay" else None,
+                           p0=p)
+    except ValueError as err:
+        raise SpecError(f"the LMI synthesis does not apply: {err}", key="--method") from None
+    history.append(tuple(float(v) for v in synth.history))
+    if synth.lmi_value is None or synth.lmi_value < aim.goal:
+        notes.append(f"the LMI synthesis reached {synth.lmi_value} only ({synth.status})")
+    return np.clip(_rounded(synth.p), family.lower, family.upper)
 
 
 def _certify(designed, targets, at, scale):

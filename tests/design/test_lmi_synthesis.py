@@ -165,3 +165,23 @@ def test_bad_arguments():
         synthesize(fam, "gain", 1.0, p0=[2.0])
     with pytest.raises(ValueError, match="decay target"):
         synthesize(fam, "margin", 1.0, 0.5, p0=[2.0])
+
+
+def test_design_through_the_lmi_method(tmp_path, capsys):
+    """``delaystab design --method lmi``: the synthesis's gains, certified on the designed
+    file; refused for a tracking target or a mix."""
+    import json
+
+    from conftest import DATA
+    from delaystab.cli import main
+    out, cert = tmp_path / "d.yaml", tmp_path / "d.json"
+    path = DATA / "design_pinned_path.yaml"
+    assert main(["design", str(path), "--target", "margin=0.8", "--tune", "all", "--method",
+                 "lmi", "--out", str(out), "--certificate", str(cert), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["method"] == "lmi" and data["certified"] and data["after"]["delay_margin"] >= 0.8
+    assert main(["verify", str(cert), str(out)]) == 0
+    for target in ("tracking=1", "margin=0.8,decay=0.2"):
+        assert main(["design", str(DATA / "design_cross_path.yaml"), "--target", target,
+                     "--method", "lmi"]) == 2
+        assert "one margin or decay target" in capsys.readouterr().err
