@@ -88,7 +88,9 @@ def frequency_gain(system, exact: float, method: str, order, solver: str,
         return Row(method, order, ClaimKind.L2_GAIN, None, time.perf_counter() - t0,
                    cert.solves, "no frequency-domain L2 bound: the exact gain is infinite")
     for slack in SLACKS:
-        gamma = _up(exact * (1 + slack))
+        # a zero gain (the reference does not reach the output, e.g. a regular graph's
+        # uniform forcing, which lies in the consensus subspace): any gamma > 0 is proven
+        gamma = _up(exact * (1 + slack)) if exact > 0 else Fraction(1, 10**9)
         freqs = cover(system, gamma)
         if freqs is None:
             continue

@@ -78,12 +78,15 @@ def test_the_tracking_rows_bracket_the_exact_gain():
 
 
 def test_a_consensus_system_bounds_its_disagreement():
+    # a regular graph's reference forcing is the same for every agent: it lies in the
+    # consensus subspace, so the disagreement's tracking gain is exactly 0
     dde = delaystab.derive(delaystab.loads(RING))
     rows = _rows(RING)
     exact = peak_gain(dde.numeric(), input="reference", output="disagreement").value
+    assert exact < 1e-12
     assert rows and all(r.certificate is not None for r in rows)
+    assert min(r.certificate.extra["gamma"] for r in rows) <= 1e-6
     for r in rows:
-        assert r.certificate.extra["gamma"] >= exact * (1 - 1e-12)
         assert "disagreement" in r.note
         data = r.certificate.to_json()
         assert check(data).proven and data["theorem"]["subject"] == "consensus"
