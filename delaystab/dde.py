@@ -99,7 +99,10 @@ class LinearDDE:
     forcing: d(t) = sum F q_d(t - tau) (`ForcingTerm`; empty when there is no reference).
     consensus_basis: N x c orthonormal basis of ker(A + sum B_k); computed (SVD, relative
         tolerance `KERNEL_RTOL`) when not given.
-    disagreement_basis: N x (N - c) orthonormal basis of its orthogonal complement.
+    disagreement_basis: N x (N - c) orthonormal basis of the disagreement subspace: the
+        orthogonal complement of the consensus subspace when A + sum B_k is symmetric, else
+        range(A + sum B_k) (the kernel of the left null vectors' transpose; an oblique
+        complement, as for a directed network). Coordinates: `disagreement_coordinates`.
     consensus_invariant, disagreement_invariant: whether each subspace is invariant under A
         and every B_k; computed numerically when not given (networks pass exact values).
     state_labels, name: for display.
@@ -158,7 +161,12 @@ class LinearDDE:
             C = np.array(self.consensus_basis, dtype=float).reshape(N, -1)
         C.setflags(write=False)
         set_(self, "consensus_basis", C)
-        if self.disagreement_basis is None:
+        if self.disagreement_basis is None and C.shape[1] and \
+                not np.array_equal(self.coupling_sum, self.coupling_sum.T):
+            # non-symmetric (a directed network, a raw system): the complement the dynamics
+            # can leave invariant is range(A + sum B_k) = ker Y^T, Y the left null vectors
+            U = np.linalg.svd(self.coupling_sum)[0][:, :N - C.shape[1]].copy()
+        elif self.disagreement_basis is None:
             U = scipy.linalg.null_space(C.T) if C.shape[1] else np.eye(N)
         else:
             U = np.array(self.disagreement_basis, dtype=float).reshape(N, -1)
@@ -216,29 +224,47 @@ class LinearDDE:
         into those of `reduced` and those of the consensus block."""
         return bool(self.consensus_invariant and self.disagreement_invariant)
 
+    @cached_property
+    def disagreement_coordinates(self) -> np.ndarray:
+        """Y ((N - c) x N) with x = C a + U y  =>  y = Y x, i.e. the last N - c rows of
+        [C U]^-1: U^T itself when U is orthogonal to C (the symmetric case); for an oblique
+        U, Y x = 0 exactly on the consensus subspace. y = Y x measures the disagreement."""
+        C, U = self.consensus_basis, self.disagreement_basis
+        if C.shape[1] == 0 or U.shape[1] == 0 or \
+                np.linalg.norm(U.T @ C, 2) <= INVARIANCE_RTOL:
+            Y = U.T.copy()
+        else:
+            Y = np.linalg.inv(np.hstack([C, U]))[C.shape[1]:].copy()
+        Y.setflags(write=False)
+        return Y
+
     def _numeric_invariance(self) -> tuple[bool, bool]:
         C, U = self.consensus_basis, self.disagreement_basis
         if C.shape[1] == 0 or U.shape[1] == 0:
             return True, True
+        Yu = self.disagreement_coordinates                       # annihilates C
+        Yc = C.T if np.linalg.norm(U.T @ C, 2) <= INVARIANCE_RTOL else \
+            np.linalg.inv(np.hstack([C, U]))[:C.shape[1]]       # annihilates U
         cons = disc = True
         for M in (self.A,) + self.Bs:
             tol = INVARIANCE_RTOL * max(1.0, np.linalg.norm(M, 2))
-            cons = cons and np.linalg.norm(U.T @ M @ C, 2) <= tol
-            disc = disc and np.linalg.norm(C.T @ M @ U, 2) <= tol
+            cons = cons and np.linalg.norm(Yu @ M @ C, 2) <= tol
+            disc = disc and np.linalg.norm(Yc @ M @ U, 2) <= tol
         return bool(cons), bool(disc)
 
     # ------------------------------------------------------------------ transforms
     def reduced(self) -> "LinearDDE":
-        """The disagreement dynamics y = U^T x: y' = U^T A U y + sum U^T B_k U y(t - tau_k)
-        + U^T d(t), exact when the system `decouples` (`SpecError` otherwise)."""
+        """The disagreement dynamics y = Y x (Y = `disagreement_coordinates`, U^T in the
+        symmetric case): y' = Y A U y + sum Y B_k U y(t - tau_k) + Y d(t), exact when the
+        system `decouples` (`SpecError` otherwise)."""
         if not self.decouples:
             raise SpecError("the disagreement subspace is not invariant under A and every "
                             "B_k: the reduced system would be wrong; analyse the full system")
-        U = self.disagreement_basis
+        U, Y = self.disagreement_basis, self.disagreement_coordinates
         return LinearDDE(
-            A=U.T @ self.A @ U,
-            terms=tuple(DelayTerm(U.T @ t.B @ U, t.delay) for t in self.terms),
-            forcing=tuple(ForcingTerm(U.T @ f.F, f.delay) for f in self.forcing),
+            A=Y @ self.A @ U,
+            terms=tuple(DelayTerm(Y @ t.B @ U, t.delay) for t in self.terms),
+            forcing=tuple(ForcingTerm(Y @ f.F, f.delay) for f in self.forcing),
             consensus_basis=np.zeros((U.shape[1], 0)),
             name=f"{self.name} (disagreement)" if self.name else "disagreement")
 

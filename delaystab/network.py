@@ -2,10 +2,15 @@
 
 The seed (section 3) couples agents i and j through symmetric positive-definite n x n
 matrices Lambda_ij = Lambda_ji (eq. 8); a pinned agent also compares itself with the
-reference through a gain K_i. This module holds that data (`Network`, `Edge`) and the
-matrices built from it: the matrix-weighted Laplacian L = sum over edges of
-(e_i - e_j)(e_i - e_j)^T (x) Lambda_ij, the connected components, and the consensus
-subspace, i.e. the kernel of L + blockdiag(K_i).
+reference through a gain K_i. A *directed* edge (issue 18) gives one direction only:
+agent i uses agent j's delayed position with Lambda_ij = W and Lambda_ji = 0, so the
+coupling need not be symmetric. This module holds that data (`Network`, `Edge`) and the
+matrices built from it: the matrix-weighted Laplacian L, block (i, i) = sum_j Lambda_ij,
+block (i, j) = -Lambda_ij (non-symmetric for a directed graph), the weakly connected
+components, the directed spanning tree test (`spanning_tree_roots`), and the consensus
+subspace, i.e. the kernel of L + blockdiag(K_i); its companion, the disagreement subspace,
+is the range of L + K (the kernel of the left null vectors' transpose: the complement that
+the dynamics leave invariant, orthogonal only for a symmetric L + K).
 
 States are ordered agent-major, then joint (agent ``agents[0]`` joints 1..n first).
 """
@@ -29,14 +34,17 @@ SCHEMES = ("cross-coupled", "self-delayed")
 
 @dataclass(frozen=True)
 class Edge:
-    """An undirected link between two agents.
+    """A link between two agents: undirected (``between:``, both use each other) or
+    directed (``from: Rj, to: Ri``: only Ri uses Rj's delayed position).
 
     Attributes
     ----------
-    between: the two agents' names.
-    weight: Lambda_ij = Lambda_ji, an n x n symmetric positive-definite sympy matrix.
+    between: the two agents' names; for a directed edge (from, to), the sender first.
+    weight: an n x n symmetric positive-definite sympy matrix: Lambda_ij = Lambda_ji for an
+        undirected edge, Lambda_ij (i = to, j = from) alone for a directed one.
     delay: the link's delay (its own ``tau`` or the file's default).
     key, line: where the edge is in its file (for messages).
+    directed: True for a ``from``/``to`` edge.
     """
 
     between: tuple[str, str]
@@ -44,15 +52,24 @@ class Edge:
     delay: Delay
     key: str = ""
     line: int | None = None
+    directed: bool = False
 
     @property
     def label(self) -> str:
-        return f"{self.between[0]}-{self.between[1]}"
+        return f"{self.between[0]}{'->' if self.directed else '-'}{self.between[1]}"
+
+    @property
+    def uses(self) -> tuple[tuple[str, str], ...]:
+        """The ordered pairs (i, j) 'agent i uses agent j's position' this edge gives:
+        both directions for an undirected edge, (to, from) for a directed one."""
+        a, b = self.between
+        return ((b, a),) if self.directed else ((a, b), (b, a))
 
 
 @dataclass(frozen=True)
 class Network:
-    """p agents with ``dof`` joints each, coupled by undirected edges (seed section 3).
+    """p agents with ``dof`` joints each, coupled by undirected or directed edges (seed
+    section 3; directed edges: issue 18).
 
     Built by `delaystab.spec.load`; the fields are validated there. ``setup`` is what the
     simulator runs (its sections of the file: robot, controller, reference, initial state,
@@ -95,19 +112,20 @@ class Network:
                 return gain
         return None
 
+    @property
+    def directed(self) -> bool:
+        """Whether some edge is directed (the coupling may then be non-symmetric)."""
+        return any(e.directed for e in self.edges)
+
     def neighbours(self, agent: str) -> list[tuple[str, Edge]]:
-        """The agents linked to ``agent``, with the edge that links them, in edge order."""
-        out = []
-        for edge in self.edges:
-            i, j = edge.between
-            if i == agent:
-                out.append((j, edge))
-            elif j == agent:
-                out.append((i, edge))
-        return out
+        """The agents whose positions ``agent`` uses (Lambda_{agent, j} != 0), with the edge
+        that gives each, in edge order: both ends of an undirected edge, the sender of a
+        directed edge to ``agent``."""
+        return [(j, edge) for edge in self.edges for i, j in edge.uses if i == agent]
 
     def components(self) -> tuple[tuple[str, ...], ...]:
-        """Connected components, each in the order of ``agents``, ordered by first agent."""
+        """Weakly connected components (edge directions ignored), each in the order of
+        ``agents``, ordered by first agent."""
         parent = {a: a for a in self.agents}
 
         def root(a):
@@ -139,17 +157,44 @@ class Network:
 
 def laplacian(network: Network) -> sp.ImmutableMatrix:
     """The matrix-weighted Laplacian L (pn x pn): block (i, i) = sum_j Lambda_ij,
-    block (i, j) = -Lambda_ij for every edge, regardless of the edges' delays."""
+    block (i, j) = -Lambda_ij for every pair 'i uses j' (`Edge.uses`), regardless of the
+    edges' delays. Symmetric when every edge is undirected."""
     n = network.dof
     L = sp.zeros(network.n_states, network.n_states)
     for edge in network.edges:
-        i, j = (network.index(a) * n for a in edge.between)
-        W = edge.weight
-        L[i:i + n, i:i + n] += W
-        L[j:j + n, j:j + n] += W
-        L[i:i + n, j:j + n] -= W
-        L[j:j + n, i:i + n] -= W
+        for a, b in edge.uses:
+            i, j = network.index(a) * n, network.index(b) * n
+            L[i:i + n, i:i + n] += edge.weight
+            L[i:i + n, j:j + n] -= edge.weight
     return sp.ImmutableMatrix(L)
+
+
+def spanning_tree_roots(network: Network) -> tuple[str, ...] | None:
+    """The possible roots of a directed spanning tree of the graph 'j -> i when i uses j'
+    (every agent reachable from the root), or None when it has none.
+
+    With pinning (the reference as a virtual agent 0 -> i for every pinned i), the
+    question is whether every agent is reachable from the reference; then the result is
+    the pinned agents when so (a pinned network has no consensus mode: it tracks q_d),
+    None otherwise. For an undirected graph this is connectedness."""
+    listeners: dict[str, set[str]] = {a: set() for a in network.agents}
+    for edge in network.edges:
+        for i, j in edge.uses:
+            listeners[j].add(i)
+
+    def reach(start) -> set[str]:
+        seen, todo = set(start), list(start)
+        while todo:
+            for b in listeners[todo.pop()] - seen:
+                seen.add(b)
+                todo.append(b)
+        return seen
+    everyone = set(network.agents)
+    if network.pinning:
+        pinned = tuple(a for a, _ in network.pinning)
+        return pinned if reach(pinned) == everyone else None
+    roots = tuple(a for a in network.agents if reach([a]) == everyone)
+    return roots or None
 
 
 def pinning_matrix(network: Network) -> sp.ImmutableMatrix:
@@ -172,6 +217,11 @@ def consensus_components(network: Network) -> tuple[tuple[str, ...], ...]:
 def consensus_basis(network: Network) -> sp.ImmutableMatrix:
     """An orthonormal basis (pn x c) of ker(L + K), the consensus subspace.
 
+    Directed graphs: ker(L + K) depends on the weights where an agent hears several
+    roots, so it is computed exactly (sympy nullspace, Gram-Schmidt); with a directed
+    spanning tree and no pinning it is 1_p (x) I_n / sqrt(p) (scalar or diagonal weights),
+    without one it is larger (one block of n per closed strongly connected class).
+    Undirected graphs:
     With every Lambda_ij and K_i positive definite, x^T (L + K) x = sum over edges of
     (x_i - x_j)^T Lambda_ij (x_i - x_j) + sum_i x_i^T K_i x_i vanishes exactly when x is
     constant on each component and zero on components with a pinned agent. So the basis
@@ -179,6 +229,8 @@ def consensus_basis(network: Network) -> sp.ImmutableMatrix:
     (ordered by component, then joint). This is structural: it holds for any valid weights.
     """
     n = network.dof
+    if network.directed:
+        return _exact_kernel(laplacian(network) + pinning_matrix(network))
     cols = []
     for comp in consensus_components(network):
         scale = 1 / sp.sqrt(len(comp))
@@ -192,11 +244,40 @@ def consensus_basis(network: Network) -> sp.ImmutableMatrix:
     return sp.ImmutableMatrix(sp.Matrix.hstack(*cols))
 
 
+def _exact_kernel(M: sp.MatrixBase) -> sp.ImmutableMatrix:
+    """An orthonormal basis (columns) of ker M, exactly (sympy)."""
+    vectors = sp.Matrix(M).nullspace()
+    if not vectors:
+        return sp.ImmutableMatrix(sp.zeros(M.shape[0], 0))
+    vectors = sp.GramSchmidt(vectors, orthonormal=True)
+    return sp.ImmutableMatrix(sp.Matrix.hstack(*[v.applyfunc(sp.radsimp) for v in vectors]))
+
+
+def left_kernel(network: Network) -> sp.ImmutableMatrix:
+    """A basis (columns) of the left null space of L + K, exactly: V with V^T (L + K) = 0.
+    Its orthogonal complement, the range of L + K, is the disagreement subspace invariant
+    under the dynamics (for a symmetric L + K: the complement of the consensus subspace)."""
+    M = (laplacian(network) + pinning_matrix(network)).T
+    vectors = sp.Matrix(M).nullspace()
+    if not vectors:
+        return sp.ImmutableMatrix(sp.zeros(M.shape[0], 0))
+    return sp.ImmutableMatrix(sp.Matrix.hstack(*vectors))
+
+
 def disagreement_basis(network: Network) -> np.ndarray:
-    """An orthonormal basis (pn x (pn - c)) of the orthogonal complement of the consensus
-    subspace: Helmert contrasts within each unpinned component, (x) I_n, and every state of
-    the pinned components. Columns ordered by component, contrast, joint."""
+    """An orthonormal basis (pn x (pn - c)) of the disagreement subspace, range(L + K).
+
+    Undirected graphs: the orthogonal complement of the consensus subspace, as Helmert
+    contrasts within each unpinned component, (x) I_n, and every state of the pinned
+    components; columns ordered by component, contrast, joint. Directed graphs: the first
+    pn - c left singular vectors of L + K (numeric; c = dim ker(L + K), exact), an oblique
+    complement of the consensus subspace in general."""
     n = network.dof
+    if network.directed:
+        M = np.array((laplacian(network) + pinning_matrix(network)).tolist(), dtype=float)
+        c = consensus_basis(network).shape[1]
+        U = np.linalg.svd(M)[0] if M.size else np.zeros((0, 0))
+        return np.ascontiguousarray(U[:, :M.shape[0] - c])
     N = network.n_states
     free = set(consensus_components(network))
     cols = []

@@ -24,7 +24,7 @@ import sympy as sp
 from . import expression, spec_simulation
 from .delay import Delay, format_value
 from .errors import SpecError
-from .network import SCHEMES, Edge, Network
+from .network import SCHEMES, Edge, Network, spanning_tree_roots
 from .raw_system import RawSystem
 from .spec_reader import Reader as _Reader
 from .spec_reader import show as _show
@@ -138,30 +138,22 @@ def _network(r: "_Reader", data) -> Network:
         edges_raw = []
     edges_raw = r.sequence(edges_raw, "coupling.edges", coupling.line_of("edges"))
     edges: list[Edge] = []
-    seen: dict[frozenset, str] = {}
+    seen: dict[tuple[str, str], str] = {}
     for k, item in enumerate(edges_raw):
         key = f"coupling.edges[{k}]"
         line = edges_raw.line_of(k)
         item = r.mapping(item, key, line)
-        r.keys(item, key, ("between", "weight", "tau"), required=("between", "weight"))
-        pair = r.sequence(item["between"], key + ".between", item.line_of("between"))
-        if len(pair) != 2:
-            r.fail(key + ".between", f"an edge joins exactly two agents, got {len(pair)}",
-                   item.line_of("between"))
-        pair = tuple(str(a) if isinstance(a, (str, int)) and not isinstance(a, bool) else a
-                     for a in pair)
-        for a in pair:
-            if a not in agents:
-                r.fail(key + ".between", f"unknown agent {_show(a)} (agents: "
-                       + ", ".join(agents) + ")", item.line_of("between"))
-        if pair[0] == pair[1]:
-            r.fail(key + ".between", f"a self-loop ({pair[0]} to itself): an edge joins two "
-                   "different agents", item.line_of("between"))
-        if frozenset(pair) in seen:
-            r.fail(key + ".between", f"duplicate edge {pair[0]}-{pair[1]} (also "
-                   f"{seen[frozenset(pair)]})", item.line_of("between"))
-        seen[frozenset(pair)] = key
-        label = f"edge {pair[0]}-{pair[1]}"
+        pair, directed = _edge_ends(r, item, key, agents)
+        edge = Edge(pair, sp.ImmutableMatrix([[0]]), Delay(0), key, line, directed)
+        where = key + (".from" if directed else ".between")
+        where_line = item.line_of("from" if directed else "between")
+        for i, j in edge.uses:
+            if (i, j) in seen:
+                r.fail(where, f"duplicate edge: {i} already uses {j} through "
+                       f"{seen[(i, j)]}", where_line)
+        for i, j in edge.uses:
+            seen[(i, j)] = key
+        label = f"edge {edge.label}"
         weight = r.block(item["weight"], key + ".weight", item.line_of("weight"), dof, label)
         if "tau" in item:
             delay = r.delay(item["tau"], key + ".tau", item.line_of("tau"))
@@ -170,7 +162,7 @@ def _network(r: "_Reader", data) -> Network:
         else:
             r.fail("delay", f"missing: {label} ({key}) has no tau of its own and the file "
                    "gives no default delay (delay: {tau: ...})", getattr(data, "line", None))
-        edges.append(Edge(pair, weight, delay, key, line))
+        edges.append(Edge(pair, weight, delay, key, line, directed))
 
     pinning = []
     if coupling.get("pinning") is not None:
@@ -187,13 +179,57 @@ def _network(r: "_Reader", data) -> Network:
     net = Network(name=name, dof=dof, agents=tuple(agents), scheme=scheme, edges=tuple(edges),
                   pinning=tuple(pinning), delay=default_delay, file=r.file)
     net = dataclasses.replace(net, setup=spec_simulation.read(r, data, net))
+    warnings = []
     comps = net.components()
     if len(comps) > 1:
         parts = " | ".join(" ".join(c) for c in comps)
-        warning = (f"{r.file}: coupling.edges: the graph is disconnected ({len(comps)} "
-                   f"components: {parts}); each component is analysed on its own")
-        net = dataclasses.replace(net, warnings=(warning,))
-    return net
+        warnings.append(f"{r.file}: coupling.edges: the graph is disconnected ({len(comps)} "
+                        f"components: {parts}); each component is analysed on its own")
+    if net.directed and spanning_tree_roots(net) is None:
+        warnings.append(f"{r.file}: coupling.edges: " + _no_spanning_tree(net))
+    return dataclasses.replace(net, warnings=tuple(warnings)) if warnings else net
+
+
+def _edge_ends(r: "_Reader", item, key: str, agents: list[str]) -> tuple[tuple, bool]:
+    """The (a, b) of ``between: [a, b]`` or the (from, to) of a directed edge, checked."""
+    if "between" in item and ("from" in item or "to" in item):
+        r.fail(key, "an edge is either undirected (between) or directed (from, to), not both",
+               item.line_of("between"))
+    if "between" in item or not ("from" in item or "to" in item):
+        r.keys(item, key, ("between", "weight", "tau"), required=("between", "weight"))
+        pair = r.sequence(item["between"], key + ".between", item.line_of("between"))
+        if len(pair) != 2:
+            r.fail(key + ".between", f"an edge joins exactly two agents, got {len(pair)}",
+                   item.line_of("between"))
+        names, where, directed = list(pair), [key + ".between"] * 2, False
+        lines = [item.line_of("between")] * 2
+    else:
+        r.keys(item, key, ("from", "to", "weight", "tau"), required=("from", "to", "weight"))
+        names, where, directed = [item["from"], item["to"]], [key + ".from", key + ".to"], True
+        lines = [item.line_of("from"), item.line_of("to")]
+    names = [str(a) if isinstance(a, (str, int)) and not isinstance(a, bool) else a
+             for a in names]
+    for a, at, line in zip(names, where, lines):
+        if a not in agents:
+            r.fail(at, f"unknown agent {_show(a)} (agents: " + ", ".join(agents) + ")", line)
+    if names[0] == names[1]:
+        r.fail(where[0], f"a self-loop ({names[0]} to itself): an edge joins two different "
+               "agents", lines[0])
+    return tuple(names), directed
+
+
+def _no_spanning_tree(net: Network) -> str:
+    """The warning for a directed graph in which no agent (or, pinned, not the reference)
+    reaches every agent."""
+    if net.pinning:
+        return ("not every agent hears the reference, directly or through the agents it "
+                "uses (no directed spanning tree rooted at the pinned agents): tracking "
+                "and consensus are impossible; the analysis is of the system as it is, with "
+                "its zero characteristic root of the unreached agents")
+    return ("the directed graph (j -> i when i uses j) has no directed spanning tree (no "
+            "agent is heard, directly or through others, by all): consensus is impossible; "
+            f"the analysis is of the system as it is, with its zero root of multiplicity "
+            f"more than n = {net.dof}")
 
 
 def _default_delay(r: "_Reader", value, line) -> Delay:

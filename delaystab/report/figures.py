@@ -51,7 +51,9 @@ def network_graph(spec):
 
 def coupling_graph(spec, ax=None):
     """The coupling graph of a `Network`: agents on a circle, edges labelled with their
-    weight and delay, pinned agents ringed. Returns ``ax``."""
+    weight and delay, pinned agents ringed; a directed edge (``from``/``to``) is an arrow
+    from the sender to the agent that uses its position, slightly bent so that two
+    opposite directed edges stay apart. Returns ``ax``."""
     import math
     from ..delay import format_value
     p = len(spec.agents)
@@ -61,7 +63,16 @@ def coupling_graph(spec, ax=None):
     pinned = {a for a, _ in spec.pinning}
     for e in spec.edges:
         (x1, y1), (x2, y2) = pos[e.between[0]], pos[e.between[1]]
-        ax.plot([x1, x2], [y1, y2], color="0.45", lw=1.6, zorder=1)
+        xm, ym = (x1 + x2) / 2, (y1 + y2) / 2
+        if e.directed:
+            bend = 0.15           # matplotlib arc3: control point at the middle + bend (dy, -dx)
+            ax.annotate("", xy=(x2, y2), xytext=(x1, y1), zorder=1,
+                        arrowprops=dict(arrowstyle="-|>", color="0.45", lw=1.6,
+                                        mutation_scale=16, shrinkA=17, shrinkB=17,
+                                        connectionstyle=f"arc3,rad={bend}"))
+            xm, ym = xm + bend / 2 * (y2 - y1), ym - bend / 2 * (x2 - x1)
+        else:
+            ax.plot([x1, x2], [y1, y2], color="0.45", lw=1.6, zorder=1)
         W = e.weight
         n = W.shape[0]
         if all(W[i, j] == 0 for i in range(n) for j in range(n) if i != j) and \
@@ -71,7 +82,7 @@ def coupling_graph(spec, ax=None):
             wtext = "diag(" + ", ".join(format_value(W[i, i]) for i in range(n)) + ")"
         else:
             wtext = "full SPD"
-        ax.text((x1 + x2) / 2, (y1 + y2) / 2, f"{wtext}\ntau {e.delay.label()}", fontsize=7,
+        ax.text(xm, ym, f"{wtext}\ntau {e.delay.label()}", fontsize=7,
                 ha="center", va="center", bbox=dict(boxstyle="round", fc="white", ec="0.8"), zorder=2)
     for a, (x, y) in pos.items():
         ax.scatter([x], [y], s=900, color="tab:blue" if a not in pinned else "tab:orange",

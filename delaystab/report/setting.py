@@ -26,7 +26,7 @@ def setting(spec) -> dict:
     out["agents"] = list(spec.agents)
     out["dof"] = spec.dof
     out["scheme"] = spec.scheme
-    out["edges"] = [{"between": " - ".join(e.between),
+    out["edges"] = [{"between": (" -> " if e.directed else " - ").join(e.between),
                      "weight": _weight_text(e.weight), "delay": e.delay.label()} for e in spec.edges]
     out["pinning"] = [{"agent": a, "gain": _weight_text(K)} for a, K in spec.pinning]
     setup = spec.setup

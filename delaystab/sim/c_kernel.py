@@ -189,7 +189,7 @@ class CKernel:
                ("float64", 19), ("float64", 20), ("float64", 21), ("float64", 22),
                ("float64", 23), ("float64", 24), ("int64", 25), ("int64", 26),
                ("float64", 27), ("float64", 28), ("int8", 29), ("float64", 30), ("int8", 31),
-               ("float64", 32), ("int64", 33), ("int64", 34)]
+               ("float64", 32), ("int64", 33), ("int64", 34), ("int8", 35)]
 
     def __init__(self, path: Path):
         self.path = path

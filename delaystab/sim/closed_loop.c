@@ -56,7 +56,7 @@ static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, 
         }
         for (int64_t e = 0; e < E; e++) {
             int64_t o;
-            if (P->edge_i[e] == i)
+            if (P->edge_i[e] == i && !P->edge_directed[e])
                 o = P->edge_j[e];
             else if (P->edge_j[e] == i)
                 o = P->edge_i[e];
@@ -182,4 +182,5 @@ static void unpack(Params *P, const int64_t *ints, double phi, void **arrays)
     P->arm_par = arrays[q++]; P->umax = arrays[q++]; P->error = arrays[q++];
     P->comm_period = arrays[q++]; P->comm_sampled = arrays[q++]; P->comm_prob = arrays[q++];
     P->comm_seed = arrays[q++]; P->comm_bound = arrays[q++];
+    P->edge_directed = arrays[q++];
 }

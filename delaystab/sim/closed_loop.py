@@ -111,14 +111,14 @@ def closed_loop_thread_local(P):
     (p, n, scheme, law, phi, edge_i, edge_j, W, edge_class, class_rep, needed, varying,
      tau_const, tau_table, dtau_table, pinned, Kpin, lam, K, qd, dqd, ddqd, torque, gain,
      noise_std, noise_seed, model, arm_par, umax, error, comm_period, comm_sampled, comm_prob,
-     comm_seed, comm_bound) = P
+     comm_seed, comm_bound, edge_directed) = P
     return (p, n, scheme, law, phi, edge_i.copy(), edge_j.copy(), W.copy(), edge_class.copy(),
             class_rep.copy(), needed.copy(), varying.copy(), tau_const.copy(), tau_table.copy(),
             dtau_table.copy(), pinned.copy(), Kpin.copy(), lam.copy(), K.copy(), qd.copy(),
             dqd.copy(), ddqd.copy(), torque.copy(), gain.copy(), noise_std.copy(),
             noise_seed.copy(), model.copy(), arm_par.copy(), umax.copy(), error.copy(),
             comm_period.copy(), comm_sampled.copy(), comm_prob.copy(), comm_seed.copy(),
-            comm_bound.copy())
+            comm_bound.copy(), edge_directed.copy())
 
 
 def closed_loop_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, P, vec, mat):
@@ -132,7 +132,7 @@ def closed_loop_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, 
     (p, n, scheme, law, phi, edge_i, edge_j, W, edge_class, class_rep, needed, varying,
      tau_const, tau_table, dtau_table, pinned, Kpin, lam, K, qd, dqd, ddqd, torque, gain,
      noise_std, noise_seed, model, arm_par, umax, error, comm_period, comm_sampled, comm_prob,
-     comm_seed, comm_bound) = P
+     comm_seed, comm_bound, edge_directed) = P
     pn = p * n
     C = class_rep.shape[0]
     tmin = t0 - Lh * h
@@ -172,7 +172,7 @@ def closed_loop_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, 
             z2[m] = 0.0
             dz2[m] = 0.0
         for e in range(edge_i.shape[0]):
-            if edge_i[e] == i:
+            if edge_i[e] == i and not edge_directed[e]:
                 o = edge_j[e]
             elif edge_j[e] == i:
                 o = edge_i[e]
@@ -398,7 +398,8 @@ def integrate(net, setup: Setup, *, taus=None, seeds=None, progress=None) -> int
               W, edge_class, class_rep, needed, varying, tau_const, tau_table, dtau_table, pinned, Kpin,
               np.array(c.lam), np.array(c.K), qd, dqd, ddqd, torque, gain, noise_std,
               noise_seed, np.array([MODELS.index(a.model) for a in arms], dtype=np.int64),
-              np.array([a.parameters for a in arms]), umax, error) + comm
+              np.array([a.parameters for a in arms]), umax, error) + comm + (
+              np.array([e.directed for e in net.edges], dtype=np.bool_),)
     offsets = np.array([setup.initial.offset_of(a, n) for a in net.agents])          # (p, n)
     q0 = qd[2 * grid.history_nodes] + offsets
     dq0 = (np.zeros((p, n)) if setup.initial.velocity == "zero"

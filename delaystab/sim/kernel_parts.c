@@ -54,6 +54,7 @@ typedef struct {
     const int8_t *comm_sampled;
     const double *comm_prob;
     const int64_t *comm_seed, *comm_bound;
+    const int8_t *edge_directed;     /* (E,): 1 for a from/to edge (only edge_j uses edge_i) */
 } Params;
 
 static uint64_t splitmix(uint64_t z)

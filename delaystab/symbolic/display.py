@@ -138,8 +138,7 @@ def text(dde) -> str:
     if dde.consensus is not None:
         c = dde.consensus_dimension
         if c:
-            comps = [" = ".join(f"zeta_{a}" for a in comp)
-                     for comp in _consensus_components(spec)]
+            comps = _consensus_text(spec, dde.consensus)
             lines.append(f"  A + sum B_k is singular: a zero root of multiplicity {c} for every "
                          "delay (the consensus mode)")
             lines.append(f"  consensus subspace (dimension {c}): " + "; ".join(comps))
@@ -153,10 +152,13 @@ def text(dde) -> str:
                 lines.append(f"  {which} invariant under A and every B_k separately: the "
                              "dynamics do not decouple; analyse the full system (no reduction)")
         else:
-            lines.append("  A + sum B_k is nonsingular (every component is pinned): no zero root")
+            lines.append("  A + sum B_k is nonsingular (every " + ("agent hears the reference"
+                         if spec.directed else "component is pinned") + "): no zero root")
         comps = spec.components()
         lines.append(f"  connected components: {len(comps)} (" +
                      " | ".join(" ".join(c) for c in comps) + ")")
+        if spec.directed:
+            lines.append("  directed graph (j -> i when i uses j): " + _tree_text(spec))
     elif not S.free_symbols:
         rank = S.rank()
         if rank < dde.n_states:
@@ -182,6 +184,28 @@ def text(dde) -> str:
 def _consensus_components(spec: Network):
     from ..network import consensus_components
     return consensus_components(spec)
+
+
+def _consensus_text(spec: Network, basis) -> list[str]:
+    """'zeta_a = zeta_b' per unpinned component; for a directed graph only when ker(L + K)
+    is exactly that (else the agents hearing several roots settle on weighted mixtures)."""
+    comps = _consensus_components(spec)
+    if spec.directed and basis.shape[1] != spec.dof * len(comps) or spec.directed and any(
+            len({basis[spec.index(a) * spec.dof + k, col] for a in comp}) > 1
+            for comp in comps for col in range(basis.shape[1]) for k in range(spec.dof)):
+        return ["ker(L + K) (directed graph without a spanning tree: no common value)"]
+    return [" = ".join(f"zeta_{a}" for a in comp) for comp in comps]
+
+
+def _tree_text(spec: Network) -> str:
+    from ..network import spanning_tree_roots
+    roots = spanning_tree_roots(spec)
+    if roots is None:
+        return ("no directed spanning tree" + (" from the reference" if spec.pinning else "")
+                + ": consensus is impossible")
+    if spec.pinning:
+        return "every agent hears the reference (through " + ", ".join(roots) + ")"
+    return "directed spanning tree, rooted at " + ", ".join(roots)
 
 
 def notes(dde) -> list[str]:

@@ -6,7 +6,9 @@ result. With zeta1_i = q_i - q_d (eq. 7), the synchronisation error of agent i i
     cross-coupled (eq. 8):  zeta2_i = sum_j Lambda_ij [q_i(t) - q_j(t - tau_ij)] + K_i zeta1_i
     self-delayed:           zeta2_i = sum_j Lambda_ij [q_i(t - tau_ij) - q_j(t - tau_ij)] + K_i zeta1_i
 
-(K_i is the optional pinning gain). On the sliding surface after the reaching phase the
+(K_i is the optional pinning gain; the sums run over the agents j that agent i uses,
+`Network.neighbours`: for a directed edge j -> i (issue 18) only agent i gets a term, so
+Lambda, L and the derived A, B_k need not be symmetric). On the sliding surface after the reaching phase the
 seed takes eps_i' = 0 (eq. 20 and the line before eq. 24), and since
 eps_i = zeta1_i + int_0^t zeta2_i (eq. 9), eps_i' = zeta1_i' + zeta2_i, so
 
@@ -137,21 +139,28 @@ class ErrorDDE:
         """(consensus subspace invariant, disagreement subspace invariant) under A and every
         B_k separately, decided exactly (networks; None for raw systems).
 
-        With W the 0/1 indicator basis of the consensus subspace and P = W (W^T W)^-1 W^T,
-        span(W) is invariant under M iff (I - P) M W = 0, and its orthogonal complement iff
-        W^T M (I - P) = 0. False means 'not for all parameter values'.
+        With W a basis of the consensus subspace (undirected: its 0/1 indicator basis) and
+        P = W (W^T W)^-1 W^T, span(W) is invariant under M iff (I - P) M W = 0. The
+        disagreement subspace is range(L + K) = ker V^T, V the left null vectors of L + K
+        (V = W for an undirected graph): invariant under M iff V^T M (I - P_V) = 0, with
+        P_V the projector onto span(V). False means 'not for all parameter values'.
         """
         if self.consensus is None:
             return None
         if self.consensus.shape[1] == 0:
             return True, True
-        W = self.consensus.applyfunc(lambda v: sp.Integer(1) if v != 0 else sp.Integer(0))
-        P = W * (W.T * W).inv() * W.T
-        Q = sp.eye(self.n_states) - P
+        W = self.consensus
+        if not self.spec.directed:
+            W = W.applyfunc(lambda v: sp.Integer(1) if v != 0 else sp.Integer(0))
+        V = graph.left_kernel(self.spec) if self.spec.directed else W
+        Q = sp.eye(self.n_states) - W * (W.T * W).inv() * W.T
+        QV = sp.eye(self.n_states) - V * (V.T * V).inv() * V.T
+        zero = (lambda v: sp.simplify(v) == 0) if self.spec.directed else \
+            (lambda v: sp.expand(v) == 0)
         cons = disc = True
         for M in [self.A] + [t.B for t in self.terms]:
-            cons = cons and all(sp.expand(v) == 0 for v in Q * (M * W))
-            disc = disc and all(sp.expand(v) == 0 for v in (W.T * M) * Q)
+            cons = cons and all(zero(v) for v in Q * (M * W))
+            disc = disc and all(zero(v) for v in (V.T * M) * QV)
         return cons, disc
 
     def subs(self, values: dict) -> "ErrorDDE":
