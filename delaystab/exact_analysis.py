@@ -74,6 +74,7 @@ class ExactAnalysis:
     seconds: dict = field(default_factory=dict)
     structure: object | None = None
     loop: dict | None = None
+    consensus_possible: bool = True     # False: a directed graph without a spanning tree
 
     def __repr__(self) -> str:
         taus = ", ".join(_fmt(t, 6) for t in self.nominal_taus) or "none"
@@ -136,7 +137,9 @@ class ExactAnalysis:
 
     def _summary(self) -> str:
         st = self.stability
-        mode = " to consensus" if self.consensus_dimension else ""
+        mode = "" if not self.consensus_dimension else " to consensus" if \
+            self.consensus_possible else (" to the equilibria ker(A + sum B_k) (not "
+                                          "consensus: no directed spanning tree)")
         if st is None:
             return f"no delay: {self.spectrum.verdict}"
         if st.delay_independent:
@@ -169,6 +172,7 @@ class ExactAnalysis:
             "name": self.name,
             "states": self.states,
             "consensus_dimension": self.consensus_dimension,
+            "consensus_possible": self.consensus_possible,
             "nominal_taus": list(self.nominal_taus),
             "time_varying_delays_as_constant": self.time_varying,
             "stable_at_nominal": sp["stable"],
@@ -224,9 +228,13 @@ class ExactAnalysis:
         lines += ["", f"Verdict: {r.summary()}."]
         lines += ["", f"At the delay{'s' if len(r.nominal_taus) > 1 else ''} {taus} s: {sp.verdict}"]
         if sp.zero_roots:
-            lines.append(f"  zero root of multiplicity {sp.zero_roots} (the consensus mode, for every "
+            mode = ("the consensus mode" if r.consensus_possible else
+                    "its equilibria: the directed graph has no spanning tree")
+            lines.append(f"  zero root of multiplicity {sp.zero_roots} ({mode}, for every "
                          f"delay), {'semisimple' if sp.zero_root_semisimple else 'NOT semisimple'}; "
-                         "stability means convergence to the consensus subspace")
+                         "stability means convergence to the " + ("consensus subspace" if
+                                                                 r.consensus_possible else
+                                                                 "subspace ker(A + sum B_k)"))
         lines.append(f"  spectral abscissa {sp.spectral_abscissa:.8g} 1/s"
                      + (" (decay rate of the disagreement)" if sp.zero_roots else ""))
         complete = "" if not math.isfinite(sp.complete_above) else \
@@ -360,6 +368,7 @@ def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
     with threadpool_limits(limits=1, user_api="blas"):
         result = _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
                         structure)
+    result = of_graph(result, getattr(dde, "spec", None))
     if loop is None:
         return result
     from .symbolic.sliding_loop import LAYER, SURFACE, slowest_mode
@@ -369,6 +378,17 @@ def exact(dde: LinearDDE, *, tau: float | None = None, roots: int = 10,
         "slowest_mode": rate, "mode": kind,
         "surface": [r for k, r in modes if k == SURFACE],
         "boundary_layer": [r for k, r in modes if k == LAYER]})
+
+
+def of_graph(result: ExactAnalysis, spec) -> ExactAnalysis:
+    """``result`` with ``consensus_possible`` False when ``spec`` is a directed network
+    without a directed spanning tree (`delaystab.network.spanning_tree_roots`): its zero
+    root is then the system's equilibria, not a consensus mode."""
+    if getattr(spec, "directed", False) and result.consensus_dimension:
+        from .network import spanning_tree_roots
+        if spanning_tree_roots(spec) is None:
+            return dataclasses.replace(result, consensus_possible=False)
+    return result
 
 
 METHODS = ("auto", "sweep", "kronecker")

@@ -138,7 +138,7 @@ def _network(r: "_Reader", data) -> Network:
         edges_raw = []
     edges_raw = r.sequence(edges_raw, "coupling.edges", coupling.line_of("edges"))
     edges: list[Edge] = []
-    seen: dict[tuple[str, str], str] = {}
+    seen: dict[tuple[str, str], tuple[str, bool]] = {}   # (i uses j) -> (key, directed)
     for k, item in enumerate(edges_raw):
         key = f"coupling.edges[{k}]"
         line = edges_raw.line_of(k)
@@ -148,11 +148,14 @@ def _network(r: "_Reader", data) -> Network:
         where = key + (".from" if directed else ".between")
         where_line = item.line_of("from" if directed else "between")
         for i, j in edge.uses:
+            if (i, j) in seen and not directed and not seen[(i, j)][1]:
+                r.fail(where, f"duplicate edge {pair[0]}-{pair[1]} (also {seen[(i, j)][0]})",
+                       where_line)
             if (i, j) in seen:
-                r.fail(where, f"duplicate edge: {i} already uses {j} through "
-                       f"{seen[(i, j)]}", where_line)
+                r.fail(where, f"duplicate edge {edge.label}: {i} already uses {j} through "
+                       f"{seen[(i, j)][0]}", where_line)
         for i, j in edge.uses:
-            seen[(i, j)] = key
+            seen[(i, j)] = (key, directed)
         label = f"edge {edge.label}"
         weight = r.block(item["weight"], key + ".weight", item.line_of("weight"), dof, label)
         if "tau" in item:

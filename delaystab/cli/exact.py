@@ -71,11 +71,13 @@ def run(args) -> int:
         return EXIT_OK if result.ok else EXIT_NEGATIVE
     bar = progress(args, "exact")
     try:
+        from ..exact_analysis import of_graph
         from ..symbolic.sliding_loop import sliding_loop
         result = exact(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max, pade=args.pade,
                        gains=args.gains, method=args.method, check=not args.no_check,
                        progress=bar, structure=not args.no_structure,
                        loop=sliding_loop(symbolic))
+        result = of_graph(result, symbolic.spec)
     finally:
         closing(bar)
     if args.plot:
