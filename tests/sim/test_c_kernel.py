@@ -51,10 +51,10 @@ def assert_agree(c, nb):
 @pytest.mark.parametrize("example", ["paper_three_arms", "dropout_links",
                                      "sampled_communication", "mixed_weights_pinned",
                                      "time_varying_line", "self_delayed_ring",
-                                     "cross_coupled_star"])
+                                     "cross_coupled_star", "directed_cycle", "one_way_star"])
 def test_examples_agree(monkeypatch, example):
     """Measurement gain and noise (Box-Muller on SplitMix64), dropouts (their draws),
-    sampling, pinning, point masses, tau(t), the self-delayed scheme."""
+    sampling, pinning, point masses, tau(t), the self-delayed scheme, directed edges."""
     net, setup = shortened(EXAMPLES / f"{example}.yaml")
     c, nb = both(monkeypatch, net, setup)
     assert c.status.tolist() == [-1]
