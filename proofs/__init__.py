@@ -32,6 +32,7 @@ MODULES = (
     "lyapunov_reaching",                   # [3] eqs. 14-15
     "sliding_reduction",                   # [4] eqs. 24-28
     "sliding_loop",                        # [4b] eqs. 9, 16-20: the loop's modes eq. 24 drops
+    "directed_reduction",                  # [4c] eqs. 7-9, 20, 26 on a directed graph (issue 18)
     "consensus_offset",                    # [5] the consensus mode, eq. 31
     "cross_coupled_delay_independence",    # [6] P = I, Q = D and Krasovskii-LaSalle
     "self_delayed_margin",                 # [6] the contrast: pi / (2 lambda_max(L))

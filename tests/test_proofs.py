@@ -22,6 +22,7 @@ EXPECTED = {
     "lyapunov_reaching": "refuted",
     "sliding_reduction": "corrected",
     "sliding_loop": "corrected",
+    "directed_reduction": "confirmed",
     "consensus_offset": "refuted",
     "cross_coupled_delay_independence": "confirmed",
     "self_delayed_margin": "confirmed",
@@ -58,6 +59,7 @@ def test_proof_derives_its_verdict(name):
 def _wrong_cases():
     from delaystab.proofs import (bounded_forcing as bf, consensus_offset as co,
                                   cross_coupled_delay_independence as cc, equivalent_control as ec,
+                                  directed_reduction as dr,
                                   integral_inequalities as ii, jensen_functional_derivative as jf,
                                   lyapunov_reaching as lr, reciprocally_convex as rc,
                                   reference_bounds as rb,
@@ -138,7 +140,18 @@ def _wrong_cases():
         loop = sl.sliding_loop(dde, controller)
         return dataclasses.replace(loop, Bs=tuple(0 * B for B in loop.Bs))
 
+    def undirected_construction(arcs, p, n, scheme, pinning=()):
+        """Each arc's block at (i, j) and (j, i), as for an undirected edge."""
+        both = list(arcs) + [(j, i, W) for i, j, W in arcs if (j, i, W) not in arcs]
+        return dr.claimed_matrices(both, p, n, scheme, pinning)
+
+    def transposed_blocks(arcs, p, n, scheme, pinning=()):
+        """The arc's block at (j, i): 'j uses i', the direction reversed."""
+        return dr.claimed_matrices([(j, i, W) for i, j, W in arcs], p, n, scheme, pinning)
+
     return {
+        "directed arcs built as undirected edges": (dr, dict(claimed=undirected_construction)),
+        "directed arcs reversed": (dr, dict(claimed=transposed_blocks)),
         "loop row without -lambda eps": (sl, dict(row=lambda z2, lam, eps, s: -z2 + s)),
         "loop row at eps = 0 only": (sl, dict(row=lambda z2, lam, eps, s: -z2)),
         "loop layer mode -K phi": (sl, dict(build=loop_without_layer_scale)),
