@@ -44,6 +44,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .errors import CertificationError
 from .jsonio import jsonable
 from .network import Network
 from .raw_system import RawSystem
@@ -237,16 +238,24 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
     cert = certificate if certificate is not None and certificate.kind == "range" else None
     every = False
     moving = None
+    refused = None
     if cert is None:
         if certified is None:
-            certified = certify(dde, exact=exact)
-        every, by, cert = best_certificate(certified)
-        runnable = isinstance(source, Network) and source.setup.simulation.tau is not None
-        moving = varying_certificate(certified, nominal) if varying and runnable else None
+            try:
+                certified = certify(dde, exact=exact)
+            except CertificationError as err:     # no certificate applies (e.g. a directed
+                refused = str(err)                 # graph's oblique disagreement): exact only
+        if certified is not None:
+            every, by, cert = best_certificate(certified)
+            runnable = isinstance(source, Network) and source.setup.simulation.tau is not None
+            moving = varying_certificate(certified, nominal) if varying and runnable else None
+        else:
+            by = None
     else:
         by = cert_label(cert)
     interval = None if cert is None else cert.interval
-    notes = []
+    notes = [] if refused is None else [f"no certificate: {refused}; the runs test the exact "
+                                        "stability windows only"]
     if len(ray) > 1:
         notes.append(f"{len(ray)} delays: each run scales all of them by one factor (the ray "
                      f"of the file's delays {', '.join(f'{c:g}' for c in ray)} s); tau is "

@@ -106,10 +106,16 @@ def cert_system(dde) -> CertSystem:
     W = rational_nullspace(C.transpose())
     mats = [fmpq_of(model.A)] + [fmpq_of(B) for B in Bs]
     if not all(in_span(M * C, C) and in_span(M * W, W) for M in mats):
+        S = mats[0]
+        for M in mats[1:]:
+            S = S + M
+        oblique = (" (non-symmetric coupling, as for a directed graph: the certificates reduce "
+                   "on the orthogonal complement of the consensus subspace, and an invariant "
+                   "complement here, if any, is oblique)") if S != S.transpose() else ""
         raise CertificationError(
             "the system has a consensus mode (A + sum B_k singular) but does not decouple: "
             "its disagreement dynamics are not an autonomous DDE, so no reduced certificate "
-            "is possible here")
+            "is possible here" + oblique)
     try:
         return reduce(model, fractions_from_fmpq(W), dde.name, CertSystem)
     except ValueError as err:

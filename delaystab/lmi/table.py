@@ -106,9 +106,13 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
     explicit = explicit_consensus(source)
     try:
         system = source if isinstance(source, CertSystem) else cert_system(source)
-    except CertificationError:
+    except CertificationError as err:
         if explicit is None:
             raise
+        if explicit.certificate is None:      # e.g. a directed graph whose in- and
+            raise CertificationError(         # out-degrees differ (M <= 0 fails)
+                f"{err}; the explicit LaSalle certificate does not apply either "
+                f"({explicit.note})") from None
         return _lasalle_only(source, explicit, t_start)
     sparsity = table_pattern(sparsity, source, system, methods, kinds, l2, decay)
     c_max = float(system.tau_max)
