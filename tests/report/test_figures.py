@@ -36,3 +36,21 @@ def test_coupling_graph_and_png_of_an_axes():
     ax = figures.coupling_graph(net)
     assert len(ax.texts) >= len(net.agents)
     assert figures.png_data_uri(ax).startswith("data:image/png;base64,")
+
+
+def test_directed_edges_are_arrows_from_the_sender():
+    """A {from, to} edge is an arrow from the sender to the agent that uses its position
+    (issue 18); an undirected edge stays a line."""
+    import yaml
+    from matplotlib.text import Annotation
+    net = delaystab.loads(yaml.safe_dump({
+        "dof": 1, "agents": ["R1", "R2", "R3"], "delay": {"tau": 0.4},
+        "coupling": {"edges": [{"between": ["R1", "R2"], "weight": 1.0},
+                               {"from": "R2", "to": "R3", "weight": 2.0},
+                               {"from": "R3", "to": "R2", "weight": 1.0}]}}))
+    ax = figures.coupling_graph(net)
+    arrows = [t for t in ax.texts if isinstance(t, Annotation) and t.arrow_patch is not None]
+    assert len(arrows) == 2 and len(ax.lines) == 1
+    (x2, y2), (x3, y3) = arrows[0].xyann, arrows[0].xy           # from R2 to R3
+    assert (x2, y2) != (x3, y3) and arrows[1].xy == (x2, y2)
+    plt.close("all")

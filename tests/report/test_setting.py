@@ -38,3 +38,8 @@ def test_communication_rows():
 def test_setting_of_a_raw_system():
     s = setting(delaystab.load(EXAMPLES / "benchmarks" / "gu_p192.yaml"))
     assert s == {"kind": "system", "states": 2}
+
+
+def test_setting_shows_directed_edges_with_an_arrow():
+    s = setting(delaystab.load(EXAMPLES / "one_way_star.yaml"))
+    assert [e["between"] for e in s["edges"]] == ["hub -> f1", "hub -> f2", "hub -> f3"]
