@@ -225,13 +225,20 @@ class LinearDDE:
         return bool(self.consensus_invariant and self.disagreement_invariant)
 
     @cached_property
+    def disagreement_oblique(self) -> bool:
+        """Whether the disagreement subspace is not orthogonal to the consensus subspace (a
+        non-symmetric coupling, as for a directed graph): then U^T x is no measure of the
+        disagreement and `disagreement_coordinates` differ from U^T."""
+        C, U = self.consensus_basis, self.disagreement_basis
+        return bool(C.shape[1] and U.shape[1] and np.linalg.norm(U.T @ C, 2) > INVARIANCE_RTOL)
+
+    @cached_property
     def disagreement_coordinates(self) -> np.ndarray:
         """Y ((N - c) x N) with x = C a + U y  =>  y = Y x, i.e. the last N - c rows of
         [C U]^-1: U^T itself when U is orthogonal to C (the symmetric case); for an oblique
         U, Y x = 0 exactly on the consensus subspace. y = Y x measures the disagreement."""
         C, U = self.consensus_basis, self.disagreement_basis
-        if C.shape[1] == 0 or U.shape[1] == 0 or \
-                np.linalg.norm(U.T @ C, 2) <= INVARIANCE_RTOL:
+        if not self.disagreement_oblique:
             Y = U.T.copy()
         else:
             Y = np.linalg.inv(np.hstack([C, U]))[C.shape[1]:].copy()
@@ -243,8 +250,8 @@ class LinearDDE:
         if C.shape[1] == 0 or U.shape[1] == 0:
             return True, True
         Yu = self.disagreement_coordinates                       # annihilates C
-        Yc = C.T if np.linalg.norm(U.T @ C, 2) <= INVARIANCE_RTOL else \
-            np.linalg.inv(np.hstack([C, U]))[:C.shape[1]]       # annihilates U
+        Yc = np.linalg.inv(np.hstack([C, U]))[:C.shape[1]] if self.disagreement_oblique \
+            else C.T                                             # annihilates U
         cons = disc = True
         for M in (self.A,) + self.Bs:
             tol = INVARIANCE_RTOL * max(1.0, np.linalg.norm(M, 2))

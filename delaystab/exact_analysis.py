@@ -461,7 +461,9 @@ def _exact(dde, tau, roots, tau_max, pade, gains, method, check, progress,
     if gains:
         t0 = time.perf_counter()
         output = "disagreement" if dde.has_consensus_mode else "state"
-        gain_result = [peak_gain(dde, input="d", output=output) if blocks is None
+        # an oblique disagreement (directed graph): its projection need not be block-diagonal
+        gain_result = [peak_gain(dde, input="d", output=output)
+                       if blocks is None or dde.disagreement_oblique
                        else bx.block_gain(blocks, dde.has_consensus_mode)]
         if dde.forcing:                 # F is not block-diagonal in general: the whole system
             gain_result.append(peak_gain(dde, input="reference", output="position"))

@@ -46,13 +46,15 @@ def response(dde: LinearDDE, omega, *, input: str = "d", output: str = "state") 
     """The exact frequency response, shape (outputs, inputs, len(omega)).
 
     input ``d``: the forcing of the error DDE (N inputs); ``reference``: q_d (n inputs).
-    output ``state``: zeta (N); ``disagreement``: U^T zeta (U the disagreement basis);
+    output ``state``: zeta (N); ``disagreement``: U^T zeta (U the disagreement basis; its
+    coordinates Y zeta for an oblique one, `LinearDDE.disagreement_coordinates`);
     ``position``: q = zeta + (1 (x) I_n) q_d (N outputs, reference input only).
     """
     _io(dde, input, output)
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     N = dde.n_states
     U = dde.disagreement_basis
+    Y = dde.disagreement_coordinates if dde.disagreement_oblique else U.T   # y = Y zeta
     n_in = N if input == "d" else dde.forcing[0].F.shape[1]
     n_out = U.shape[1] if output == "disagreement" else N
     H = np.empty((n_out, n_in, len(omega)), dtype=complex)
@@ -66,7 +68,7 @@ def response(dde: LinearDDE, omega, *, input: str = "d", output: str = "state") 
             X = np.linalg.solve(D, F)
             if output == "position":
                 X = X + np.tile(np.eye(n_in), (N // n_in, 1))
-        H[:, :, i] = U.T @ X if output == "disagreement" else X
+        H[:, :, i] = Y @ X if output == "disagreement" else X
     return H
 
 

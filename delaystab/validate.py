@@ -293,8 +293,8 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
             notes.append(f"{covered} The runs here leave the file's communication model out "
                          "(constant reference, no disturbances): they test the constant delay.")
     U = num.disagreement_basis
-    if num.has_consensus_mode and np.linalg.norm(U.T @ num.consensus_basis) > 1e-10:
-        U = np.ascontiguousarray(num.disagreement_coordinates.T)   # an oblique complement
+    if num.disagreement_oblique:            # a directed graph: |Y zeta|, Y the coordinates
+        U = np.ascontiguousarray(num.disagreement_coordinates.T)
     measure = ("distance to the consensus subspace |U^T zeta|" if num.has_consensus_mode
                else "|zeta|" if isinstance(source, Network) else "|x|")
     robots = isinstance(source, Network) and source.setup.has_robots

@@ -133,3 +133,35 @@ def test_directed_cycle_against_the_dense_reference_and_its_closed_form():
     assert blocks.spectral_abscissa == pytest.approx(dense.spectral_abscissa, abs=1e-9)
     for s in a:
         assert abs((s + 2) ** 3 - 8 * np.exp(-3 * 0.4 * s)) < 1e-7 * abs(s + 2) ** 3
+
+
+def test_certify_refuses_or_certifies_but_never_claims_falsely(tmp_path, capsys):
+    """The directed cycle with equal weights is balanced (L normal): the explicit LaSalle
+    certificate and the orthogonal reduction both hold. The one-way star is not: in the
+    cross-coupled scheme the explicit certificate's M <= 0 fails, and in the self-delayed
+    one the invariant complement is oblique while the certificates reduce on the
+    orthogonal one: certify refuses in one line (exit 3), no traceback."""
+    assert main(["certify", str(EXAMPLES / "directed_cycle.yaml"), "--method",
+                 "delay-independent"]) == 0
+    assert "every solution converges to the consensus subspace" in capsys.readouterr().out
+    assert main(["certify", str(EXAMPLES / "one_way_star.yaml")]) == 3
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1 and "oblique" in err
+    star = yaml.safe_load((EXAMPLES / "one_way_star.yaml").read_text())
+    star["coupling"]["scheme"] = "cross-coupled"
+    path = tmp_path / "star.yaml"
+    path.write_text(yaml.safe_dump(star))
+    assert main(["certify", str(path)]) == 3
+    err = capsys.readouterr().err
+    assert "the explicit LaSalle certificate does not apply either" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_validate_the_one_way_star_without_a_certificate():
+    """No certificate applies (above): validate tests the exact windows, measuring the
+    disagreement in its oblique coordinates, and agrees with the exact spectrum."""
+    from delaystab.validate import validate
+    v = validate(EXAMPLES / "one_way_star.yaml")
+    assert v.ok and v.certified is None
+    assert any(n.startswith("no certificate: ") for n in v.notes)
+    assert [c.claim for c in v.checks] == ["exactly stable", "unstable"]
