@@ -8,6 +8,9 @@
 # subspace (the range of L) is oblique to the consensus subspace. With one weight per arc
 # the characteristic equation is (s + w)^3 = w^3 e^{-3 s tau} per joint; |s + w| > w on the
 # imaginary axis away from 0, so the cycle reaches consensus for every constant delay.
+# delaystab certify: certified, exit 0: equal weights make the cycle balanced (in- and
+# out-degrees equal, L normal), so the explicit LaSalle certificate (P = I, Q = D) proves
+# convergence to consensus for every constant delay; delaystab exact agrees (no crossing).
 name: Directed cycle of three 3-DOF arms
 dof: 3
 agents: [R1, R2, R3]

@@ -5,6 +5,10 @@
 # hub's error; zero root of multiplicity n = 2). The disagreements y_f = zeta_f - zeta_hub
 # obey y_f' = -W y_f(t - tau) joint by joint: with W = diag(2, 1) the fastest joint loses
 # stability at tau = pi / (2 * 2) = 0.7854 s (Hayes), the delay margin of the file.
+# delaystab certify: NOT certified, exit 3 (no certificate applies, said in one line): the
+# invariant disagreement subspace, range(L), is oblique to the consensus subspace, while the
+# certificates reduce on its orthogonal complement, and the explicit LaSalle certificate is
+# for the cross-coupled scheme; delaystab exact gives the margin pi/4 and validate checks it.
 name: One-way star of four 2-DOF agents (self-delayed)
 dof: 2
 agents: [hub, f1, f2, f3]

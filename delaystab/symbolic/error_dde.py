@@ -207,7 +207,8 @@ class ErrorDDE:
     def to_json(self) -> dict:
         """What ``delaystab derive --json`` prints: the numeric system (`LinearDDE.to_json`,
         floats; every parameter needs a value), the symbols and their values, for a network
-        its scheme and connected components, the exact disagreement dynamics when the
+        its scheme and connected components (a directed graph: ``spanning_tree_roots`` too,
+        null without a directed spanning tree), the exact disagreement dynamics when the
         system decouples (``reduced``, else null), the block structure (``decomposition``:
         `delaystab.decomposition`, null when it does not split) and the derivation's notes."""
         from ..jsonio import jsonable
@@ -217,6 +218,9 @@ class ErrorDDE:
         if self.kind == "network":
             out["scheme"] = self.spec.scheme
             out["components"] = [list(c) for c in self.spec.components()]
+            if self.spec.directed:       # who uses whom (issue 18): the spanning tree's roots
+                roots = graph.spanning_tree_roots(self.spec)
+                out["spanning_tree_roots"] = None if roots is None else list(roots)
         out["reduced"] = None
         if num.has_consensus_mode and num.decouples:
             red = num.reduced()
