@@ -219,8 +219,11 @@ def consensus_basis(network: Network) -> sp.ImmutableMatrix:
 
     Directed graphs: ker(L + K) depends on the weights where an agent hears several
     roots, so it is computed exactly (sympy nullspace, Gram-Schmidt); with a directed
-    spanning tree and no pinning it is 1_p (x) I_n / sqrt(p) (scalar or diagonal weights),
-    without one it is larger (one block of n per closed strongly connected class).
+    spanning tree and no pinning it is 1_p (x) I_n / sqrt(p) for scalar or diagonal weights
+    (per joint a scalar directed Laplacian, zero a simple eigenvalue), without one it is
+    larger (n per strongly connected class that hears no one outside it). For full matrix
+    weights no such theorem is used: the kernel is what is computed (the random tests found
+    no case where a spanning tree gave more than n).
     Undirected graphs:
     With every Lambda_ij and K_i positive definite, x^T (L + K) x = sum over edges of
     (x_i - x_j)^T Lambda_ij (x_i - x_j) + sum_i x_i^T K_i x_i vanishes exactly when x is

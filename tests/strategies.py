@@ -20,9 +20,10 @@ def spd_weights(draw, n):
 
 @st.composite
 def networks(draw, max_agents=5, max_dof=3, schemes=("cross-coupled", "self-delayed"),
-             pinning=True):
+             pinning=True, directed=False):
     """YAML data of a random network: random graph (possibly disconnected), weights,
-    per-edge delays from `DELAYS`, optional pinning."""
+    per-edge delays from `DELAYS`, optional pinning; ``directed``: each pair linked by an
+    undirected edge, a directed one either way, or two directed ones (own weights)."""
     p = draw(st.integers(2, max_agents))
     n = draw(st.integers(1, max_dof))
     agents = [f"R{i + 1}" for i in range(p)]
@@ -30,10 +31,17 @@ def networks(draw, max_agents=5, max_dof=3, schemes=("cross-coupled", "self-dela
     chosen = draw(st.lists(st.sampled_from(pairs), min_size=1, unique=True))
     edges = []
     for i, j in chosen:
-        edge = {"between": [agents[i], agents[j]], "weight": draw(spd_weights(n))}
-        if draw(st.booleans()):
-            edge["tau"] = draw(st.sampled_from(DELAYS))
-        edges.append(edge)
+        form = draw(st.sampled_from(["between", "i->j", "j->i", "both"])) if directed \
+            else "between"
+        ends = {"between": [None], "i->j": [(i, j)], "j->i": [(j, i)],
+                "both": [(i, j), (j, i)]}[form]
+        for end in ends:
+            edge = ({"between": [agents[i], agents[j]]} if end is None else
+                    {"from": agents[end[0]], "to": agents[end[1]]})
+            edge["weight"] = draw(spd_weights(n))
+            if draw(st.booleans()):
+                edge["tau"] = draw(st.sampled_from(DELAYS))
+            edges.append(edge)
     data = {"dof": n, "agents": agents,
             "coupling": {"scheme": draw(st.sampled_from(schemes)), "edges": edges},
             "delay": {"tau": draw(st.sampled_from(DELAYS[1:]))}}

@@ -131,3 +131,33 @@ def test_a_directed_spanning_tree_gives_the_consensus_mode_of_dimension_n(graph)
     for s in (0.3 + 1.1j, -0.7 + 2j):
         full = np.linalg.det(num.characteristic_matrix(s))
         assert np.isclose(full, s ** 2 * np.linalg.det(red.characteristic_matrix(s)))
+
+
+from hypothesis import given  # noqa: E402
+
+from delaystab.network import spanning_tree_roots  # noqa: E402
+from strategies import networks  # noqa: E402
+
+
+@given(networks(directed=True, max_agents=4, max_dof=2))
+def test_random_directed_networks(data):
+    """Random mixed graphs: A + sum B_k = -(L + K), each B_k's block (i, j) is the weight of
+    'i uses j' alone, ker(A + sum B_k) is the exact consensus basis, and without pinning a
+    directed spanning tree gives dimension n (more without one)."""
+    net = specs.loads(yaml.safe_dump(data), file="random.yaml")
+    dde = derive(net)
+    assert dde.coupling_sum == -(laplacian(net) + pinning_matrix(net))
+    num = dde.numeric()
+    n = net.dof
+    uses = {(net.index(i), net.index(j)) for e in net.edges for i, j in e.uses}
+    B = sum((t.B for t in num.terms), np.zeros_like(num.A))
+    for i in range(len(net.agents)):
+        for j in range(len(net.agents)):
+            if i != j and (i, j) not in uses:
+                assert not B[i * n:(i + 1) * n, j * n:(j + 1) * n].any()
+    assert np.allclose(num.coupling_sum @ num.consensus_basis, 0, atol=1e-12)
+    assert np.linalg.matrix_rank(num.coupling_sum, tol=1e-9) == num.n_states - num.consensus_dimension
+    if not net.pinning:
+        tree = spanning_tree_roots(net) is not None
+        assert (num.consensus_dimension == n) == tree
+        assert num.consensus_dimension >= n
