@@ -63,6 +63,33 @@ def _delay(value, name: str) -> Delay:
     return delay
 
 
+def _oblique(C: np.ndarray, U: np.ndarray) -> bool:
+    """Whether span(U) is not orthogonal to span(C) (orthonormal bases)."""
+    return bool(C.shape[1] and U.shape[1] and np.linalg.norm(U.T @ C, 2) > INVARIANCE_RTOL)
+
+
+def _invariance(C: np.ndarray, U: np.ndarray, mats) -> tuple[bool, bool]:
+    """(span C invariant, span U invariant) under every matrix of ``mats``, numerically:
+    with [C U]^-1 = [Y_C; Y_U] (C^T, U^T when orthogonal), Y_U M C = 0 and Y_C M U = 0, to
+    `INVARIANCE_RTOL` relative."""
+    if C.shape[1] == 0 or U.shape[1] == 0:
+        return True, True
+    if _oblique(C, U):
+        CU = np.hstack([C, U])
+        if np.linalg.cond(CU) > 1e10:        # no complement (a non-semisimple zero root)
+            return False, False
+        T = np.linalg.inv(CU)
+        Yc, Yu = T[:C.shape[1]], T[C.shape[1]:]
+    else:
+        Yc, Yu = C.T, U.T
+    cons = disc = True
+    for M in mats:
+        tol = INVARIANCE_RTOL * max(1.0, np.linalg.norm(M, 2))
+        cons = cons and np.linalg.norm(Yu @ M @ C, 2) <= tol
+        disc = disc and np.linalg.norm(Yc @ M @ U, 2) <= tol
+    return bool(cons), bool(disc)
+
+
 @dataclass(frozen=True, eq=False)
 class DelayTerm:
     """B zeta(t - tau): a matrix and its (numeric) delay."""
@@ -161,15 +188,21 @@ class LinearDDE:
             C = np.array(self.consensus_basis, dtype=float).reshape(N, -1)
         C.setflags(write=False)
         set_(self, "consensus_basis", C)
-        if self.disagreement_basis is None and C.shape[1] and \
-                not np.array_equal(self.coupling_sum, self.coupling_sum.T):
-            # non-symmetric (a directed network, a raw system): the complement the dynamics
-            # can leave invariant is range(A + sum B_k) = ker Y^T, Y the left null vectors
-            U = np.linalg.svd(self.coupling_sum)[0][:, :N - C.shape[1]].copy()
-        elif self.disagreement_basis is None:
+        if self.disagreement_basis is None:
             U = scipy.linalg.null_space(C.T) if C.shape[1] else np.eye(N)
         else:
             U = np.array(self.disagreement_basis, dtype=float).reshape(N, -1)
+        mats = (A,) + tuple(t.B for t in terms)
+        if self.disagreement_basis is None and C.shape[1] and \
+                not np.array_equal(self.coupling_sum, self.coupling_sum.T) and \
+                not _invariance(C, U, mats)[1]:
+            # non-symmetric (a raw system; networks pass their own basis): the complement
+            # the dynamics can leave invariant is range(A + sum B_k) = ker Y^T, Y the left
+            # null vectors; taken when it is a complement (a semisimple zero eigenvalue)
+            # and invariant where the orthogonal one is not
+            R = np.linalg.svd(self.coupling_sum)[0][:, :N - C.shape[1]]
+            if np.linalg.cond(np.hstack([C, R])) < 1e8 and _invariance(C, R, mats)[1]:
+                U = R.copy()
         U.setflags(write=False)
         set_(self, "disagreement_basis", U)
         if self.consensus_invariant is None or self.disagreement_invariant is None:
@@ -229,8 +262,7 @@ class LinearDDE:
         """Whether the disagreement subspace is not orthogonal to the consensus subspace (a
         non-symmetric coupling, as for a directed graph): then U^T x is no measure of the
         disagreement and `disagreement_coordinates` differ from U^T."""
-        C, U = self.consensus_basis, self.disagreement_basis
-        return bool(C.shape[1] and U.shape[1] and np.linalg.norm(U.T @ C, 2) > INVARIANCE_RTOL)
+        return _oblique(self.consensus_basis, self.disagreement_basis)
 
     @cached_property
     def disagreement_coordinates(self) -> np.ndarray:
@@ -241,23 +273,12 @@ class LinearDDE:
         if not self.disagreement_oblique:
             Y = U.T.copy()
         else:
-            Y = np.linalg.inv(np.hstack([C, U]))[C.shape[1]:].copy()
+            Y = np.linalg.pinv(np.hstack([C, U]))[C.shape[1]:].copy()
         Y.setflags(write=False)
         return Y
 
     def _numeric_invariance(self) -> tuple[bool, bool]:
-        C, U = self.consensus_basis, self.disagreement_basis
-        if C.shape[1] == 0 or U.shape[1] == 0:
-            return True, True
-        Yu = self.disagreement_coordinates                       # annihilates C
-        Yc = np.linalg.inv(np.hstack([C, U]))[:C.shape[1]] if self.disagreement_oblique \
-            else C.T                                             # annihilates U
-        cons = disc = True
-        for M in (self.A,) + self.Bs:
-            tol = INVARIANCE_RTOL * max(1.0, np.linalg.norm(M, 2))
-            cons = cons and np.linalg.norm(Yu @ M @ C, 2) <= tol
-            disc = disc and np.linalg.norm(Yc @ M @ U, 2) <= tol
-        return bool(cons), bool(disc)
+        return _invariance(self.consensus_basis, self.disagreement_basis, (self.A,) + self.Bs)
 
     # ------------------------------------------------------------------ transforms
     def reduced(self) -> "LinearDDE":

@@ -165,3 +165,19 @@ def test_validate_the_one_way_star_without_a_certificate():
     assert v.ok and v.certified is None
     assert any(n.startswith("no certificate: ") for n in v.notes)
     assert [c.claim for c in v.checks] == ["exactly stable", "unstable"]
+
+
+def test_a_raw_non_symmetric_system_decouples_on_the_oblique_complement():
+    """x' = B x(t - tau), B = [[0, 0], [1, -1]] (a one-way pair, self-delayed): the
+    orthogonal complement of ker B is not invariant, range(B) is; the reduction is
+    y' = -y(t - tau) and measures y = x2 - x1. A nilpotent coupling (no complement of its
+    kernel) keeps the orthogonal basis and does not claim to decouple."""
+    from delaystab.dde import LinearDDE
+    dde = LinearDDE.from_matrices(np.zeros((2, 2)), [([[0, 0], [1, -1]], 0.5)])
+    assert dde.consensus_dimension == 1 and dde.decouples and dde.disagreement_oblique
+    assert np.allclose(dde.reduced().terms[0].B, [[-1.0]])
+    Y = dde.disagreement_coordinates
+    assert np.allclose(Y @ [1.0, 1.0], 0) and np.allclose(abs(Y @ [0.0, 1.0]), 1.0)
+    nilpotent = LinearDDE.from_matrices([[0, 1], [0, 0]])
+    assert nilpotent.consensus_dimension == 1 and not nilpotent.decouples
+    assert not nilpotent.disagreement_oblique
