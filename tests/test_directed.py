@@ -181,3 +181,14 @@ def test_a_raw_non_symmetric_system_decouples_on_the_oblique_complement():
     nilpotent = LinearDDE.from_matrices([[0, 1], [0, 0]])
     assert nilpotent.consensus_dimension == 1 and not nilpotent.decouples
     assert not nilpotent.disagreement_oblique
+
+
+@pytest.mark.parametrize("structure", [True, False])
+def test_self_delayed_directed_cycle_margin_from_complex_laplacian_eigenvalues(structure):
+    """zeta' = -L zeta(t - tau) with L the directed 3-cycle's Laplacian (weight 1): its
+    eigenvalues 1 - e^{2 pi i k / 3} = sqrt(3) e^{+-i pi/6} are complex, and
+    s = -lambda e^{-s tau} first reaches the axis at tau = (pi/2 - pi/6) / sqrt(3)."""
+    net = load(*CYCLE, scheme="self-delayed", dof=1)
+    r = exact(delaystab.derive(net).numeric(), structure=structure)
+    assert r.delay_margin == pytest.approx((math.pi / 3) / math.sqrt(3), abs=1e-9)
+    assert r.spectrum.zero_roots == 1
