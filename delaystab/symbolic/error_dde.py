@@ -81,7 +81,8 @@ class ErrorDDE:
     A, terms: the matrices, one `Term` per distinct delay, in increasing delay.
     forcing: d(t) as `Forcing` terms in q_d (networks; empty for raw systems and for the
         self-delayed scheme, where the reference cancels).
-    consensus: orthonormal basis of ker(A + sum B_k) for networks (structural, see
+    consensus: orthonormal basis of ker(A + sum B_k) for networks (structural for an
+        undirected graph, the exact kernel for a directed one, see
         `delaystab.network.consensus_basis`); None for raw systems (found numerically).
     values: the parameter values substituted (``--set``).
     parameters: the free parameters of the file before substitution.
