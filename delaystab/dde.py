@@ -63,6 +63,33 @@ def _delay(value, name: str) -> Delay:
     return delay
 
 
+def _oblique(C: np.ndarray, U: np.ndarray) -> bool:
+    """Whether span(U) is not orthogonal to span(C) (orthonormal bases)."""
+    return bool(C.shape[1] and U.shape[1] and np.linalg.norm(U.T @ C, 2) > INVARIANCE_RTOL)
+
+
+def _invariance(C: np.ndarray, U: np.ndarray, mats) -> tuple[bool, bool]:
+    """(span C invariant, span U invariant) under every matrix of ``mats``, numerically:
+    with [C U]^-1 = [Y_C; Y_U] (C^T, U^T when orthogonal), Y_U M C = 0 and Y_C M U = 0, to
+    `INVARIANCE_RTOL` relative."""
+    if C.shape[1] == 0 or U.shape[1] == 0:
+        return True, True
+    if _oblique(C, U):
+        CU = np.hstack([C, U])
+        if np.linalg.cond(CU) > 1e10:        # no complement (a non-semisimple zero root)
+            return False, False
+        T = np.linalg.inv(CU)
+        Yc, Yu = T[:C.shape[1]], T[C.shape[1]:]
+    else:
+        Yc, Yu = C.T, U.T
+    cons = disc = True
+    for M in mats:
+        tol = INVARIANCE_RTOL * max(1.0, np.linalg.norm(M, 2))
+        cons = cons and np.linalg.norm(Yu @ M @ C, 2) <= tol
+        disc = disc and np.linalg.norm(Yc @ M @ U, 2) <= tol
+    return bool(cons), bool(disc)
+
+
 @dataclass(frozen=True, eq=False)
 class DelayTerm:
     """B zeta(t - tau): a matrix and its (numeric) delay."""
@@ -99,7 +126,10 @@ class LinearDDE:
     forcing: d(t) = sum F q_d(t - tau) (`ForcingTerm`; empty when there is no reference).
     consensus_basis: N x c orthonormal basis of ker(A + sum B_k); computed (SVD, relative
         tolerance `KERNEL_RTOL`) when not given.
-    disagreement_basis: N x (N - c) orthonormal basis of its orthogonal complement.
+    disagreement_basis: N x (N - c) orthonormal basis of the disagreement subspace: the
+        orthogonal complement of the consensus subspace when A + sum B_k is symmetric, else
+        range(A + sum B_k) (the kernel of the left null vectors' transpose; an oblique
+        complement, as for a directed network). Coordinates: `disagreement_coordinates`.
     consensus_invariant, disagreement_invariant: whether each subspace is invariant under A
         and every B_k; computed numerically when not given (networks pass exact values).
     state_labels, name: for display.
@@ -162,6 +192,17 @@ class LinearDDE:
             U = scipy.linalg.null_space(C.T) if C.shape[1] else np.eye(N)
         else:
             U = np.array(self.disagreement_basis, dtype=float).reshape(N, -1)
+        mats = (A,) + tuple(t.B for t in terms)
+        if self.disagreement_basis is None and C.shape[1] and \
+                not np.array_equal(self.coupling_sum, self.coupling_sum.T) and \
+                not _invariance(C, U, mats)[1]:
+            # non-symmetric (a raw system; networks pass their own basis): the complement
+            # the dynamics can leave invariant is range(A + sum B_k) = ker Y^T, Y the left
+            # null vectors; taken when it is a complement (a semisimple zero eigenvalue)
+            # and invariant where the orthogonal one is not
+            R = np.linalg.svd(self.coupling_sum)[0][:, :N - C.shape[1]]
+            if np.linalg.cond(np.hstack([C, R])) < 1e8 and _invariance(C, R, mats)[1]:
+                U = R.copy()
         U.setflags(write=False)
         set_(self, "disagreement_basis", U)
         if self.consensus_invariant is None or self.disagreement_invariant is None:
@@ -216,29 +257,42 @@ class LinearDDE:
         into those of `reduced` and those of the consensus block."""
         return bool(self.consensus_invariant and self.disagreement_invariant)
 
-    def _numeric_invariance(self) -> tuple[bool, bool]:
+    @cached_property
+    def disagreement_oblique(self) -> bool:
+        """Whether the disagreement subspace is not orthogonal to the consensus subspace (a
+        non-symmetric coupling, as for a directed graph): then U^T x is no measure of the
+        disagreement and `disagreement_coordinates` differ from U^T."""
+        return _oblique(self.consensus_basis, self.disagreement_basis)
+
+    @cached_property
+    def disagreement_coordinates(self) -> np.ndarray:
+        """Y ((N - c) x N) with x = C a + U y  =>  y = Y x, i.e. the last N - c rows of
+        [C U]^-1: U^T itself when U is orthogonal to C (the symmetric case); for an oblique
+        U, Y x = 0 exactly on the consensus subspace. y = Y x measures the disagreement."""
         C, U = self.consensus_basis, self.disagreement_basis
-        if C.shape[1] == 0 or U.shape[1] == 0:
-            return True, True
-        cons = disc = True
-        for M in (self.A,) + self.Bs:
-            tol = INVARIANCE_RTOL * max(1.0, np.linalg.norm(M, 2))
-            cons = cons and np.linalg.norm(U.T @ M @ C, 2) <= tol
-            disc = disc and np.linalg.norm(C.T @ M @ U, 2) <= tol
-        return bool(cons), bool(disc)
+        if not self.disagreement_oblique:
+            Y = U.T.copy()
+        else:
+            Y = np.linalg.pinv(np.hstack([C, U]))[C.shape[1]:].copy()
+        Y.setflags(write=False)
+        return Y
+
+    def _numeric_invariance(self) -> tuple[bool, bool]:
+        return _invariance(self.consensus_basis, self.disagreement_basis, (self.A,) + self.Bs)
 
     # ------------------------------------------------------------------ transforms
     def reduced(self) -> "LinearDDE":
-        """The disagreement dynamics y = U^T x: y' = U^T A U y + sum U^T B_k U y(t - tau_k)
-        + U^T d(t), exact when the system `decouples` (`SpecError` otherwise)."""
+        """The disagreement dynamics y = Y x (Y = `disagreement_coordinates`, U^T in the
+        symmetric case): y' = Y A U y + sum Y B_k U y(t - tau_k) + Y d(t), exact when the
+        system `decouples` (`SpecError` otherwise)."""
         if not self.decouples:
             raise SpecError("the disagreement subspace is not invariant under A and every "
                             "B_k: the reduced system would be wrong; analyse the full system")
-        U = self.disagreement_basis
+        U, Y = self.disagreement_basis, self.disagreement_coordinates
         return LinearDDE(
-            A=U.T @ self.A @ U,
-            terms=tuple(DelayTerm(U.T @ t.B @ U, t.delay) for t in self.terms),
-            forcing=tuple(ForcingTerm(U.T @ f.F, f.delay) for f in self.forcing),
+            A=Y @ self.A @ U,
+            terms=tuple(DelayTerm(Y @ t.B @ U, t.delay) for t in self.terms),
+            forcing=tuple(ForcingTerm(Y @ f.F, f.delay) for f in self.forcing),
             consensus_basis=np.zeros((U.shape[1], 0)),
             name=f"{self.name} (disagreement)" if self.name else "disagreement")
 

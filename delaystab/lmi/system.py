@@ -121,7 +121,8 @@ def cert_system(dde, reference: bool = False) -> CertSystem:
         raise CertificationError(
             "the system has a consensus mode (A + sum B_k singular) but does not decouple: "
             "its disagreement dynamics are not an autonomous DDE, so no reduced certificate "
-            "is possible here")
+            "is possible here (neither the orthogonal complement of the consensus subspace "
+            "nor the kernel of the left null vectors of A + sum B_k is invariant)")
     try:
         return reduce(model, fractions_from_fmpq(W), dde.name, CertSystem)
     except ValueError as err:
