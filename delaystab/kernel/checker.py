@@ -16,7 +16,7 @@ from fractions import Fraction
 import numpy as np
 
 from . import (bessel_legendre, consensus, delay_independent, frequency_cover, multiple_delay,
-               time_varying)
+               switching, time_varying)
 from .model import FormatError, Model, fields, matrix, rational
 from .ops import ball
 from .program import check_blocks, evaluate_blocks, proof_ops
@@ -188,6 +188,10 @@ def read(data) -> Claim:
         raise FormatError("decay and l2: only for a point claim of jensen, wirtinger or bessel-legendre")
     if alpha is not None and gamma is not None:
         raise FormatError("decay and l2: one certificate states one of them")
+    if model.modes and (kind not in ("point", "range") or method not in BL
+                        or alpha is not None or gamma is not None):
+        raise FormatError("model.modes: a switched model's claims are point or range claims "
+                          "of jensen, wirtinger or bessel-legendre (no decay, no l2)")
     if model.forcing and gamma is None:
         raise FormatError("model.forcing: a reference forcing belongs to an l2 (tracking) "
                           "claim only")
@@ -244,6 +248,8 @@ def theorem(c: Claim) -> dict:
         out["model"]["input_delays"] = [str(s) for s, _ in m.forcing]
     if c.frequencies is not None:
         out["l2_proof"] = "frequency-cover"
+    if m.modes:                     # a switched model: arbitrary switching among its modes
+        out["switching"] = {"modes": m.n_modes, "signal": "arbitrary"}
     out["statement"] = _statement(c, taus, dim)
     return out
 
@@ -274,6 +280,12 @@ def _statement(c: Claim, taus, dim) -> str:
     m = c.model
     head = (f"For x' = A x + sum_k B_k x(t - tau_k) of the model sha256:{m.sha256()[:16]} "
             f"({m.n} states, {len(taus)} delay{'s' if len(taus) > 1 else ''}), {_when(c, taus)}: ")
+    if m.modes:
+        head = (f"For the switched system x' = A_s(t) x + sum_k B_s(t),k x(t - tau_k) of the "
+                f"model sha256:{m.sha256()[:16]} ({m.n_modes} modes, {m.n} states, {len(taus)} "
+                f"delay{'s' if len(taus) > 1 else ''}), for every switching signal s(t) among "
+                f"the {m.n_modes} modes (arbitrary: any piecewise constant signal with finitely "
+                f"many switches on bounded intervals) and {_when(c, taus)}: ")
     cons = (f"every solution converges to the consensus subspace ker(A + sum_k B_k) (dimension "
             f"{dim}), i.e. the disagreement tends to 0 (not stability: the consensus value "
             "need not settle)") if dim is not None else None
@@ -328,6 +340,8 @@ def _builder(c: Claim):
     if c.method == COUPLED:
         return lambda system, ops: multiple_delay.program(system, ops, c.order)
     order = {"jensen": 0, "wirtinger": 1}.get(c.method, c.order)
+    if c.model.modes:               # one functional, a Phi block per mode (`switching`)
+        return lambda systems, ops: switching.program(systems, ops, order)
     # a frequency-cover L2 bound: the pieces prove stability only (`frequency_cover`)
     l2 = c.gamma is not None and c.frequencies is None
     return lambda system, ops: bessel_legendre.program(system, ops, order, l2)
@@ -398,13 +412,13 @@ def check(data) -> Result:
         checks = [("no decision-matrix pieces beside the explicit certificate", not c.pieces)]
         checks += consensus.check(model.A, Bs, list(c.Q))
         return Result(all(ok for _, ok in checks), thm, tuple(checks), c.model)
-    if c.W is None:
-        system = full(model)
-    else:
-        try:
-            system = reduce(model, c.W)
-        except (ValueError, ArithmeticError) as err:
-            return Result(False, thm, ((f"the exact reduction: {err}", False),), c.model)
+    try:
+        if model.modes:
+            system = switching.systems(model, c.W)
+        else:
+            system = full(model) if c.W is None else reduce(model, c.W)
+    except (ValueError, ArithmeticError) as err:
+        return Result(False, thm, ((f"the exact reduction: {err}", False),), c.model)
     checks = [("the exact reduction: W of full column rank, complementary to ker(A + sum B_k), "
                "W and ker(A + sum B_k) invariant under A and every B_k", True)] if c.W is not None else []
     cover = _coverage(c)

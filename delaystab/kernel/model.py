@@ -16,6 +16,10 @@ the reference forcing d(t) = sum_m F_m q_d(t - s_m), as the key ``"forcing"``:
 [{"F": [[q, ...], ...], "tau": q}, ...] (s_m >= 0 increasing, every F_m with the same
 number of columns); a model without forcing has no such key, so its text and hash are those
 of a model without it.
+
+A switched model (a network whose communication graph switches among modes, issue 18) has
+its first mode as A and delays, and the others as ``"modes"``: [{"A": rows, "delays": [...]},
+...], each with the same delays (tau and varying) as the first; again only when present.
 """
 
 from __future__ import annotations
@@ -71,6 +75,18 @@ class Model:
     A: np.ndarray
     delays: tuple
     forcing: tuple = ()
+    modes: tuple = ()                   # ((A_j, delays_j), ...) of the modes 2..M
+
+    @property
+    def n_modes(self) -> int:
+        return 1 + len(self.modes)
+
+    def mode(self, j: int) -> "Model":
+        """Mode j (0: the first) as a model of its own (no forcing, no other modes)."""
+        if j == 0:
+            return Model(self.A, self.delays)
+        A, delays = self.modes[j - 1]
+        return Model(A, delays)
 
     @property
     def n(self) -> int:
@@ -84,6 +100,11 @@ class Model:
                                               for t, B, v in self.delays]}
         if self.forcing:
             out["forcing"] = [{"tau": str(s), "F": _rows(F)} for s, F in self.forcing]
+        if self.modes:
+            out["modes"] = [{"A": _rows(A), "delays": [{"tau": str(t), "B": _rows(B),
+                                                        "varying": varying(v)}
+                                                       for t, B, v in delays]}
+                            for A, delays in self.modes]
         return out
 
     def sha256(self) -> str:
@@ -95,30 +116,49 @@ class Model:
 
     @classmethod
     def from_json(cls, data) -> "Model":
-        fields(data, {"states", "A", "delays", "sha256"}, {"forcing"}, "model")
+        fields(data, {"states", "A", "delays", "sha256"}, {"forcing", "modes"}, "model")
         n = data["states"]
         if type(n) is not int or n < 1:
             raise FormatError("model.states: expected a positive integer")
         A = matrix(data["A"], "model.A", (n, n))
-        if not isinstance(data["delays"], list) or not data["delays"]:
-            raise FormatError("model.delays: expected a non-empty list")
-        delays = []
-        for k, d in enumerate(data["delays"]):
-            where = f"model.delays[{k}]"
-            fields(d, {"tau", "B", "varying"}, set(), where)
-            v = d["varying"]
-            if v is not None:
-                fields(v, {"min", "max", "rate"}, set(), where + ".varying")
-                v = (rational(v["min"], where), rational(v["max"], where),
-                     None if v["rate"] is None else rational(v["rate"], where))
-            delays.append((rational(d["tau"], where + ".tau"), matrix(d["B"], where + ".B", (n, n)), v))
-        taus = [t for t, _, _ in delays]
-        if taus[0] <= 0 or any(a >= b for a, b in zip(taus, taus[1:])):
-            raise FormatError("model.delays: the delays must be positive and strictly increasing")
-        model = cls(A, tuple(delays), _forcing(data, n))
+        delays = _delays(data["delays"], n, "model.delays")
+        modes = []
+        if "modes" in data:
+            if not isinstance(data["modes"], list) or not data["modes"]:
+                raise FormatError("model.modes: expected a non-empty list (or no key at all)")
+            for j, m in enumerate(data["modes"]):
+                where = f"model.modes[{j}]"
+                fields(m, {"A", "delays"}, set(), where)
+                mode = (matrix(m["A"], where + ".A", (n, n)),
+                        _delays(m["delays"], n, where + ".delays"))
+                if [(t, v) for t, _, v in mode[1]] != [(t, v) for t, _, v in delays]:
+                    raise FormatError(f"{where}.delays: the modes share the delays (tau and "
+                                      "varying) of the first")
+                modes.append(mode)
+        model = cls(A, delays, _forcing(data, n), tuple(modes))
         if not isinstance(data["sha256"], str) or data["sha256"] != model.sha256():
             raise FormatError("model.sha256 is not the SHA-256 of the model's canonical form")
         return model
+
+
+def _delays(items, n, where) -> tuple:
+    """((tau, B, varying), ...) of a model's delay list, checked."""
+    if not isinstance(items, list) or not items:
+        raise FormatError(f"{where}: expected a non-empty list")
+    delays = []
+    for k, d in enumerate(items):
+        at = f"{where}[{k}]"
+        fields(d, {"tau", "B", "varying"}, set(), at)
+        v = d["varying"]
+        if v is not None:
+            fields(v, {"min", "max", "rate"}, set(), at + ".varying")
+            v = (rational(v["min"], at), rational(v["max"], at),
+                 None if v["rate"] is None else rational(v["rate"], at))
+        delays.append((rational(d["tau"], at + ".tau"), matrix(d["B"], at + ".B", (n, n)), v))
+    taus = [t for t, _, _ in delays]
+    if taus[0] <= 0 or any(a >= b for a, b in zip(taus, taus[1:])):
+        raise FormatError(f"{where}: the delays must be positive and strictly increasing")
+    return tuple(delays)
 
 
 def _forcing(data, n) -> tuple:
@@ -171,6 +211,13 @@ def first_difference(a: Model, b: Model) -> str | None:
         if da["varying"] != db["varying"]:
             return f"delay {k + 1}: time-varying bounds {da['varying']}, not {db['varying']}"
         pairs.append((f"B_{k + 1}", da["B"], db["B"]))
+    ma, mb = ca.get("modes", []), cb.get("modes", [])
+    if len(ma) != len(mb):
+        return f"{1 + len(ma)} switching modes, not {1 + len(mb)}"
+    for j, (xa, xb) in enumerate(zip(ma, mb)):
+        pairs.append((f"mode {j + 2}: A", xa["A"], xb["A"]))
+        pairs += [(f"mode {j + 2}: B_{k + 1}", da["B"], db["B"])
+                  for k, (da, db) in enumerate(zip(xa["delays"], xb["delays"]))]
     fa, fb = ca.get("forcing", []), cb.get("forcing", [])
     if len(fa) != len(fb):
         return f"{len(fa)} reference forcing terms, not {len(fb)}"

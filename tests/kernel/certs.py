@@ -93,6 +93,19 @@ def make(examples):
     out["consensus-oblique"] = _one(r, lambda r: r.kind == "point" and r.decay is None
                                     and not r.certificate.extra.get("l2"))
     out["l2-oblique"] = _one(r, lambda r: r.certificate.extra.get("l2"))
+    # switching: two scalar modes x' = -a x(t - tau), and a ring / path pair of graphs
+    from delaystab.lmi.switching import certify_switching
+    scalar_modes = [delaystab.LinearDDE.from_matrices([[-0.5]], [([[-a]], 0.5)])
+                    for a in (0.2, 1.0)]
+    r = certify_switching(scalar_modes, methods=[("jensen", None)])
+    out["switching"] = json.loads(json.dumps(r.best.certificate.to_json()))
+    ring = [[2, -1, 0, -1], [-1, 2, -1, 0], [0, -1, 2, -1], [-1, 0, -1, 2]]
+    path = [[1, -1, 0, 0], [-1, 2, -1, 0], [0, -1, 2, -1], [0, 0, -1, 1]]
+    graph_modes = [delaystab.LinearDDE.from_matrices([[0.0] * 4] * 4,
+                                                     [([[-v for v in row] for row in L], 0.2)])
+                   for L in (ring, path)]
+    r = certify_switching(graph_modes, methods=[("jensen", None)])
+    out["switching-consensus"] = json.loads(json.dumps(r.best.certificate.to_json()))
     r = certify(delaystab.derive(delaystab.loads(PAIR)), methods=[("jensen", None)], kinds=(),
                 l2="reference")
     out["tracking-lmi"] = _one(r, lambda r: "frequencies" not in r.certificate.extra)

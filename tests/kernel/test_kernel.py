@@ -43,9 +43,10 @@ def _linear(A, Bs, taus):
                                              [(B.astype(float), float(t)) for B, t in zip(Bs, taus)])
 
 
-def _dynamics(result, data):
-    """The LinearDDE the theorem is about: the model, or its disagreement dynamics."""
-    m = result.model
+def _dynamics(result, data, mode=0):
+    """The LinearDDE the theorem is about: the model (its mode ``mode`` for a switched
+    model), or its disagreement dynamics."""
+    m = result.model.mode(mode) if result.model.modes else result.model
     Bs, taus = [B for _, B, _ in m.delays], [t for t, _, _ in m.delays]
     if result.theorem["subject"] == "consensus" and "reduction" in data:
         s = reduce(m, matrix(data["reduction"]["W"], "W"))
@@ -76,6 +77,14 @@ def assert_true(result, data):
 
 def _assert_true(result, data):
     th = result.theorem
+    if result.model.modes:
+        # a switched claim implies every mode's own claim (a constant signal is a switching
+        # signal): each mode stable on the claimed range (necessary, not sufficient)
+        lo, hi = (float(Fraction(f)) for f in th["factors"])
+        for j in range(result.model.n_modes):
+            lin, taus = _dynamics(result, data, j)
+            assert _stable_on(lin, lo, hi, max(10.0, 2 * hi)), (j, th)
+        return
     lin, taus = _dynamics(result, data)
     if th["criterion"]["method"] == "consensus-explicit":
         rng = random.Random(0)
@@ -126,7 +135,8 @@ def _assert_true(result, data):
 LABELS_OF_CERTIFICATES = ["range", "point", "interval", "tv-one-sided", "tv-two-sided",
                           "tv-any-rate", "several", "delay-independent", "decay", "l2",
                           "consensus", "explicit", "scalar-point", "tracking-lmi",
-                          "tracking-frequency", "consensus-oblique", "l2-oblique"]
+                          "tracking-frequency", "consensus-oblique", "l2-oblique",
+                          "switching", "switching-consensus"]
 
 # --- mutations ------------------------------------------------------------------------------
 
@@ -193,7 +203,12 @@ def _hash_of(m):
              tuple(None if d["varying"][k] is None else Fraction(d["varying"][k])
                    for k in ("min", "max", "rate")))
             for d in m["delays"]), tuple((Fraction(f["tau"]), matrix(f["F"], "F"))
-                                         for f in m.get("forcing", []))).sha256()
+                                         for f in m.get("forcing", [])),
+            tuple((matrix(x["A"], "A"), tuple(
+                (Fraction(d["tau"]), matrix(d["B"], "B"), None if d["varying"] is None else
+                 tuple(None if d["varying"][k] is None else Fraction(d["varying"][k])
+                       for k in ("min", "max", "rate"))) for d in x["delays"]))
+                  for x in m.get("modes", []))).sha256()
     except Exception:
         return ""
 
@@ -381,9 +396,10 @@ def _code_lines(path):
 def test_the_kernel_is_small():
     files = list((ROOT / "delaystab" / "kernel").glob("*.py"))
     code = sum(_code_lines(p) for p in files)
-    # README: "What verify proves" (1,455 with the coupled criterion of several delays,
-    # the rigorous float proof of large programmes and the frequency cover of L2 gains)
-    assert code < 1500, code
+    # README: "What verify proves" (1,548 with the coupled criterion of several delays,
+    # the rigorous float proof of large programmes, the frequency cover of L2 gains and
+    # the common functional of switched systems)
+    assert code < 1600, code
 
 
 def test_canonical_form_and_hash():

@@ -1,0 +1,193 @@
+"""Certificates of a switching communication graph: a common Lyapunov-Krasovskii functional
+over the modes, for arbitrary switching (`delaystab.kernel.switching`; issue 18).
+
+For each criterion of the hierarchy (Jensen, Wirtinger, Bessel-Legendre N=2) the largest
+range [0, h] of the largest delay (all delays scaled together) on which one set of decision
+matrices makes every mode's Phi block negative is searched (regula falsi on the factor,
+`delaystab.lmi.search.largest`), proven by the kernel, and compared with the exact margins of
+the modes alone: switching cannot be stable beyond the smallest of them (every constant
+signal is a switching signal), so a certified h above it is a soundness violation. A
+switched system may be unstable for arbitrary switching although every mode is stable:
+then no common functional exists, and the rows say "not certified". A minimum dwell time
+is not used (arbitrary switching covers every dwell time; mode-dependent functionals with a
+dwell-time condition are not implemented).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from fractions import Fraction
+
+from ..errors import CertificationError, SpecError
+from ..exact_model import model_of
+from ..kernel import switching as kernel_switching
+from ..kernel.model import Model
+from .certificate import Certificate, Piece
+from .search import RTOL, Certifier, fmt_down, largest
+from .system import CertSystem, consensus_basis, fmpq_of, fractions_from_fmpq
+
+#: the criteria searched, cheap first
+METHODS = (("jensen", None), ("wirtinger", None), ("bessel-legendre", 2))
+ORDERS = {"jensen": 0, "wirtinger": 1}
+
+
+@dataclass(frozen=True, eq=False)
+class SwitchingRow:
+    """One criterion's result: the certified largest delay h [s] (None: not certified) and
+    its certificate."""
+
+    method: str
+    order: int | None
+    tau_certified: float | None
+    certificate: Certificate | None
+    seconds: float
+    solves: int
+    note: str = ""
+
+    @property
+    def label(self) -> str:
+        return {"jensen": "Jensen (BL N=0)", "wirtinger": "Wirtinger (BL N=1)"}.get(
+            self.method, f"Bessel-Legendre N={self.order}")
+
+
+@dataclass(frozen=True, eq=False)
+class SwitchingResult:
+    """certify on a switching network: per criterion a row, the modes' exact margins [s]
+    (each mode alone), the nominal largest delay [s] and whether it is certified."""
+
+    name: str
+    modes: int
+    nominal_tau: float
+    mode_margins: tuple
+    rows: tuple
+    consensus_dimension: int
+    seconds: float
+
+    @property
+    def best(self) -> SwitchingRow | None:
+        done = [r for r in self.rows if r.tau_certified is not None]
+        return max(done, key=lambda r: r.tau_certified) if done else None
+
+    @property
+    def ok(self) -> bool:
+        b = self.best
+        return b is not None and b.tau_certified >= self.nominal_tau * (1 - 1e-12)
+
+    def to_json(self) -> dict:
+        from ..jsonio import jsonable
+        return jsonable({"ok": self.ok, "name": self.name, "switching": "arbitrary",
+                         "modes": self.modes, "nominal_tau": self.nominal_tau,
+                         "mode_margins": list(self.mode_margins),
+                         "consensus_dimension": self.consensus_dimension,
+                         "rows": [{"method": r.method, "order": r.order,
+                                   "tau_certified": r.tau_certified, "seconds": r.seconds,
+                                   "solves": r.solves, "note": r.note} for r in self.rows],
+                         "seconds": self.seconds})
+
+    def to_text(self) -> str:
+        subject = ("the disagreement converges to 0" if self.consensus_dimension else
+                   "asymptotically stable")
+        lines = [self.name,
+                 f"  {self.modes} modes, switching arbitrarily; nominal delay "
+                 f"{self.nominal_tau:.8g} s",
+                 "  each mode alone: exact delay margin " + ", ".join(
+                     "inf" if math.isinf(m) else f"{m:.8g}" for m in self.mode_margins)
+                 + " s (a bound for switching: a constant signal is a switching signal)",
+                 "", f"  {'criterion':<22} {'common functional: [0, h] [s]':>30}  seconds"]
+        for r in self.rows:
+            h = "not certified" if r.tau_certified is None else fmt_down(r.tau_certified)
+            lines.append(f"  {r.label:<22} {h:>30}  {r.seconds:7.2f}")
+            if r.note:
+                lines.append(f"  {'':<22} {r.note}")
+        b = self.best
+        if self.ok:
+            lines.append(f"Verdict: for every switching signal among the {self.modes} modes the "
+                         f"nominal delay is certified: {subject} ({b.label}, every constant "
+                         f"delay in [0, {fmt_down(b.tau_certified)}] s).")
+        else:
+            lines.append("Verdict: the nominal delay is NOT certified for arbitrary switching"
+                         + ("" if b is None else f" (certified up to {fmt_down(b.tau_certified)} s)")
+                         + ": no common Lyapunov-Krasovskii functional found (switching may "
+                           "destabilise even when every mode is stable).")
+        return "\n".join(lines)
+
+
+def switched_model(ddes) -> Model:
+    """The exact switched model of the modes' derived systems (`model_of` of each; the same
+    delays in every mode, else `SpecError`)."""
+    models = [model_of(d) for d in ddes]
+    first = models[0]
+    for j, m in enumerate(models[1:], start=2):
+        if [(t, v) for t, _, v in m.delays] != [(t, v) for t, _, v in first.delays]:
+            raise SpecError(f"mode {j} has other delays than mode 1: the modes of a switching "
+                            "graph share their delays")
+    return Model(first.A, first.delays, (), tuple((m.A, m.delays) for m in models[1:]))
+
+
+def _reduction(model: Model):
+    """The shared reduction basis W (None without a consensus mode): an invariant complement
+    of the first mode's consensus subspace under every mode's matrices."""
+    from .system import _invariant_complement
+    C = consensus_basis(model.A, [B for _, B, _ in model.delays])
+    if C.ncols() == 0:
+        return None
+    mats = [fmpq_of(model.mode(j).A) for j in range(model.n_modes)] + \
+        [fmpq_of(B) for j in range(model.n_modes) for _, B, _ in model.mode(j).delays]
+    W = _invariant_complement(C, mats)
+    if W is None:
+        raise CertificationError("the modes have a consensus mode but no common invariant "
+                                 "complement of it: no reduced certificate of the switching")
+    return fractions_from_fmpq(W)
+
+
+def certify_switching(ddes, *, methods=METHODS, solver: str = "auto", tau_max=None,
+                      rtol: float = RTOL, name: str = "") -> SwitchingResult:
+    """Certify arbitrary switching among the modes ``ddes`` (derived systems with the same
+    delays; module docstring)."""
+    from ..exact_analysis import stability_set
+    from ..kernel import check
+    t0 = time.perf_counter()
+    model = switched_model(ddes)
+    W = _reduction(model)
+    try:
+        systems = kernel_switching.systems(model, W, name, cls=CertSystem)
+    except ValueError as err:
+        raise CertificationError(f"no reduced certificate of the switching: {err}") from None
+    c_max = float(max(t for t, _, _ in model.delays))
+    cap = (tau_max or max(10.0, 10.0 * c_max)) / c_max
+    margins = []
+    for d in ddes:
+        num = d.numeric() if hasattr(d, "numeric") else d
+        st = stability_set(num, cap, check=False)
+        m = st.delay_margin
+        margins.append(math.inf if m is None else float(m))
+    top = min(margins) / c_max if math.isfinite(min(margins)) else cap
+    rows = []
+    for method, order in methods:
+        t1 = time.perf_counter()
+        N = ORDERS.get(method, order)
+        cert = Certifier(systems, lambda s, ops, N=N: kernel_switching.program(s, ops, N), 2,
+                         solver)
+        a = largest(lambda r: cert.attempt([Fraction(0), Fraction(r)]), top, rtol=rtol,
+                    open_top=math.isfinite(min(margins)))
+        if a is None or not a.verified:
+            rows.append(SwitchingRow(method, order, None, None, time.perf_counter() - t1,
+                                     cert.solves, "no common functional found"))
+            continue
+        h = float(a.points[-1]) * c_max
+        if h > min(margins) * (1 + 1e-9):
+            raise CertificationError(f"soundness violation: switching certified up to {h} s, "
+                                     f"beyond a mode's exact margin {min(margins)} s")
+        c = Certificate(systems[0], method, order, "range", (a.points[0], a.points[-1]),
+                        (Piece(a.points, a.values, a.margin, a.solver),), True, a.solver,
+                        time.perf_counter() - t1, cert.solves)
+        if not check(c.to_json()).proven:          # the kernel's own proof, whole
+            rows.append(SwitchingRow(method, order, None, None, time.perf_counter() - t1,
+                                     cert.solves, "the certificate failed the kernel's proof"))
+            continue
+        rows.append(SwitchingRow(method, order, h, c, time.perf_counter() - t1, cert.solves))
+    dim = consensus_basis(model.A, [B for _, B, _ in model.delays]).ncols()
+    return SwitchingResult(name or getattr(ddes[0], "name", ""), model.n_modes, c_max,
+                           tuple(margins), tuple(rows), dim, time.perf_counter() - t0)
