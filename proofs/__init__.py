@@ -36,6 +36,7 @@ MODULES = (
     "consensus_offset",                    # [5] the consensus mode, eq. 31
     "cross_coupled_delay_independence",    # [6] P = I, Q = D and Krasovskii-LaSalle
     "self_delayed_margin",                 # [6] the contrast: pi / (2 lambda_max(L))
+    "directed_consensus",                  # [6c] directed graphs: what reduces, the margin (issue 18)
     "reference_bounds",                    # [7] eqs. 21-23, 25 for a sinusoidal q_d
     "synchronised_tracking",               # [7] eqs. 29-31: the transfer of the synchronised mode
     "bounded_forcing",                     # [7] 'd bounded => zeta_1 bounded' (after eq. 28)

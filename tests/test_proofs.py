@@ -26,6 +26,7 @@ EXPECTED = {
     "consensus_offset": "refuted",
     "cross_coupled_delay_independence": "confirmed",
     "self_delayed_margin": "confirmed",
+    "directed_consensus": "confirmed",
     "reference_bounds": "confirmed",
     "synchronised_tracking": "refuted",
     "bounded_forcing": "refuted",
@@ -59,7 +60,7 @@ def test_proof_derives_its_verdict(name):
 def _wrong_cases():
     from delaystab.proofs import (bounded_forcing as bf, consensus_offset as co,
                                   cross_coupled_delay_independence as cc, equivalent_control as ec,
-                                  directed_reduction as dr,
+                                  directed_reduction as dr, directed_consensus as dcon,
                                   integral_inequalities as ii, jensen_functional_derivative as jf,
                                   lyapunov_reaching as lr, reciprocally_convex as rc,
                                   reference_bounds as rb,
@@ -152,6 +153,10 @@ def _wrong_cases():
     return {
         "directed arcs built as undirected edges": (dr, dict(claimed=undirected_construction)),
         "directed arcs reversed": (dr, dict(claimed=transposed_blocks)),
+        "directed margin with |arg lambda| added": (
+            dcon, dict(margin=lambda r, phi: (sp.pi / 2 + phi) / r)),
+        "directed margin pi / (2 |lambda|) whatever the argument": (
+            dcon, dict(margin=lambda r, phi: sp.pi / (2 * r))),
         "loop row without -lambda eps": (sl, dict(row=lambda z2, lam, eps, s: -z2 + s)),
         "loop row at eps = 0 only": (sl, dict(row=lambda z2, lam, eps, s: -z2)),
         "loop layer mode -K phi": (sl, dict(build=loop_without_layer_scale)),
