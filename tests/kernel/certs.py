@@ -1,6 +1,7 @@
 """Real certificates of every kind, produced once per session (small systems, cheap criteria)."""
 
 import json
+from pathlib import Path
 
 import delaystab
 from delaystab.lmi.table import certify
@@ -31,17 +32,7 @@ delay: {tau: 0.5}
 """
 
 
-PAIR = """
-name: pinned cross-coupled pair
-dof: 1
-agents: [A, B]
-coupling:
-  scheme: cross-coupled
-  edges:
-    - {between: [A, B], weight: 1.5}
-  pinning: {A: 1.0}
-delay: {tau: 0.3}
-"""
+PAIR = (Path(__file__).resolve().parents[1] / "data" / "pinned_cross_pair.yaml").read_text()
 
 
 def _rows(report):

@@ -16,17 +16,9 @@ from delaystab.lmi.frequency_bound import cover, frequency_gain
 from delaystab.lmi.system import cert_system
 from delaystab.lmi.table import certify
 
-PAIR = """
-name: pinned cross-coupled pair
-dof: 1
-agents: [A, B]
-coupling:
-  scheme: cross-coupled
-  edges:
-    - {between: [A, B], weight: 1.5}
-  pinning: {A: 1.0}
-delay: {tau: 0.3}
-"""
+from conftest import DATA
+
+PAIR = (DATA / "pinned_cross_pair.yaml").read_text()
 
 RING = """
 name: cross-coupled ring of four
