@@ -3,7 +3,9 @@
 `abscissa`: the spectral abscissa alpha(p) = max Re s over the characteristic roots [1/s]
 (the consensus zero roots of the family excluded), the decay rate to maximise (minimise
 alpha). `delay_margin`: the exact delay margin tau*(p) [s] along the ray of the family's
-delays, to maximise (minimise -tau*).
+delays, to maximise (minimise -tau*). `tracking_gain`: the H-infinity norm from the
+reference q_d to the error zeta, to minimise (its gradient from the singular vectors at the
+peak frequency: see the function).
 
 Both are locally Lipschitz almost everywhere and smooth where the active root (crossing) is
 simple and unique, but not at ties (several roots with the same real part, several crossings

@@ -66,7 +66,7 @@ def tail_start(system, gamma) -> Fraction:
     return Fraction(int(least) + 1)
 
 
-class _Transfer:
+class Transfer:
     """H on balls of frequencies, its constant matrices converted once."""
 
     def __init__(self, system, factor=Fraction(1)):
@@ -132,7 +132,7 @@ def _bounded(H: acb_mat, gamma2: arb) -> bool:
     return positive_definite(R)
 
 
-def interval_bounded(transfer: _Transfer, lo: Fraction, hi: Fraction, gamma) -> bool:
+def interval_bounded(transfer: Transfer, lo: Fraction, hi: Fraction, gamma) -> bool:
     """sigma_max(H(j omega)) < gamma proven for every omega in [lo, hi]."""
     try:
         H = transfer.on(lo, hi)
@@ -157,7 +157,7 @@ def check(system, gamma, frequencies) -> list[tuple[str, bool]]:
     tail = bool(top > a) and bool(b <= g * (top - a))
     checks = [(f"above {w[-1]} rad/s: ||H(j omega)|| <= b / (omega - a) <= gamma "
                f"(a = {float(a.upper()):.6g}, b = {float(b.upper()):.6g})", tail)]
-    transfer = _Transfer(system)
+    transfer = Transfer(system)
     bad = [i for i in range(len(w) - 1) if not interval_bounded(transfer, w[i], w[i + 1], gamma)]
     what = f"sigma_max(H(j omega)) < gamma on each of the {len(w) - 1} frequency intervals"
     if bad:

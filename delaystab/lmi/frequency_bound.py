@@ -45,7 +45,7 @@ def cover(system, gamma: Fraction, budget: int = BUDGET) -> list[Fraction] | Non
     sigma_max(H(j omega)) < gamma, ending at the tail's start; None when more than
     ``budget`` intervals would be needed or an interval cannot be proven at any width."""
     top = fc.tail_start(system, gamma)
-    transfer = fc._Transfer(system)
+    transfer = fc.Transfer(system)
     start = np.geomspace(float(top) * 1e-5, float(top), 48)[:-1]
     grid = sorted({Fraction(0), top} | {Fraction(f"{w:.2g}") for w in start})
     out: list[Fraction] = []
