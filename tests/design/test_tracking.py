@@ -93,6 +93,10 @@ def test_a_weighted_mix_through_the_command_line(tmp_path, capsys):
     assert any("--tau 0.3" in n for n in data["notes"])
     assert main(["verify", str(cert), str(out), "--tau", "0.3"]) == 0
     assert main(["verify", str(cert), str(out)]) == 1
+    capsys.readouterr()
+    assert main(["verify", str(cert), "--tau", "0.3"]) == 2          # --tau scales MODEL
+    assert "give MODEL" in capsys.readouterr().err
+    assert main(["verify", str(cert), str(out), "--tau", "-1"]) == 2
 
 
 @pytest.mark.parametrize("text, says", [
