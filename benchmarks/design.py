@@ -1,7 +1,7 @@
 """`delaystab design` against a grid search over the same gains, on seven design problems
 (margin, decay, tracking targets and a weighted mix).
 
-    python benchmarks/design.py [--grid 64]
+    python benchmarks/design.py [--grid 64] [--problems 0 5]
 
 For each problem: the time to a certified design (`delaystab.design.design`, the certificate
 included) and the objective it reaches, against a grid search that evaluates the same
@@ -34,7 +34,7 @@ PROBLEMS = [
     ("examples/mixed_weights_pinned.yaml", "decay=0.3", "all"),
     ("examples/cross_coupled_star.yaml", "decay=1.2", "weights"),
     ("examples/mixed_weights_pinned.yaml", "tracking=1.1", "all"),
-    ("tests/data/design_cross_path.yaml", "decay=0.3,2*tracking=0.55", "all"),
+    ("tests/data/design_cross_path.yaml", "decay=0.22,2*tracking=0.6", "all"),
 ]
 
 
@@ -70,12 +70,13 @@ def main() -> None:
     from delaystab.design import design
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grid", type=int, default=64)
+    ap.add_argument("--problems", type=int, nargs="*", help="indices into PROBLEMS (default all)")
     args = ap.parse_args()
     print(f"{'problem':<48} {'gains':>5} {'design s':>9} {'certified':>9} {'verify':>6} "
           f"{'f design':>10} {'grid pts':>8} {'grid s':>7} {'f grid':>10} {'f ratio':>8} "
           f"{'t ratio':>7}", flush=True)
     work = Path(tempfile.mkdtemp(prefix="delaystab-design-"))
-    for rel, target, tune in PROBLEMS:
+    for rel, target, tune in [PROBLEMS[i] for i in (args.problems or range(len(PROBLEMS)))]:
         path = ROOT / rel
         t0 = time.perf_counter()
         r = design(path, target, tune=tune)
