@@ -21,7 +21,7 @@ from pathlib import Path
 
 import sympy as sp
 
-from . import expression, spec_simulation
+from . import expression, spec_simulation, switching
 from .delay import Delay, format_value
 from .errors import SpecError
 from .network import SCHEMES, Edge, Network, spanning_tree_roots
@@ -127,20 +127,64 @@ def _network(r: "_Reader", data) -> Network:
         default_delay = _default_delay(r, data["delay"], data.line_of("delay"))
 
     coupling = r.mapping(data["coupling"], "coupling", data.line_of("coupling"))
-    r.keys(coupling, "coupling", ("scheme", "edges", "pinning"), required=("edges",))
+    r.keys(coupling, "coupling", ("scheme", "edges", "pinning", "modes", "switching"))
     scheme = coupling.get("scheme", "cross-coupled")
     if scheme not in SCHEMES:
         r.fail("coupling.scheme", f"unknown scheme {_show(scheme)} (expected one of: "
                + ", ".join(SCHEMES) + ")", coupling.line_of("scheme"))
+    modes_raw = switching.read_modes(r, coupling) if "modes" in coupling else None
+    if modes_raw is None:
+        if "edges" not in coupling:
+            r.fail("coupling.edges", "missing", getattr(coupling, "line", None))
+        coupled = [(coupling, "coupling")]
+    else:
+        coupled = modes_raw
+    graphs = []
+    for section, prefix in coupled:
+        edges = _edges(r, section, prefix, agents, dof, default_delay, data)
+        graphs.append((edges, _pinning(r, section, prefix, agents, dof)))
+    edges, pinning = graphs[0]
+    net = Network(name=name, dof=dof, agents=tuple(agents), scheme=scheme, edges=tuple(edges),
+                  pinning=tuple(pinning), delay=default_delay, file=r.file)
+    if modes_raw is not None:
+        net = dataclasses.replace(
+            net, switching=switching.read_switching(r, coupling),
+            modes=tuple(dataclasses.replace(net, name=f"{name}, mode {k}", edges=tuple(e),
+                                            pinning=tuple(pin))
+                        for k, (e, pin) in enumerate(graphs)))
+    net = dataclasses.replace(net, setup=spec_simulation.read(r, data, net))
+    warnings = []
+    for mode, (_, prefix) in zip(net.modes or (net,), coupled):
+        warnings += _graph_warnings(r, mode, prefix, switched=net.is_switching)
+    return dataclasses.replace(net, warnings=tuple(warnings)) if warnings else net
 
-    edges_raw = coupling["edges"]
+
+def _graph_warnings(r: "_Reader", net: Network, prefix: str, switched: bool) -> list[str]:
+    """A disconnected graph, a directed graph without a spanning tree: warnings (``prefix``
+    the coupling section's key; ``switched``: the graph is one mode of a switching file)."""
+    out = []
+    alone = ("; only this mode alone is judged (switching between graphs that each lack a "
+             "spanning tree can still reach consensus jointly)") if switched else ""
+    comps = net.components()
+    if len(comps) > 1:
+        parts = " | ".join(" ".join(c) for c in comps)
+        out.append(f"{r.file}: {prefix}.edges: the graph is disconnected ({len(comps)} "
+                   f"components: {parts}); each component is analysed on its own" + alone)
+    if net.directed and spanning_tree_roots(net) is None:
+        out.append(f"{r.file}: {prefix}.edges: " + _no_spanning_tree(net) + alone)
+    return out
+
+
+def _edges(r: "_Reader", section, prefix: str, agents, dof, default_delay, data) -> list[Edge]:
+    """The ``edges`` list of a coupling section (``coupling`` or ``coupling.modes[k]``)."""
+    edges_raw = section["edges"]
     if edges_raw is None:
         edges_raw = []
-    edges_raw = r.sequence(edges_raw, "coupling.edges", coupling.line_of("edges"))
+    edges_raw = r.sequence(edges_raw, f"{prefix}.edges", section.line_of("edges"))
     edges: list[Edge] = []
     seen: dict[tuple[str, str], tuple[str, bool]] = {}   # (i uses j) -> (key, directed)
     for k, item in enumerate(edges_raw):
-        key = f"coupling.edges[{k}]"
+        key = f"{prefix}.edges[{k}]"
         line = edges_raw.line_of(k)
         item = r.mapping(item, key, line)
         pair, directed = _edge_ends(r, item, key, agents)
@@ -166,31 +210,23 @@ def _network(r: "_Reader", data) -> Network:
             r.fail("delay", f"missing: {label} ({key}) has no tau of its own and the file "
                    "gives no default delay (delay: {tau: ...})", getattr(data, "line", None))
         edges.append(Edge(pair, weight, delay, key, line, directed))
+    return edges
 
+
+def _pinning(r: "_Reader", section, prefix: str, agents, dof) -> list:
+    """The optional ``pinning`` of a coupling section: (agent, gain) in agent order."""
     pinning = []
-    if coupling.get("pinning") is not None:
-        pins = r.mapping(coupling["pinning"], "coupling.pinning", coupling.line_of("pinning"))
+    if section.get("pinning") is not None:
+        pins = r.mapping(section["pinning"], f"{prefix}.pinning", section.line_of("pinning"))
         for a, gain in pins.items():
-            key = f"coupling.pinning.{a}"
+            key = f"{prefix}.pinning.{a}"
             if str(a) not in agents:
                 r.fail(key, f"unknown agent {_show(a)} (agents: " + ", ".join(agents) + ")",
                        pins.line_of(a))
             pinning.append((str(a), r.block(gain, key, pins.line_of(a), dof,
                                             f"pinning gain of {a}")))
         pinning.sort(key=lambda p: agents.index(p[0]))
-
-    net = Network(name=name, dof=dof, agents=tuple(agents), scheme=scheme, edges=tuple(edges),
-                  pinning=tuple(pinning), delay=default_delay, file=r.file)
-    net = dataclasses.replace(net, setup=spec_simulation.read(r, data, net))
-    warnings = []
-    comps = net.components()
-    if len(comps) > 1:
-        parts = " | ".join(" ".join(c) for c in comps)
-        warnings.append(f"{r.file}: coupling.edges: the graph is disconnected ({len(comps)} "
-                        f"components: {parts}); each component is analysed on its own")
-    if net.directed and spanning_tree_roots(net) is None:
-        warnings.append(f"{r.file}: coupling.edges: " + _no_spanning_tree(net))
-    return dataclasses.replace(net, warnings=tuple(warnings)) if warnings else net
+    return pinning
 
 
 def _edge_ends(r: "_Reader", item, key: str, agents: list[str]) -> tuple[tuple, bool]:
@@ -304,16 +340,26 @@ def with_values(spec: Network | RawSystem, values: dict) -> Network | RawSystem:
             terms.append((r.checked_entries(B.subs(subs), key + ".B", None),
                           r.checked_delay(delay.subs(subs), key + ".tau", None)))
         return dataclasses.replace(spec, A=A, delays=tuple(terms))
+    delay = None if spec.delay is None else r.checked_delay(spec.delay.subs(subs), "delay", None)
+    if spec.is_switching:
+        modes = tuple(_coupling_values(r, m, subs, delay) for m in spec.modes)
+        return dataclasses.replace(spec, edges=modes[0].edges, pinning=modes[0].pinning,
+                                   delay=delay, modes=modes)
+    return _coupling_values(r, spec, subs, delay)
+
+
+def _coupling_values(r: "_Reader", net: Network, subs: dict, delay) -> Network:
+    """One graph's edges and pinning with the values ``subs``, checked again."""
     edges = []
-    for e in spec.edges:
+    for e in net.edges:
         weight = r.checked_block(e.weight.subs(subs), e.key + ".weight", e.line,
                                  f"edge {e.label}")
-        delay = r.checked_delay(e.delay.subs(subs), e.key + ".tau", e.line)
-        edges.append(dataclasses.replace(e, weight=weight, delay=delay))
-    pinning = tuple((a, r.checked_block(K.subs(subs), f"coupling.pinning.{a}", None,
-                                        f"pinning gain of {a}")) for a, K in spec.pinning)
-    delay = None if spec.delay is None else r.checked_delay(spec.delay.subs(subs), "delay", None)
-    return dataclasses.replace(spec, edges=tuple(edges), pinning=pinning, delay=delay)
+        edges.append(dataclasses.replace(e, weight=weight, delay=r.checked_delay(
+            e.delay.subs(subs), e.key + ".tau", e.line)))
+    prefix = edges[0].key.rsplit(".edges", 1)[0] if edges else "coupling"
+    pinning = tuple((a, r.checked_block(K.subs(subs), f"{prefix}.pinning.{a}", None,
+                                        f"pinning gain of {a}")) for a, K in net.pinning)
+    return dataclasses.replace(net, edges=tuple(edges), pinning=pinning, delay=delay)
 
 
 def at_factor(spec: Network | RawSystem, r: float) -> Network | RawSystem:
@@ -326,14 +372,19 @@ def at_factor(spec: Network | RawSystem, r: float) -> Network | RawSystem:
         return None if d is None else Delay(sp.nsimplify(d.nominal) * factor)
     if isinstance(spec, RawSystem):
         return dataclasses.replace(spec, delays=tuple((B, scaled(d)) for B, d in spec.delays))
-    return dataclasses.replace(spec, delay=scaled(spec.delay), edges=tuple(
-        dataclasses.replace(e, delay=scaled(e.delay)) for e in spec.edges))
+
+    def graph(net):
+        return dataclasses.replace(net, delay=scaled(net.delay), edges=tuple(
+            dataclasses.replace(e, delay=scaled(e.delay)) for e in net.edges))
+    out = graph(spec)
+    return dataclasses.replace(out, modes=tuple(graph(m) for m in spec.modes)) \
+        if spec.is_switching else out
 
 
 def largest_delay(spec: Network | RawSystem) -> float:
     """The largest nominal delay [s] of a spec whose delays have values (the ray's scale)."""
     delays = [d for _, d in spec.delays] if isinstance(spec, RawSystem) else \
-        [e.delay for e in spec.edges]
+        [e.delay for m in (spec.modes or (spec,)) for e in m.edges]
     return max((float(d.nominal) for d in delays), default=0.0)
 
 
@@ -342,8 +393,10 @@ def _all_exprs(spec):
     if isinstance(spec, RawSystem):
         items = [spec.A] + [x for B, d in spec.delays for x in (B, d.max, d.min, d.rate)]
     else:
-        items = [x for e in spec.edges for x in (e.weight, e.delay.max, e.delay.min, e.delay.rate)]
-        items += [K for _, K in spec.pinning]
+        graphs = spec.modes or (spec,)
+        items = [x for m in graphs for e in m.edges
+                 for x in (e.weight, e.delay.max, e.delay.min, e.delay.rate)]
+        items += [K for m in graphs for _, K in m.pinning]
         if spec.delay is not None:
             items += [spec.delay.max, spec.delay.min, spec.delay.rate]
     return sp.Tuple(*[x for x in items if x is not None]) if items else out

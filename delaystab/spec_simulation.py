@@ -51,7 +51,7 @@ import dataclasses
 
 import sympy as sp
 
-from . import expression
+from . import expression, switching
 from .errors import SpecError
 from .sim.setup import (Arm, Controller, Disturbances, Dropout, Initial, Link, Measurement,
                         Reference, Robot, Sampled, Saturation, Settings, Setup, Torque,
@@ -401,7 +401,8 @@ class _Values:
         lines = []
         if section is not None:
             section = r.mapping(section, "simulation", self.line("simulation"))
-            r.keys(section, "simulation", ("t_end", "dt", "record_dt", "tau", "blowup"))
+            r.keys(section, "simulation", ("t_end", "dt", "record_dt", "tau", "blowup",
+                                           "switching"))
             for k in ("t_end", "dt", "record_dt", "blowup"):
                 if k in section:
                     values[k] = self.number(section[k], f"simulation.{k}", section.line_of(k),
@@ -411,6 +412,10 @@ class _Values:
                 lines.append(("simulation.tau", section.line_of("tau")))
                 values["tau"] = self.expression(section["tau"], "simulation.tau",
                                                 section.line_of("tau"))
+            if "switching" in section:          # `delaystab.switching`
+                values["switching"] = switching.read_signal(
+                    r, section["switching"], "simulation.switching",
+                    section.line_of("switching"), network)
         s = Settings(**values)
         problem = s.problem()
         if problem:
@@ -418,7 +423,8 @@ class _Values:
             r.fail(key, problem[1], dict(lines).get(key))
         if s.tau is not None:
             line = dict(lines)["simulation.tau"]
-            varying = [e for e in network.edges if e.delay.varying]
+            varying = [e for m in (network.modes or (network,)) for e in m.edges
+                       if e.delay.varying]
             if not varying:
                 r.fail("simulation.tau", "no edge of the network has a time-varying delay "
                        "(delay: {max, rate}); tau(t) would not be used", line)

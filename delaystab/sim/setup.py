@@ -244,13 +244,16 @@ class Disturbances:
 class Settings:
     """The ``simulation`` section: ``t_end``, ``dt`` (the step), ``record_dt`` (None: every
     step) [s]; ``tau``: tau(t) [s] of the time-varying edges (a sympy expression of t);
-    ``blowup``: a run stops when |x| exceeds it."""
+    ``blowup``: a run stops when |x| exceeds it; ``switching``: the switching signal of a
+    network with ``coupling.modes`` (`delaystab.switching.SwitchingSignal`; None: mode 0
+    throughout)."""
 
     t_end: float = 10.0
     dt: float = 1e-3
     record_dt: float | None = None
     tau: sp.Expr | None = None
     blowup: float = 1e6
+    switching: object | None = None
 
     @property
     def n_steps(self) -> int:
