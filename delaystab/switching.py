@@ -143,11 +143,103 @@ def mode_systems(net) -> tuple:
     return tuple(derive(mode) for mode in (net.modes or (net,)))
 
 
-def describe(net) -> str:
-    """One line on how a switching network switches."""
-    how = ("arbitrarily (any switching signal)" if net.switching == "arbitrary"
-           else f"with a minimum dwell time of {net.switching:g} s")
-    return f"{len(net.modes)} modes (coupling graphs), switching {how}"
+def refuse_certificate(spec, what: str = "certify") -> None:
+    """Raise `delaystab.errors.CertificationError` (exit 3, never a verdict) for a switching
+    network: no certificate of one mode speaks for the switching system, and the common
+    functional over the modes is not built here."""
+    if getattr(spec, "is_switching", False):
+        from .errors import CertificationError
+        raise CertificationError(
+            f"switching graphs ({len(spec.modes)} modes, coupling.modes): {what} needs a "
+            "common Lyapunov-Krasovskii functional over the modes (not yet); `delaystab "
+            "exact` analyses each mode alone, `delaystab simulate` runs a switching signal")
+
+
+@dataclass(frozen=True)
+class SwitchingDDE:
+    """The error DDE of every mode of a switching network (`derive_modes`): what
+    ``delaystab derive`` prints for a file with ``coupling.modes``."""
+
+    name: str
+    switching: str | float
+    modes: tuple            # ErrorDDE per mode
+
+    def to_text(self) -> str:
+        lines = [self.name, f"  {describe_modes(self)}",
+                 "  the error dynamics switch between the modes' equations (A_j, B_j, d_j(t) of "
+                 "mode j while mode j is in force; the delayed samples are weighted by the mode "
+                 "in force now):", ""]
+        for k, dde in enumerate(self.modes):
+            lines += [f"== mode {k} (coupling.modes[{k}]) ==", dde.to_text(), ""]
+        return "\n".join(lines).rstrip()
+
+    def to_latex(self) -> str:
+        return "\n".join(f"% mode {k}\n" + dde.to_latex() for k, dde in enumerate(self.modes))
+
+    def to_json(self) -> dict:
+        return {"kind": "switching", "name": self.name, "switching": self.switching,
+                "modes": [dde.to_json() for dde in self.modes]}
+
+
+def describe_modes(result) -> str:
+    """One line on how a switching network (or a result of one) switches."""
+    how = ("arbitrarily" if result.switching == "arbitrary"
+           else f"with a minimum dwell time of {result.switching:g} s")
+    return f"{len(result.modes)} modes (coupling graphs), switching {how}"
+
+
+def derive_modes(net, values: dict | None = None) -> SwitchingDDE:
+    """The exact error DDE of every mode of the switching network ``net`` (a path or a
+    `Network`), with parameter ``values`` substituted first."""
+    from . import spec as specs
+    if not isinstance(net, tuple) and not hasattr(net, "modes"):
+        net = specs.load(net)
+    net = specs.with_values(net, values or {})
+    return SwitchingDDE(net.name, net.switching, mode_systems(net))
+
+
+@dataclass(frozen=True)
+class SwitchingExact:
+    """The exact analysis of each mode alone (`delaystab.exact_analysis.ExactAnalysis` per
+    mode). ``ok``: every mode alone is stable at the nominal delay, a *necessary* condition
+    for stability under switching (a signal may stay in one mode); it is not sufficient:
+    the modes' spectra say nothing about switching between them."""
+
+    name: str
+    switching: str | float
+    modes: tuple            # ExactAnalysis per mode
+
+    @property
+    def ok(self) -> bool:
+        return all(m.ok for m in self.modes)
+
+    def to_text(self) -> str:
+        lines = [self.name, f"  {describe_modes(self)}", ""]
+        for k, ex in enumerate(self.modes):
+            lines += [f"== mode {k} alone (coupling.modes[{k}]) ==", ex.to_text(), ""]
+        margins = ", ".join(f"mode {k} {_seconds(m.delay_margin)}"
+                            for k, m in enumerate(self.modes))
+        abscissae = ", ".join(f"mode {k} {m.spectral_abscissa:.8g} 1/s"
+                              for k, m in enumerate(self.modes))
+        lines += ["Each mode alone: delay margins " + margins + "; spectral abscissae at the "
+                  "nominal delay " + abscissae + ".",
+                  ("Every mode alone is stable at the nominal delay. " if self.ok else
+                   "Some mode alone is unstable at the nominal delay: a signal that stays in it "
+                   "diverges. ")
+                  + "The modes' spectra say nothing about switching between them: switching "
+                  "between stable modes can diverge (certify with a common functional; "
+                  "simulate a switching signal)."]
+        return "\n".join(lines)
+
+    def to_json(self) -> dict:
+        return {"ok": self.ok, "kind": "switching", "name": self.name,
+                "switching": self.switching, "every_mode_stable_at_nominal": self.ok,
+                "switching_decided": False,
+                "modes": [m.to_json() for m in self.modes]}
+
+
+def _seconds(x) -> str:
+    return "infinite" if x is None or x == float("inf") else f"{x:.10g} s"
 
 
 # --------------------------------------------------------------------------- the file

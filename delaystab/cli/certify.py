@@ -91,6 +91,8 @@ def run(args) -> int:
     from ..lmi import certify
 
     spec, symbolic, dde = load_numeric(args)
+    from ..switching import refuse_certificate
+    refuse_certificate(spec)             # switching graphs: not one mode's certificate
     if args.order is not None and args.method not in (None, "bessel-legendre",
                                                       "coupled-bessel-legendre"):
         raise SpecError("applies to --method bessel-legendre or coupled-bessel-legendre only",

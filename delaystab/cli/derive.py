@@ -28,7 +28,12 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 def run(args) -> int:
     from ..symbolic.error_dde import derive
 
-    dde = derive(load(args), values(args.set))
+    spec = load(args)
+    if getattr(spec, "is_switching", False):       # every mode's equation
+        from ..switching import derive_modes
+        dde = derive_modes(spec, values(args.set))
+    else:
+        dde = derive(spec, values(args.set))
     if args.latex:
         print(dde.to_latex())
     else:

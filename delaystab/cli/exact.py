@@ -53,6 +53,8 @@ def run(args) -> int:
     from ..exact_analysis import exact
 
     spec, symbolic, dde = load_numeric(args)
+    if getattr(spec, "is_switching", False):
+        return _switching(args, spec)
     if not dde.terms:
         raise SpecError("the system has no delayed term: nothing to analyse along the delay",
                         file=args.file)
@@ -87,6 +89,34 @@ def run(args) -> int:
     emit(result, args)
     if args.verbose:
         print(timing(result.seconds), file=sys.stderr)
+    return EXIT_OK if result.ok else EXIT_NEGATIVE
+
+
+def _switching(args, spec) -> int:
+    """Every mode of a switching file alone (`delaystab.switching.SwitchingExact`)."""
+    from ..errors import SpecError
+    from ..exact_analysis import exact, of_graph
+    from ..switching import SwitchingExact, mode_systems
+    from ..spec import with_values
+    from ..symbolic.sliding_loop import sliding_loop
+
+    for option in ("plot", "gain_range", "sparse"):
+        if getattr(args, option):
+            raise SpecError("not available for a switching file (coupling.modes) yet",
+                            key="--" + option.replace("_", "-"))
+    results = []
+    for mode in mode_systems(with_values(spec, values(args.set))):
+        num = mode.numeric()
+        if not num.terms:
+            raise SpecError("a mode has no delayed term: nothing to analyse along the delay",
+                            file=args.file, key="coupling.modes")
+        result = exact(num, tau=args.tau, roots=args.roots, tau_max=args.tau_max,
+                       pade=args.pade, gains=args.gains, method=args.method,
+                       check=not args.no_check, structure=not args.no_structure,
+                       loop=sliding_loop(mode))
+        results.append(of_graph(result, mode.spec))
+    result = SwitchingExact(spec.name, spec.switching, tuple(results))
+    emit(result, args)
     return EXIT_OK if result.ok else EXIT_NEGATIVE
 
 

@@ -189,7 +189,8 @@ class CKernel:
                ("float64", 19), ("float64", 20), ("float64", 21), ("float64", 22),
                ("float64", 23), ("float64", 24), ("int64", 25), ("int64", 26),
                ("float64", 27), ("float64", 28), ("int8", 29), ("float64", 30), ("int8", 31),
-               ("float64", 32), ("int64", 33), ("int64", 34), ("int8", 35)]
+               ("float64", 32), ("int64", 33), ("int64", 34), ("int8", 35), ("int64", 36),
+               ("int64", 37)]
 
     def __init__(self, path: Path):
         self.path = path
@@ -219,7 +220,11 @@ class CKernel:
         E, C, J = len(keep[0]), len(keep[4]), keep[8].shape[0]
         ncol = keep[5].shape[1]
         npar = keep[22].shape[1] if keep[22].ndim == 2 else 0
-        if keep[7].shape[1:] != (E,) or keep[22].shape[0] != p:
+        G = keep[10].shape[0]                     # modes (switching graphs)
+        if (keep[7].shape[1:] != (E,) or keep[22].shape[0] != p or keep[10].shape != (G, p)
+                or keep[11].shape != (G, p, n, n) or keep[31].shape != (E,)
+                or (E and not 0 <= keep[31].min() <= keep[31].max() < G)
+                or (keep[32].size and not 0 <= keep[32].min() <= keep[32].max() < G)):
             raise ValueError("the parameter tuple does not fit the C kernel")
         ints = np.array([p, n, int(params[2]), int(params[3]), E, C, J, ncol, npar],
                         dtype=np.int64)
@@ -248,23 +253,26 @@ class CKernel:
 
 class LinearCKernel(CKernel):
     """The compiled ``integrate_chunk`` of the linear DDE (`delaystab.sim.linear_dde`):
-    the parameter tuple (A, B, varying, tau_const, tau_table, F, forcing_term, qd, dqd) of
-    `delaystab.sim.linear_dde.integrate`."""
+    the parameter tuple (A, B, varying, tau_const, tau_table, F, forcing_term, qd, dqd,
+    step_mode) of `delaystab.sim.linear_dde.integrate` (A, B, F with a leading axis of
+    modes, `delaystab.switching`)."""
 
     _ARRAYS = [("float64", 0), ("float64", 1), ("int8", 2), ("float64", 3), ("float64", 4),
-               ("float64", 5), ("int64", 6), ("float64", 7), ("float64", 8)]
+               ("float64", 5), ("int64", 6), ("float64", 7), ("float64", 8), ("int64", 9)]
 
     @staticmethod
     def _scalars(params, keep):
-        """The ints (N, K, M, nq, J) of the C unpack (phi is not used)."""
-        A, B, varying, tau_const, tau_table, F, term, qd, dqd = keep
-        N, K, M, J = A.shape[0], B.shape[0], F.shape[0], qd.shape[0]
+        """The ints (N, K, M, nq, J, modes) of the C unpack (phi is not used)."""
+        A, B, varying, tau_const, tau_table, F, term, qd, dqd, step_mode = keep
+        G, N, K, M, J = A.shape[0], A.shape[1], B.shape[1], F.shape[1], qd.shape[0]
         nq = qd.shape[1]
-        if (A.shape != (N, N) or B.shape[1:] != (N, N) or varying.shape != (K,)
-                or tau_const.shape[1:] != (K,) or tau_table.shape != (J, K)
-                or F.shape[1:] != (N, nq) or term.shape != (M,) or dqd.shape != qd.shape):
+        if (A.shape != (G, N, N) or B.shape[0] != G or B.shape[2:] != (N, N)
+                or varying.shape != (K,) or tau_const.shape[1:] != (K,)
+                or tau_table.shape != (J, K) or F.shape[0] != G or F.shape[2:] != (N, nq)
+                or term.shape != (M,) or dqd.shape != qd.shape or step_mode.ndim != 1
+                or (step_mode.size and not 0 <= step_mode.min() <= step_mode.max() < G)):
             raise ValueError("the parameter tuple does not fit the C kernel")
-        return np.array([N, K, M, nq, J], dtype=np.int64), 0.0
+        return np.array([N, K, M, nq, J, G], dtype=np.int64), 0.0
 
 
 def linear_source() -> str:

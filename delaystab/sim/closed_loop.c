@@ -18,6 +18,8 @@ static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, 
     double *hm = vec + 16 * n, *Gm = vec + 17 * n, *ht = vec + 18 * n, *Gt = vec + 19 * n;
     double *f = vec + 20 * n, *ddq = vec + 21 * n, *qi = vec + 22 * n, *dqi = vec + 23 * n;
     double *Mm = mat, *Mt = mat + n * n, *LU = mat + 2 * n * n;
+    /* the step's mode (switching graphs): step k in every stage */
+    const int64_t mode = right ? P->step_mode[avail + 1] : P->step_mode[avail];
     for (int64_t c = 0; c < C; c++) {
         int64_t e = P->class_rep[c];
         double tau = P->varying[e] ? P->tau_table[j * E + e] : P->tau_const[b * E + e];
@@ -56,6 +58,8 @@ static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, 
         }
         for (int64_t e = 0; e < E; e++) {
             int64_t o;
+            if (P->edge_mode[e] != mode)
+                continue;
             if (P->edge_i[e] == i && !P->edge_directed[e])
                 o = P->edge_j[e];
             else if (P->edge_j[e] == i)
@@ -90,8 +94,8 @@ static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, 
                 dz2[r] += dacc;
             }
         }
-        if (P->pinned[i]) {
-            const double *Kp = P->Kpin + i * n * n;
+        if (P->pinned[mode * p + i]) {
+            const double *Kp = P->Kpin + (mode * p + i) * n * n;
             for (int64_t r = 0; r < n; r++)
                 for (int64_t k = 0; k < n; k++) {
                     z2[r] += Kp[r * n + k] * z1[k];
@@ -182,5 +186,5 @@ static void unpack(Params *P, const int64_t *ints, double phi, void **arrays)
     P->arm_par = arrays[q++]; P->umax = arrays[q++]; P->error = arrays[q++];
     P->comm_period = arrays[q++]; P->comm_sampled = arrays[q++]; P->comm_prob = arrays[q++];
     P->comm_seed = arrays[q++]; P->comm_bound = arrays[q++];
-    P->edge_directed = arrays[q++];
+    P->edge_directed = arrays[q++]; P->edge_mode = arrays[q++]; P->step_mode = arrays[q++];
 }

@@ -111,14 +111,14 @@ def closed_loop_thread_local(P):
     (p, n, scheme, law, phi, edge_i, edge_j, W, edge_class, class_rep, needed, varying,
      tau_const, tau_table, dtau_table, pinned, Kpin, lam, K, qd, dqd, ddqd, torque, gain,
      noise_std, noise_seed, model, arm_par, umax, error, comm_period, comm_sampled, comm_prob,
-     comm_seed, comm_bound, edge_directed) = P
+     comm_seed, comm_bound, edge_directed, edge_mode, step_mode) = P
     return (p, n, scheme, law, phi, edge_i.copy(), edge_j.copy(), W.copy(), edge_class.copy(),
             class_rep.copy(), needed.copy(), varying.copy(), tau_const.copy(), tau_table.copy(),
             dtau_table.copy(), pinned.copy(), Kpin.copy(), lam.copy(), K.copy(), qd.copy(),
             dqd.copy(), ddqd.copy(), torque.copy(), gain.copy(), noise_std.copy(),
             noise_seed.copy(), model.copy(), arm_par.copy(), umax.copy(), error.copy(),
             comm_period.copy(), comm_sampled.copy(), comm_prob.copy(), comm_seed.copy(),
-            comm_bound.copy(), edge_directed.copy())
+            comm_bound.copy(), edge_directed.copy(), edge_mode.copy(), step_mode.copy())
 
 
 def closed_loop_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, P, vec, mat):
@@ -128,11 +128,14 @@ def closed_loop_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, 
     looked up once per class it takes part in (rows 24 + ... of vec) and shared by all who
     receive it. A class's edges share their channel too (comm_* of the class, see
     `delaystab.sim.channel`; a link with dropouts is a class of its own, its draws keyed by
-    the class's representative edge)."""
+    the class's representative edge). Switching graphs (`delaystab.switching`): the edges
+    are those of every mode, edge e counting only in mode edge_mode[e], and the pinning is
+    per mode; the mode of the step (avail + 1 in its first stage, avail in the others:
+    step k either way) is step_mode[k]."""
     (p, n, scheme, law, phi, edge_i, edge_j, W, edge_class, class_rep, needed, varying,
      tau_const, tau_table, dtau_table, pinned, Kpin, lam, K, qd, dqd, ddqd, torque, gain,
      noise_std, noise_seed, model, arm_par, umax, error, comm_period, comm_sampled, comm_prob,
-     comm_seed, comm_bound, edge_directed) = P
+     comm_seed, comm_bound, edge_directed, edge_mode, step_mode) = P
     pn = p * n
     C = class_rep.shape[0]
     tmin = t0 - Lh * h
@@ -141,6 +144,7 @@ def closed_loop_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, 
     s, sig, a, u, hm, Gm = vec[12], vec[13], vec[14], vec[15], vec[16], vec[17]
     ht, Gt, f, ddq, qi, dqi = vec[18], vec[19], vec[20], vec[21], vec[22], vec[23]
     Mm, Mt, LU = mat[0], mat[1], mat[2]
+    mode = step_mode[avail + 1] if right else step_mode[avail]
     for c in range(C):
         e = class_rep[c]
         tau = tau_table[j, e] if varying[e] else tau_const[b, e]
@@ -172,6 +176,8 @@ def closed_loop_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, 
             z2[m] = 0.0
             dz2[m] = 0.0
         for e in range(edge_i.shape[0]):
+            if edge_mode[e] != mode:
+                continue
             if edge_i[e] == i and not edge_directed[e]:
                 o = edge_j[e]
             elif edge_j[e] == i:
@@ -199,11 +205,11 @@ def closed_loop_rhs(b, t, j, avail, right, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, 
                     dacc += W[e, r, c] * (own_rate * sv[c] - rate * ov[c])
                 z2[r] += acc
                 dz2[r] += dacc
-        if pinned[i]:
+        if pinned[mode, i]:
             for r in range(n):
                 for c in range(n):
-                    z2[r] += Kpin[i, r, c] * z1[c]
-                    dz2[r] += Kpin[i, r, c] * dz1[c]
+                    z2[r] += Kpin[mode, i, r, c] * z1[c]
+                    dz2[r] += Kpin[mode, i, r, c] * dz1[c]
         for m in range(n):
             s[m] = sliding_variable(z1[m], dz1[m], z2[m], x[2 * pn + i * n + m], lam[m])
             if phi > 0.0:
@@ -304,7 +310,8 @@ def numba_kernel(n: int):
 def integrate(net, setup: Setup, *, taus=None, seeds=None, progress=None) -> integrator.Run:
     """Run the closed loop of the `delaystab.network.Network` ``net`` with ``setup`` (its
     robots, controller, ...; `delaystab.sim.setup`, e.g. ``net.setup``) for a batch of
-    scenarios.
+    scenarios. A switching network (``net.modes``) runs with the mode of each step from
+    ``setup.simulation.switching`` (`delaystab.switching.schedule`; none: mode 0).
 
     Parameters
     ----------
@@ -316,19 +323,25 @@ def integrate(net, setup: Setup, *, taus=None, seeds=None, progress=None) -> int
 
     Returns the integrator's `Run`: x (S, R, 3 p n) = [q, q', I], aux (S, R, 2 p n) = [u, s].
     """
+    from .. import switching
     st = setup.simulation
     n, p = net.dof, len(net.agents)
     reference = setup.reference.expressions(n)
     arms = setup.robot.arms(net.agents)
     dist = setup.disturbances
-    E = len(net.edges)
+    graphs = net.modes or (net,)
+    edges = tuple(e for g in graphs for e in g.edges)        # every mode's, mode by mode
+    edge_mode = np.array([k for k, g in enumerate(graphs) for _ in g.edges], dtype=np.int64)
+    step_mode = (switching.schedule(st.switching, len(graphs), st.t_end, st.dt)
+                 if net.is_switching else np.zeros(st.n_steps + 1, dtype=np.int64))
+    E = len(edges)
     if taus is not None and seeds is not None and len(taus) != len(seeds):
         raise ValueError("taus and seeds must have the same length (one per scenario)")
     S = len(taus) if taus is not None else (len(seeds) if seeds is not None else 1)
-    varying = np.array([taus is None and e.delay.varying for e in net.edges], dtype=np.bool_)
+    varying = np.array([taus is None and e.delay.varying for e in edges], dtype=np.bool_)
     if taus is None:
         tau_const = np.array([[0.0 if e.delay.varying else float(e.delay.max)
-                               for e in net.edges]] * S).reshape(S, E)
+                               for e in edges]] * S).reshape(S, E)
     else:
         tau_const = np.repeat(np.asarray(taus, dtype=float).reshape(S, 1), E, axis=1)
     h = st.dt
@@ -336,7 +349,7 @@ def integrate(net, setup: Setup, *, taus=None, seeds=None, progress=None) -> int
     if varying.any():
         probe = np.linspace(0.0, st.t_end, 2001)
         longest = max(longest, float(np.max(signals.tabulate([st.tau], probe)[0])))
-    period, sampled, probability, link_seed, bound = channel.links(dist, net.edges, h)
+    period, sampled, probability, link_seed, bound = channel.links(dist, edges, h)
     # a held value is older than t - tau by up to one sample per consecutive loss, plus one
     longest += max([(channel.longest_loss(int(link_seed[e]), e, probability[e],
                                           int(st.t_end / period[e]) + 2,
@@ -370,12 +383,13 @@ def integrate(net, setup: Setup, *, taus=None, seeds=None, progress=None) -> int
     umax = np.full((p, n), np.inf)
     for d in dist.saturations:
         umax[index[d.agent]] = np.minimum(umax[index[d.agent]], d.limit)
-    pinned = np.zeros(p, dtype=np.bool_)
-    Kpin = np.zeros((p, n, n))
-    for a, gain_matrix in net.pinning:
-        pinned[index[a]] = True
-        Kpin[index[a]] = np.array(gain_matrix.tolist(), dtype=float)
-    W = np.array([np.array(e.weight.tolist(), dtype=float) for e in net.edges]).reshape(E, n, n)
+    pinned = np.zeros((len(graphs), p), dtype=np.bool_)
+    Kpin = np.zeros((len(graphs), p, n, n))
+    for g, graph in enumerate(graphs):
+        for a, gain_matrix in graph.pinning:
+            pinned[g, index[a]] = True
+            Kpin[g, index[a]] = np.array(gain_matrix.tolist(), dtype=float)
+    W = np.array([np.array(e.weight.tolist(), dtype=float) for e in edges]).reshape(E, n, n)
     # delay classes: edges whose delays are equal in every scenario read the same instants
     keys = [(("varying",) if varying[e] else tuple(tau_const[:, e]))
             + (period[e], sampled[e], probability[e], link_seed[e], bound[e],
@@ -387,19 +401,19 @@ def integrate(net, setup: Setup, *, taus=None, seeds=None, progress=None) -> int
             np.ascontiguousarray(probability[class_rep]),
             np.ascontiguousarray(link_seed[class_rep]), np.ascontiguousarray(bound[class_rep]))
     needed = np.zeros((p, max(len(classes), 1)), dtype=np.bool_)
-    for e, edge in enumerate(net.edges):
+    for e, edge in enumerate(edges):
         for a in edge.between:
             needed[index[a], edge_class[e]] = True
     c = setup.controller
     params = (p, n, int(net.scheme == "self-delayed"), int(c.law == "seed-literal"),
               float(c.boundary_layer),
-              np.array([index[e.between[0]] for e in net.edges], dtype=np.int64),
-              np.array([index[e.between[1]] for e in net.edges], dtype=np.int64),
+              np.array([index[e.between[0]] for e in edges], dtype=np.int64),
+              np.array([index[e.between[1]] for e in edges], dtype=np.int64),
               W, edge_class, class_rep, needed, varying, tau_const, tau_table, dtau_table, pinned, Kpin,
               np.array(c.lam), np.array(c.K), qd, dqd, ddqd, torque, gain, noise_std,
               noise_seed, np.array([MODELS.index(a.model) for a in arms], dtype=np.int64),
               np.array([a.parameters for a in arms]), umax, error) + comm + (
-              np.array([e.directed for e in net.edges], dtype=np.bool_),)
+              np.array([e.directed for e in edges], dtype=np.bool_), edge_mode, step_mode)
     offsets = np.array([setup.initial.offset_of(a, n) for a in net.agents])          # (p, n)
     q0 = qd[2 * grid.history_nodes] + offsets
     dq0 = (np.zeros((p, n)) if setup.initial.velocity == "zero"

@@ -38,8 +38,8 @@ typedef struct {
     const int8_t *varying;           /* (E,) */
     const double *tau_const;         /* (S, E) */
     const double *tau_table, *dtau_table;   /* (J, E) */
-    const int8_t *pinned;            /* (p,) */
-    const double *Kpin;              /* (p, n, n) */
+    const int8_t *pinned;            /* (modes, p) */
+    const double *Kpin;              /* (modes, p, n, n) */
     const double *lam, *K;           /* (n,) */
     const double *qd, *dqd, *ddqd;   /* (J, n) */
     const double *torque;            /* (J, p, n) */
@@ -55,6 +55,8 @@ typedef struct {
     const double *comm_prob;
     const int64_t *comm_seed, *comm_bound;
     const int8_t *edge_directed;     /* (E,): 1 for a from/to edge (only edge_j uses edge_i) */
+    const int64_t *edge_mode;        /* (E,): the mode (switching graph) the edge belongs to */
+    const int64_t *step_mode;        /* (n_steps + 1,): the mode of every step */
 } Params;
 
 static uint64_t splitmix(uint64_t z)

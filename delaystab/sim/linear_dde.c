@@ -6,27 +6,30 @@
  * floating-point operations in the same order. Times [s]. */
 
 typedef struct {
-    int64_t N, K, M, nq, J;
-    const double *A;             /* (N, N) */
-    const double *B;             /* (K, N, N) */
+    int64_t N, K, M, nq, J, modes;
+    const double *A;             /* (modes, N, N) */
+    const double *B;             /* (modes, K, N, N) */
     const int8_t *varying;       /* (K,) */
     const double *tau_const;     /* (S, K) */
     const double *tau_table;     /* (J, K) */
-    const double *F;             /* (M, N, nq) */
+    const double *F;             /* (modes, M, N, nq) */
     const int64_t *forcing_term; /* (M,) the term whose delay a forcing has, -1 none */
     const double *qd, *dqd;      /* (J, nq) */
+    const int64_t *step_mode;    /* (n_steps + 1,) the mode of every step (switching graphs) */
 } Params;
 
-/* the Params of integrate_chunk's ints (N, K, M, nq, J) and arrays (in the order of the
+/* the Params of integrate_chunk's ints (N, K, M, nq, J, modes) and arrays (in the order of the
  * Params fields); phi is not used */
 static void unpack(Params *P, const int64_t *ints, double phi, void **arrays)
 {
     (void)phi;
     P->N = ints[0]; P->K = ints[1]; P->M = ints[2]; P->nq = ints[3]; P->J = ints[4];
+    P->modes = ints[5];
     int q = 0;
     P->A = arrays[q++]; P->B = arrays[q++]; P->varying = arrays[q++];
     P->tau_const = arrays[q++]; P->tau_table = arrays[q++]; P->F = arrays[q++];
     P->forcing_term = arrays[q++]; P->qd = arrays[q++]; P->dqd = arrays[q++];
+    P->step_mode = arrays[q++];
 }
 
 /* cubic Hermite interpolant on [t_m, t_m + h] at t_m + theta h */
@@ -57,7 +60,8 @@ static void table_hermite(double t_req, double tmin, double h, const double *val
 }
 
 /* f(t, x) for scenario b; vec rows (nv_len apart): 0 the delayed state, 1 the delayed
- * reference; aux gets f */
+ * reference; aux gets f. A, B, F of the step's mode: step_mode[avail + 1] in a step's first
+ * stage (right), step_mode[avail] in the others (step k either way) */
 static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, int right,
                 const double *x, double *dx, double *aux, double h, double t0, int64_t Lh,
                 int64_t L, int64_t NC, const double *Y, const double *D, const double *Hy,
@@ -66,10 +70,12 @@ static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, 
     const int64_t N = P->N, K = P->K, nq = P->nq;
     const double tmin = t0 - (double)Lh * h;
     (void)mat;
+    const int64_t mode = right ? P->step_mode[avail + 1] : P->step_mode[avail];
+    const double *Am = P->A + mode * N * N;
     for (int64_t r = 0; r < N; r++) {
         double acc = 0.0;
         for (int64_t c = 0; c < N; c++)
-            acc += P->A[r * N + c] * x[c];
+            acc += Am[r * N + c] * x[c];
         dx[r] = acc;
     }
     double *xd = vec;
@@ -82,7 +88,7 @@ static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, 
             lookup_pair(t - tau, avail, right, 0, -1, N, h, t0, Lh, L, NC, Y, D, Hy, Hd, xd,
                         xd);
         }
-        const double *Bk = P->B + k * N * N;
+        const double *Bk = P->B + (mode * K + k) * N * N;
         for (int64_t r = 0; r < N; r++) {
             double acc = 0.0;
             for (int64_t c = 0; c < N; c++)
@@ -102,7 +108,7 @@ static void rhs(const Params *P, int64_t b, double t, int64_t j, int64_t avail, 
         } else {
             table_hermite(t - tau, tmin, h, P->qd, P->dqd, P->J, nq, qv);
         }
-        const double *Fm = P->F + m * N * nq;
+        const double *Fm = P->F + (mode * P->M + m) * N * nq;
         for (int64_t r = 0; r < N; r++) {
             double acc = 0.0;
             for (int64_t c = 0; c < nq; c++)

@@ -89,6 +89,10 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
         return _raw(source, taus, t_end, dt, record_dt, progress, state)
     setup = _for_run(source, source.setup if setup is None else setup, t_end, dt, record_dt,
                      constant_tau=taus is not None)
+    if getattr(source, "is_switching", False) and setup.disturbances.dropouts:
+        raise SpecError("dropouts on a switching network are not simulated (a link's losses "
+                        "would differ from one mode's copy of it to the other's)",
+                        file=source.file, key="disturbances", line=setup.line("disturbances"))
     if linear or not setup.has_robots:
         if setup.disturbances.communication:
             raise SpecError("dropout/sampled communication is simulated with the arms only "
@@ -132,7 +136,7 @@ def _for_run(net: Network, setup: Setup, t_end, dt, record_dt, constant_tau: boo
         key = f"simulation.{problem[0]}"
         raise SpecError(problem[1], file=net.file, key=key,
                         line=None if problem[0] in given else setup.line(key))
-    varying = [e for e in net.edges if e.delay.varying]
+    varying = [e for g in (net.modes or (net,)) for e in g.edges if e.delay.varying]
     if varying and not constant_tau:
         if st.tau is None:
             raise SpecError(f"missing: edge {varying[0].label} has a time-varying delay "
@@ -147,6 +151,15 @@ def _for_run(net: Network, setup: Setup, t_end, dt, record_dt, constant_tau: boo
     return dataclasses.replace(setup, simulation=st)
 
 
+def _step_mode(net: Network, st: Settings) -> np.ndarray | None:
+    """The mode of every step of a switching network's run (`delaystab.switching.schedule`
+    of ``simulation.switching``; None: no modes; mode 0 throughout without a signal)."""
+    if not net.is_switching:
+        return None
+    from ..switching import schedule
+    return schedule(st.switching, len(net.modes), st.t_end, st.dt)
+
+
 def _delay(value, key) -> float:
     try:
         v = float(value)
@@ -159,8 +172,13 @@ def _delay(value, key) -> float:
 
 def _with_constant_delay(net: Network, tau: float) -> Network:
     d = Delay(sp.nsimplify(tau, rational=True))
-    return dataclasses.replace(net, edges=tuple(dataclasses.replace(e, delay=d) for e in net.edges),
-                               delay=d)
+
+    def graph(g):
+        return dataclasses.replace(g, edges=tuple(dataclasses.replace(e, delay=d)
+                                                  for e in g.edges), delay=d)
+    out = graph(net)
+    return dataclasses.replace(out, modes=tuple(graph(m) for m in net.modes)) \
+        if net.is_switching else out
 
 
 def _linear(net: Network, setup: Setup, taus, progress) -> SimulationResult:
@@ -173,8 +191,9 @@ def _linear(net: Network, setup: Setup, taus, progress) -> SimulationResult:
     reference = setup.reference.expressions(n)
     if taus is not None:        # the batch's largest delay: a zero one would drop the terms
         net = _with_constant_delay(net, float(np.max(taus)))
-    dde = derive(net).numeric()
-    K = len(dde.terms)
+    modes = tuple(derive(m).numeric() for m in (net.modes or (net,)))  # `delaystab.switching`
+    dde = modes[0]
+    K = len(linear_dde.union_terms(modes))
     term_taus = None
     if taus is not None:
         term_taus = np.repeat(taus.reshape(-1, 1), K, axis=1) if K else np.zeros((len(taus), 0))
@@ -203,7 +222,8 @@ def _linear(net: Network, setup: Setup, taus, progress) -> SimulationResult:
     built = time.perf_counter()
     run = linear_dde.integrate(dde, x0=offsets, history=history, grid_h=st.dt, t_end=st.t_end,
                                taus=term_taus, tau_t=tau_t, qd=qd, record_every=st.record_every,
-                               blowup=st.blowup, progress=progress)
+                               blowup=st.blowup, progress=progress, modes=modes,
+                               step_mode=_step_mode(net, st))
     done = time.perf_counter()
     S, R = run.x.shape[:2]
     v, d = qd(run.t)

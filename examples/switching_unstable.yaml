@@ -1,0 +1,33 @@
+# Two 1-DOF agents, self-delayed, tau = 1 s, switching between a weak link (mode 0) and a
+# strong one (mode 1): the disagreement y = q_1 - q_2 obeys y'(t) = -2 w_s(t) y(t - 1), with
+# 2 w = 0.1 (mode 0) and 2 w = 1.55 (mode 1). Each mode alone is stable (a tau < pi/2:
+# exact margins 15.708 s and 1.01342 s against the delay 1 s), but a periodic signal that
+# holds the strong link while y(t - 1) has the opposite sign of y(t) pushes y away from zero:
+# Myshkis' bound a_max tau < 3/2 for y' = -a(t) y(t - tau) is sharp, and 1.55 > 3/2.
+# No common Lyapunov-Krasovskii functional can exist for arbitrary switching.
+# The signal below (period 2.4 s, strong for 1.6 s, weak for 0.8 s) makes the linear error
+# DDE diverge (growth rate measured in the issue note), and the nonlinear arms too.
+name: A weak and a strong delayed link, switching destabilises
+dof: 1
+agents: [R1, R2]
+coupling:
+  scheme: self-delayed
+  modes:
+    - edges: [{between: [R1, R2], weight: 0.05}]      # mode 0: 2 w tau = 0.1
+    - edges: [{between: [R1, R2], weight: 0.775}]     # mode 1: 2 w tau = 1.55 < pi/2
+  switching: arbitrary
+delay:
+  tau: 1.0
+
+# Read by the simulator: two one-link arms holding still (q_d = 0).
+robot:
+  model: planar-rods
+  links: [{mass: 1.0, length: 0.3}]
+controller: {lambda: 3.0, K: 10.0, boundary_layer: 0.02}
+initial:
+  offset: {R1: 0.01, R2: -0.01}
+simulation:
+  t_end: 200.0
+  dt: 0.002
+  record_dt: 0.1
+  switching: {signal: periodic, period: 2.4, sequence: [1, 1, 0]}
