@@ -134,6 +134,9 @@ def _network(r: "_Reader", data) -> Network:
                + ", ".join(SCHEMES) + ")", coupling.line_of("scheme"))
     modes_raw = switching.read_modes(r, coupling) if "modes" in coupling else None
     if modes_raw is None:
+        if "switching" in coupling:
+            r.fail("coupling.switching", "applies to switching graphs only (coupling.modes: "
+                   "a list of graphs, each with its edges)", coupling.line_of("switching"))
         if "edges" not in coupling:
             r.fail("coupling.edges", "missing", getattr(coupling, "line", None))
         coupled = [(coupling, "coupling")]

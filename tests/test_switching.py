@@ -1,0 +1,205 @@
+"""Switching communication graphs (issue 18, `delaystab.switching`): the file's
+``coupling.modes`` / ``coupling.switching`` and ``simulation.switching``, the per-mode
+derivation, the switching schedule, and what derive / exact / certify say."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import delaystab
+from delaystab import switching as sw
+from delaystab.errors import CertificationError, SpecError
+from delaystab.spec import loads
+from delaystab.symbolic.error_dde import derive
+
+from conftest import EXAMPLES, ROOT
+
+HEAD = """name: t
+dof: 1
+agents: [R1, R2, R3]
+delay: {tau: 0.2}
+"""
+RING = "[{between: [R1, R2], weight: 1}, {between: [R2, R3], weight: 1}, " \
+       "{between: [R3, R1], weight: 1}]"
+PATH = "[{between: [R1, R2], weight: 2}, {from: R2, to: R3, weight: 1}]"
+
+
+def switching_file(coupling: str, simulation: str = "") -> str:
+    return HEAD + "coupling:\n" + coupling + (f"simulation: {simulation}\n" if simulation else "")
+
+
+GOOD = switching_file(f"""  scheme: cross-coupled
+  modes:
+    - {{edges: {RING}}}
+    - {{edges: {PATH}, pinning: {{R1: 1.5}}}}
+  switching: {{dwell: 0.5}}
+""")
+
+
+def test_modes_are_ordinary_networks_and_edges_are_the_first_modes():
+    net = loads(GOOD)
+    assert net.is_switching and net.switching == 0.5 and len(net.modes) == 2
+    ring, path = net.modes
+    assert [e.label for e in ring.edges] == ["R1-R2", "R2-R3", "R3-R1"]
+    assert [e.label for e in path.edges] == ["R1-R2", "R2->R3"]
+    assert path.pinning[0][0] == "R1" and not ring.pinning
+    assert net.edges == ring.edges and net.pinning == ring.pinning
+    assert all(not m.is_switching and m.scheme == "cross-coupled" for m in net.modes)
+    assert path.edges[1].key == "coupling.modes[1].edges[1]"
+    assert loads(HEAD + f"coupling: {{edges: {RING}}}\n").modes == ()
+    arbitrary = loads(GOOD.replace("{dwell: 0.5}", "arbitrary"))
+    assert arbitrary.switching == "arbitrary"
+
+
+def test_mode_derivation_equals_the_plain_file_of_that_mode():
+    net = loads(GOOD)
+    modes = sw.mode_systems(net)
+    for k, graph in enumerate((RING, PATH)):
+        pin = "  pinning: {R1: 1.5}\n" if k == 1 else ""
+        plain = derive(loads(HEAD + f"coupling:\n  edges: {graph}\n" + pin))
+        assert modes[k].A == plain.A and modes[k].terms == plain.terms
+        assert modes[k].forcing == plain.forcing
+    assert derive(net).A == modes[0].A          # derive() of the network: mode 0's
+
+
+@pytest.mark.parametrize("coupling, key, words", [
+    (f"  modes: [{{edges: {RING}}}, {{edges: {PATH}}}]\n  edges: {RING}\n  switching: arbitrary\n",
+     "coupling.edges", "not coupling.edges too"),
+    ("  modes: []\n  switching: arbitrary\n", "coupling.modes", "at least 2 modes, got 0"),
+    (f"  modes: [{{edges: {RING}}}]\n  switching: arbitrary\n", "coupling.modes",
+     "at least 2 modes, got 1"),
+    (f"  modes: [{{edges: {RING}}}, {{edges: {PATH}}}]\n", "coupling.switching", "missing"),
+    (f"  modes: [{{edges: {RING}}}, {{edges: {PATH}}}]\n  switching: {{dwell: -1}}\n",
+     "coupling.switching.dwell", "must be positive"),
+    (f"  modes: [{{edges: {RING}}}, {{edges: {PATH}}}]\n  switching: often\n",
+     "coupling.switching", "expected 'arbitrary'"),
+    (f"  modes: [{{edges: {RING}}}, {{edges: [{{between: [R1, R9], weight: 1}}]}}]\n"
+     "  switching: arbitrary\n", "coupling.modes[1].edges[0].between", "unknown agent 'R9'"),
+    (f"  modes: [{{edges: {RING}}}, {{pinning: {{R1: 1}}}}]\n  switching: arbitrary\n",
+     "coupling.modes[1].edges", "missing"),
+    (f"  modes: [{{edges: {RING}}}, {{edges: {PATH}, pinning: {{R7: 1}}}}]\n"
+     "  switching: arbitrary\n", "coupling.modes[1].pinning.R7", "unknown agent"),
+    ("  switching: arbitrary\n  edges: " + RING + "\n", "coupling.switching", "switching graphs only"),
+])
+def test_bad_modes_are_one_located_error(coupling, key, words):
+    with pytest.raises(SpecError) as err:
+        loads(switching_file(coupling), file="f.yaml")
+    assert err.value.key == key and words in str(err.value), str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def test_a_mode_without_a_spanning_tree_is_a_warning_naming_it():
+    text = switching_file(f"""  modes:
+    - {{edges: {RING}}}
+    - {{edges: [{{between: [R1, R2], weight: 1}}]}}
+  switching: arbitrary
+""")
+    warnings = loads(text, file="f.yaml").warnings
+    assert len(warnings) == 1 and "coupling.modes[1].edges" in warnings[0]
+    assert "only this mode alone is judged" in warnings[0]
+
+
+@pytest.mark.parametrize("simulation, key, words", [
+    ("{switching: {signal: sometimes}}", "simulation.switching.signal", "expected one of"),
+    ("{switching: {signal: periodic}}", "simulation.switching.period", "missing"),
+    ("{switching: {signal: periodic, period: 1, sequence: [0, 2]}}",
+     "simulation.switching.sequence[1]", "mode index 0..1"),
+    ("{switching: {signal: periodic, period: 0.6}}", "simulation.switching",
+     "shorter than the network's dwell time"),
+    ("{switching: {signal: random, dwell: 0.1}}", "simulation.switching.dwell",
+     "shorter than the network's dwell time"),
+    ("{switching: {signal: random, seed: -1}}", "simulation.switching.seed",
+     "non-negative integer"),
+])
+def test_bad_switching_signals(simulation, key, words):
+    with pytest.raises(SpecError) as err:
+        loads(GOOD + f"simulation: {simulation}\n", file="f.yaml")
+    assert err.value.key == key and words in str(err.value), str(err.value)
+
+
+def test_a_signal_needs_a_switching_network():
+    with pytest.raises(SpecError, match="does not switch"):
+        loads(HEAD + f"coupling: {{edges: {RING}}}\nsimulation: {{switching: "
+              "{signal: periodic, period: 1}}\n")
+
+
+def test_periodic_schedule():
+    sig = sw.SwitchingSignal("periodic", period=0.9, sequence=(1, 1, 0))
+    mode = sw.schedule(sig, 2, 2.0, 0.01)
+    assert mode.shape == (201,) and mode.dtype == np.int64
+    assert (mode[:60] == 1).all() and (mode[60:90] == 0).all() and (mode[90:150] == 1).all()
+    starts, modes = sw.switch_times(sig, 2, 2.0, 0.01)
+    assert np.allclose(starts, [0, 0.6, 0.9, 1.5, 1.8]) and modes.tolist() == [1, 0, 1, 0, 1]
+    assert (sw.schedule(None, 2, 1.0, 0.1) == 0).all()
+
+
+@pytest.mark.parametrize("dwell, dt", [(0.3, 1e-3), (0.25, 0.01), (0.0123, 1e-3)])
+def test_random_schedule_holds_every_mode_at_least_the_dwell_time(dwell, dt):
+    sig = sw.SwitchingSignal("random", dwell=dwell, seed=11)
+    mode = sw.schedule(sig, 3, 30.0, dt)
+    holds = sw.holds(mode, dt)[:-1]              # the last is cut by t_end
+    assert len(holds) > 10
+    assert holds.min() >= dwell - 1e-12 and holds.max() <= 2 * dwell + dt + 1e-12
+    assert np.all(np.diff(mode)[np.diff(mode) != 0] != 0)     # a switch changes the mode
+    assert set(np.unique(mode)) == {0, 1, 2}
+    assert np.array_equal(mode, sw.schedule(sig, 3, 30.0, dt))            # seeded
+    other = sw.schedule(sw.SwitchingSignal("random", dwell=dwell, seed=12), 3, 30.0, dt)
+    assert not np.array_equal(mode, other)
+
+
+def test_file_signal_defaults_to_the_networks_dwell():
+    net = loads(GOOD + "simulation: {switching: {signal: random, seed: 4}}\n")
+    assert net.setup.simulation.switching == sw.SwitchingSignal("random", dwell=0.5, seed=4)
+
+
+def test_with_values_and_at_factor_reach_every_mode():
+    from delaystab.spec import at_factor, largest_delay, parameters, with_values
+    text = ("parameters: [a]\n" + HEAD + "coupling:\n  modes:\n"
+            f"    - {{edges: {RING}}}\n    - {{edges: [{{between: [R1, R2], weight: a, "
+            "tau: 0.4}, {between: [R2, R3], weight: 1}]}\n  switching: arbitrary\n")
+    net = loads(text)
+    assert parameters(net) == ["a"]
+    valued = with_values(net, {"a": 3})
+    assert valued.modes[1].edges[0].weight[0, 0] == 3 and valued.edges == valued.modes[0].edges
+    with pytest.raises(SpecError) as err:
+        with_values(net, {"a": -1})
+    assert err.value.key == "coupling.modes[1].edges[0].weight"
+    assert largest_delay(valued) == 0.4
+    assert float(at_factor(valued, 0.5).modes[1].edges[0].delay.max) == 0.2
+
+
+def test_certify_refuses_a_switching_network():
+    net = delaystab.load(EXAMPLES / "switching_ring_path.yaml")
+    with pytest.raises(CertificationError, match="common Lyapunov-Krasovskii functional"):
+        sw.refuse_certificate(net)
+    sw.refuse_certificate(delaystab.load(EXAMPLES / "self_delayed_ring.yaml"))   # no-op
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "delaystab", *map(str, args)],
+                          capture_output=True, text=True, cwd=ROOT)
+
+
+def test_cli_derive_exact_certify_on_a_switching_file():
+    path = EXAMPLES / "switching_unstable.yaml"
+    derived = cli("derive", path, "--json")
+    assert derived.returncode == 0, derived.stderr
+    data = json.loads(derived.stdout)
+    assert data["kind"] == "switching" and len(data["modes"]) == 2
+    assert data["modes"][1]["delays"][0]["B"][0][0] == pytest.approx(-0.775)
+    text = cli("derive", path).stdout
+    assert "== mode 0" in text and "== mode 1" in text
+    exact = cli("exact", path, "--json", "--no-check")
+    assert exact.returncode == 0, exact.stderr
+    data = json.loads(exact.stdout)
+    assert data["ok"] and data["switching_decided"] is False
+    margins = [m["delay_margin"] for m in data["modes"]]
+    assert margins == pytest.approx([np.pi / 2 / 0.1, np.pi / 2 / 1.55], rel=1e-8)
+    text = cli("exact", path, "--no-check").stdout
+    assert "say nothing about switching" in text
+    refused = cli("certify", path)
+    assert refused.returncode == 3 and "not yet" in refused.stderr
+    assert len(refused.stderr.strip().splitlines()) == 1
