@@ -27,7 +27,7 @@ controller: {lambda: 3.0, K: 10.0, boundary_layer: 0.02}
 initial:
   offset: {R1: 0.01, R2: -0.01}
 simulation:
-  t_end: 200.0
+  t_end: 300.0
   dt: 0.002
   record_dt: 0.1
   switching: {signal: periodic, period: 2.4, sequence: [1, 1, 0]}

@@ -189,6 +189,8 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
     path = Path(source)
     text = path.read_text(encoding="utf-8")
     net = specs.with_values(specs.loads(text, file=str(path)), values or {})
+    from ..switching import refuse_certificate
+    refuse_certificate(net, "design")            # one mode's certificate is no answer
     if not isinstance(net, Network):
         raise SpecError("design tunes a network's gains; the file is a raw system",
                         file=str(path))

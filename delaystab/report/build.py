@@ -139,6 +139,8 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     seconds = {}
     path = str(source)
     spec = specs.load(source)
+    from ..switching import refuse_certificate
+    refuse_certificate(spec, "the report")       # one mode's certificate is no answer
     data = ReportData(title=spec.name, file=path,
                       command=command or f"delaystab report {path} -o report.html",
                       verdict="", verdict_ok=False)

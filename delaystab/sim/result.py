@@ -38,6 +38,8 @@ class SimulationResult:
         file's own delays were used.
     status: (S,) -1 when the run reached t_end, else the step at which it blew up.
     dt: the step [s]; law: the control law (closed loop); seconds: wall-clock times.
+    switching: a switching network's run (`delaystab.switching`): the signal in words and
+        the instants [s] at which the graph switched, with the mode from each on; else None.
     """
 
     name: str
@@ -56,6 +58,7 @@ class SimulationResult:
     dt: float
     law: str | None = None
     seconds: dict = field(default_factory=dict)
+    switching: dict | None = None
 
     def __repr__(self) -> str:
         runs = count(self.n_scenarios, "run")
@@ -139,6 +142,7 @@ class SimulationResult:
             "status": ["blew up" if k >= 0 else "reached t_end" for k in self.status],
             "runs": [self.summary(k) for k in range(self.n_scenarios)],
             "seconds": dict(self.seconds),
+            **({} if self.switching is None else {"switching": self.switching}),
         })
 
     def to_text(self) -> str:
@@ -152,6 +156,11 @@ class SimulationResult:
         lines.append(f"{result.name}: {what}")
         lines.append(f"  {count(len(result.agents), 'agent')} x {count(result.dof, 'joint')}, t = {result.t[0]:g} .. "
                      f"{result.t[-1]:g} s, dt = {result.dt:g} s, {len(result.t)} records")
+        if result.switching is not None:
+            sw = result.switching
+            lines.append(f"  switching graphs: {sw['signal']}; {len(sw['times']) - 1} switches, "
+                         "modes in force: " + " ".join(str(m) for m in sw["modes"][:12])
+                         + (" ..." if len(sw["modes"]) > 12 else ""))
         if result.n_scenarios == 1:
             sm = result.summary(0)
             if result.tau is not None:

@@ -113,7 +113,8 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
         name=source.name, kind="closed-loop", agents=source.agents, dof=n, t=run.t,
         q=x[:, :, 0], dq=x[:, :, 1], u=aux[:, :, 0], s=aux[:, :, 1], q_d=qd, dq_d=dqd,
         tau=taus, status=run.status, dt=setup.simulation.dt, law=setup.controller.law,
-        seconds={"kernel": built - start, "integrate": done - built, "compiled": not cached})
+        seconds={"kernel": built - start, "integrate": done - built, "compiled": not cached},
+        switching=_switching_record(source, setup.simulation))
 
 
 def _for_run(net: Network, setup: Setup, t_end, dt, record_dt, constant_tau: bool) -> Setup:
@@ -158,6 +159,19 @@ def _step_mode(net: Network, st: Settings) -> np.ndarray | None:
         return None
     from ..switching import schedule
     return schedule(st.switching, len(net.modes), st.t_end, st.dt)
+
+
+def _switching_record(net: Network, st: Settings) -> dict | None:
+    """What a result says of a switching run: the signal and the instants [s] at which the
+    graph switched, with the mode in force from each (`delaystab.switching.switch_times`)."""
+    if not net.is_switching:
+        return None
+    from ..switching import SwitchingSignal, switch_times
+    if st.switching is None:
+        return {"signal": "none (mode 0 throughout)", "times": [0.0], "modes": [0]}
+    times, modes = switch_times(st.switching, len(net.modes), st.t_end, st.dt)
+    signal: SwitchingSignal = st.switching
+    return {"signal": signal.describe(), "times": times.tolist(), "modes": modes.tolist()}
 
 
 def _delay(value, key) -> float:
@@ -234,7 +248,8 @@ def _linear(net: Network, setup: Setup, taus, progress) -> SimulationResult:
         name=name, kind="linear-error-dde", agents=net.agents, dof=n, t=run.t,
         q=zeta + v[None, :, None, :], dq=dzeta + d[None, :, None, :], u=nan, s=nan.copy(),
         q_d=v, dq_d=d, tau=taus, status=run.status, dt=st.dt,
-        seconds={"kernel": built - start, "integrate": done - built, "compiled": not cached})
+        seconds={"kernel": built - start, "integrate": done - built, "compiled": not cached},
+        switching=_switching_record(net, st))
 
 
 def _raw(raw: RawSystem, taus, t_end, dt, record_dt, progress, state=None) -> SimulationResult:

@@ -203,6 +203,8 @@ def _certify(task, point, cache) -> dict:
     from ..lmi.table import certify
     from ..symbolic.error_dde import derive
     spec = _scaled(task, point, cache)
+    from ..switching import refuse_certificate
+    refuse_certificate(spec, "a sweep's certify")    # one mode's certificate is no answer
     result = certify(derive(spec))
     best = math.nan
     for row in result.rows:
