@@ -84,6 +84,9 @@ def stable_set(exact: dict | None) -> str:
     """The exact stable set of constant delays, as intervals."""
     if exact is None:
         return "-"
+    if exact.get("kind") == "switching":       # issue 18: each mode alone
+        return "each mode alone: " + "; ".join(f"mode {k} {stable_set(m)}"
+                                               for k, m in enumerate(exact["modes"]))
     if exact.get("delay_independent"):
         return "every constant delay"
     parts = exact.get("stable_intervals") or []
@@ -178,7 +181,8 @@ def table(only=None) -> str:
         cert, code, err = cached("certify", path)
         exact, _, _ = cached("exact", path)
         print(f"{rel}: exit {code}, {time.perf_counter() - start:.0f} s", file=sys.stderr)
-        states = exact["states"] if exact else "-"
+        states = (exact["modes"][0]["states"] if exact.get("kind") == "switching"
+                  else exact["states"]) if exact else "-"
         extra = f" (`{' '.join(VALUES[path.name])}`)" if path.name in VALUES else ""
         rows.append(f"| [{rel}]({rel}){extra} | {states} | {stable_set(exact)} | "
                     f"{best(cert, exact and exact.get('tau_max'))} | "

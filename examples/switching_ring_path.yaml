@@ -1,13 +1,15 @@
 # Four 2-DOF agents, self-delayed (zeta' = -L_s(t) zeta(t - tau)), switching arbitrarily
 # between a ring (mode 0, lambda_max(L) = 4) and a path (mode 1, lambda_max(L) = 2 + sqrt 2).
 # Each mode alone (Olfati-Saber & Murray 2004: consensus iff tau < pi / (2 lambda_max)):
-# exact margins pi/8 = 0.3927 s (ring) and pi/(4 + 2 sqrt 2) = 0.4601 s (path), both about
-# four times the delay 0.1 s, so a common Lyapunov-Krasovskii functional over the two modes
-# plausibly exists (at tau = 0 V = |disagreement|^2 is one: both L are positive definite on
-# the same disagreement subspace). `delaystab exact` analyses each mode alone; the
-# simulation switches at random, each graph held 0.3-0.6 s (seeded), and the four arms
-# synchronise: the linear error DDE's disagreement falls from 0.3 rad to below 1e-6 rad by
-# t = 15 s (see the issue note for the measured numbers).
+# `delaystab exact` gives the margins pi/8 = 0.3926991 s (ring) and pi/(4 + 2 sqrt 2) =
+# 0.4600756 s (path), about four times the delay 0.1 s, and the spectral abscissae -2.5917
+# and -0.62347 1/s, so a common Lyapunov-Krasovskii functional over the two modes plausibly
+# exists (at tau = 0, V = |disagreement|^2 is one: both L are positive definite on the same
+# disagreement subspace). `delaystab certify` refuses switching files (exit 3) until the
+# common functional over the modes lands. The simulation switches at random (seed 7), each
+# graph held 0.3-0.6 s (33 switches in 15 s), and the arms synchronise: max_i |q_i - mean q|
+# falls from 0.15 rad to 4e-7 (linear error DDE) / 1.4e-5 (nonlinear arms) at t = 5 s and to
+# 7e-15 / 5e-13 at t = 15 s.
 name: Ring and path of four 2-DOF agents, switching arbitrarily
 dof: 2
 agents: [R1, R2, R3, R4]

@@ -1,12 +1,17 @@
 # Two 1-DOF agents, self-delayed, tau = 1 s, switching between a weak link (mode 0) and a
 # strong one (mode 1): the disagreement y = q_1 - q_2 obeys y'(t) = -2 w_s(t) y(t - 1), with
-# 2 w = 0.1 (mode 0) and 2 w = 1.55 (mode 1). Each mode alone is stable (a tau < pi/2:
-# exact margins 15.708 s and 1.01342 s against the delay 1 s), but a periodic signal that
-# holds the strong link while y(t - 1) has the opposite sign of y(t) pushes y away from zero:
-# Myshkis' bound a_max tau < 3/2 for y' = -a(t) y(t - tau) is sharp, and 1.55 > 3/2.
-# No common Lyapunov-Krasovskii functional can exist for arbitrary switching.
-# The signal below (period 2.4 s, strong for 1.6 s, weak for 0.8 s) makes the linear error
-# DDE diverge (growth rate measured in the issue note), and the nonlinear arms too.
+# 2 w = 0.1 (mode 0) and 2 w = 1.55 (mode 1). Each mode alone is stable (2 w tau < pi/2):
+# `delaystab exact` gives the margins 15.70796 s and 1.013417 s against the delay 1 s, and
+# the spectral abscissae -0.11183 and -0.009481 1/s. But Myshkis' bound a_max tau < 3/2 for
+# y' = -a(t) y(t - tau) is sharp, and 1.55 > 3/2: a signal that holds the strong link while
+# y(t - 1) has the sign opposite to y(t) pushes y away from zero. The periodic signal below
+# (period 2.4 s: strong 1.6 s, weak 0.8 s) does: over t = 0..300 s the envelope of |y| (max
+# over 12 s windows) grows at 0.0133 1/s in the linear error DDE (0.024 -> 0.94) and at
+# 0.020 1/s in the nonlinear arms (0.035 -> 6.4; every switch makes zeta2 and s jump, and
+# the reaching phase after it adds to the growth), while each mode alone decays (linear
+# runs: -0.1118 and -0.0094 1/s, the abscissae). So no common Lyapunov-Krasovskii functional
+# exists for arbitrary switching; `delaystab certify` refuses switching files (exit 3) until
+# the common functional over the modes lands.
 name: A weak and a strong delayed link, switching destabilises
 dof: 1
 agents: [R1, R2]
