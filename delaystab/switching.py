@@ -203,7 +203,11 @@ class SwitchingExact:
     """The exact analysis of each mode alone (`delaystab.exact_analysis.ExactAnalysis` per
     mode). ``ok``: every mode alone is stable at the nominal delay, a *necessary* condition
     for stability under switching (a signal may stay in one mode); it is not sufficient:
-    the modes' spectra say nothing about switching between them."""
+    the modes' spectra say nothing about switching between them. Its JSON: ``ok``,
+    ``kind`` ("switching"), ``name``, ``switching``, ``stable_at_nominal`` and
+    ``every_mode_stable_at_nominal`` (both = ok), ``switching_decided`` (false: nothing is
+    said of the switching system), ``consistent`` (every mode's cross-check), ``modes``
+    (each mode's `ExactAnalysis.to_json`)."""
 
     name: str
     switching: str | float
@@ -232,10 +236,14 @@ class SwitchingExact:
         return "\n".join(lines)
 
     def to_json(self) -> dict:
+        modes = [m.to_json() for m in self.modes]
         return {"ok": self.ok, "kind": "switching", "name": self.name,
-                "switching": self.switching, "every_mode_stable_at_nominal": self.ok,
+                "switching": self.switching,
+                # the command's verdict key (as every exact --json has it): of each mode alone
+                "stable_at_nominal": self.ok, "every_mode_stable_at_nominal": self.ok,
                 "switching_decided": False,
-                "modes": [m.to_json() for m in self.modes]}
+                "consistent": all(m.get("consistent") is not False for m in modes),
+                "modes": modes}
 
 
 def _seconds(x) -> str:
