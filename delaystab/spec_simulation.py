@@ -66,7 +66,8 @@ SECTIONS = ("robot", "controller", "reference", "initial", "disturbances", "simu
 def read(r: Reader, data, network) -> Setup:
     """The sections of the top-level mapping ``data`` of ``network``'s file, checked against
     the network (its dof, agents and edges' delays)."""
-    v = _Values(r, network.dof, network.agents, data, network.edges)
+    v = _Values(r, network.dof, network.agents, data,   # every mode's links (switching)
+                [e for m in (network.modes or (network,)) for e in m.edges])
     sec = {k: data[k] for k in SECTIONS if k in data}
     lines = [(k, data.line_of(k)) for k in sec]
     robot = controller = None

@@ -1,4 +1,4 @@
-# expect: simulation.steps: unknown key (expected one of: t_end, dt, record_dt, tau, blowup)
+# expect: simulation.steps: unknown key (expected one of: t_end, dt, record_dt, tau, blowup, switching)
 dof: 2
 agents: [R1, R2]
 coupling: {edges: [{between: [R1, R2], weight: 2.0}]}
