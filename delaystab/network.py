@@ -77,7 +77,8 @@ class Network:
 
     Switching graphs (issue 18, `delaystab.switching`): ``modes`` holds one ordinary
     `Network` per entry of ``coupling.modes`` (that mode's edges and pinning, everything
-    else shared; their own ``modes`` empty), and ``switching`` is "arbitrary" or the
+    else shared, the setup too but without the switching signal; their own ``modes``
+    empty; named "NAME, mode k"), and ``switching`` is "arbitrary" or the
     minimum dwell time [s] (a float); a file without modes has ``modes == ()`` and
     ``switching is None``. The ``edges`` and ``pinning`` of a switching network are its
     FIRST mode's, so code that knows nothing of switching sees mode 0 (the commands that

@@ -156,6 +156,11 @@ def _network(r: "_Reader", data) -> Network:
                                             pinning=tuple(pin))
                         for k, (e, pin) in enumerate(graphs)))
     net = dataclasses.replace(net, setup=spec_simulation.read(r, data, net))
+    if net.is_switching:            # the modes share the setup (without the switching signal)
+        alone = dataclasses.replace(net.setup, simulation=dataclasses.replace(
+            net.setup.simulation, switching=None))
+        net = dataclasses.replace(net, modes=tuple(dataclasses.replace(m, setup=alone)
+                                                   for m in net.modes))
     warnings = []
     for mode, (_, prefix) in zip(net.modes or (net,), coupled):
         warnings += _graph_warnings(r, mode, prefix, switched=net.is_switching)

@@ -48,6 +48,7 @@ def test_modes_are_ordinary_networks_and_edges_are_the_first_modes():
     assert path.pinning[0][0] == "R1" and not ring.pinning
     assert net.edges == ring.edges and net.pinning == ring.pinning
     assert all(not m.is_switching and m.scheme == "cross-coupled" for m in net.modes)
+    assert all(m.agents == net.agents and m.delay == net.delay for m in net.modes)
     assert path.edges[1].key == "coupling.modes[1].edges[1]"
     assert loads(HEAD + f"coupling: {{edges: {RING}}}\n").modes == ()
     arbitrary = loads(GOOD.replace("{dwell: 0.5}", "arbitrary"))
@@ -151,8 +152,10 @@ def test_random_schedule_holds_every_mode_at_least_the_dwell_time(dwell, dt):
 
 
 def test_file_signal_defaults_to_the_networks_dwell():
-    net = loads(GOOD + "simulation: {switching: {signal: random, seed: 4}}\n")
+    net = loads(GOOD + "simulation: {t_end: 3, switching: {signal: random, seed: 4}}\n")
     assert net.setup.simulation.switching == sw.SwitchingSignal("random", dwell=0.5, seed=4)
+    for mode in net.modes:          # the modes share the setup, without the signal
+        assert mode.setup.simulation.t_end == 3 and mode.setup.simulation.switching is None
 
 
 def test_with_values_and_at_factor_reach_every_mode():
