@@ -111,3 +111,44 @@ def test_dropouts_on_a_switching_network_are_refused():
         dropouts=(Dropout(None, 0.9, 1),)))
     with pytest.raises(delaystab.SpecError, match="dropouts on a switching network"):
         simulate(net, setup)
+
+
+def test_cli_simulate_reports_the_switches(tmp_path):
+    import json
+    import subprocess
+    import sys
+    from conftest import ROOT
+    out = subprocess.run([sys.executable, "-m", "delaystab", "simulate", str(UNSTABLE),
+                          "--linear", "--t-end", "12", "--json"], capture_output=True,
+                         text=True, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)["switching"]
+    assert data["signal"] == "periodic, period 2.4 s, sequence [1, 1, 0]"
+    assert data["times"][:4] == pytest.approx([0, 1.6, 2.4, 4.0]) and data["modes"][:3] == [1, 0, 1]
+
+
+def test_sampled_links_of_either_mode_on_a_switching_network():
+    """A sampled link that only mode 1 has is accepted and sampled in the closed loop; with
+    the signal in mode 0 throughout, it changes nothing (to rounding: the sampled link
+    lengthens the history table, so the reference is tabulated at other times)."""
+    from delaystab.spec import loads
+    text = (RING_PATH.read_text().replace(
+        "  switching: {signal: random, dwell: 0.3, seed: 7}",
+        "  switching: {signal: periodic, period: 1.0, sequence: [0]}")
+        + "disturbances:\n  - {kind: sampled, link: [R1, R3], period: 0.05}\n")
+    text = text.replace("    - edges:                                  # mode 1: the path\n",
+                        "    - edges:                                  # mode 1: the path\n"
+                        "        - {between: [R1, R3], weight: 0.5}\n")
+    net = loads(text)
+    setup = with_simulation(net, t_end=1.0)
+    plain = simulate(net.modes[0], dataclasses.replace(
+        net.modes[0].setup, disturbances=type(net.setup.disturbances)(),
+        simulation=dataclasses.replace(net.modes[0].setup.simulation, t_end=1.0)))
+    run = simulate(net, setup)
+    for name in ("q", "dq", "u", "s"):
+        assert np.allclose(getattr(run, name), getattr(plain, name), rtol=0, atol=1e-12), name
+    in_mode_1 = with_simulation(net, t_end=1.0, switching=sw.SwitchingSignal(
+        "periodic", period=1.0, sequence=(1,)))
+    unsampled = dataclasses.replace(in_mode_1, disturbances=type(net.setup.disturbances)())
+    diff = np.abs(simulate(net, in_mode_1).q - simulate(net, unsampled).q).max()
+    assert diff > 1e-6                  # mode 1's sampled link is sampled
