@@ -246,6 +246,25 @@ class SwitchingExact:
                 "modes": modes}
 
 
+def exact_modes(net, values: dict | None = None, **options) -> SwitchingExact:
+    """`delaystab.exact_analysis.exact` of every mode of the switching network ``net`` (a
+    path or a `Network`) alone, with parameter ``values`` first; ``options`` are exact's
+    (tau, roots, tau_max, pade, gains, method, check, structure). Raises `SpecError` when a
+    mode has no delayed term."""
+    from .errors import SpecError
+    from .exact_analysis import exact, of_graph
+    from .symbolic.sliding_loop import sliding_loop
+    modes = derive_modes(net, values)
+    results = []
+    for k, mode in enumerate(modes.modes):
+        num = mode.numeric()
+        if not num.terms:
+            raise SpecError("the mode has no delayed term: nothing to analyse along the delay",
+                            file=mode.spec.file, key=f"coupling.modes[{k}]")
+        results.append(of_graph(exact(num, loop=sliding_loop(mode), **options), mode.spec))
+    return SwitchingExact(modes.name, modes.switching, tuple(results))
+
+
 def _seconds(x) -> str:
     return "infinite" if x is None or x == float("inf") else f"{x:.10g} s"
 

@@ -93,29 +93,18 @@ def run(args) -> int:
 
 
 def _switching(args, spec) -> int:
-    """Every mode of a switching file alone (`delaystab.switching.SwitchingExact`)."""
+    """Every mode of a switching file alone (`delaystab.switching.exact_modes`)."""
     from ..errors import SpecError
-    from ..exact_analysis import exact, of_graph
-    from ..switching import SwitchingExact, mode_systems
-    from ..spec import with_values
-    from ..symbolic.sliding_loop import sliding_loop
+    from ..switching import exact_modes
 
     for option in ("plot", "gain_range", "sparse"):
         if getattr(args, option):
             raise SpecError("not available for a switching file (coupling.modes) yet",
                             key="--" + option.replace("_", "-"))
-    results = []
-    for mode in mode_systems(with_values(spec, values(args.set))):
-        num = mode.numeric()
-        if not num.terms:
-            raise SpecError("a mode has no delayed term: nothing to analyse along the delay",
-                            file=args.file, key="coupling.modes")
-        result = exact(num, tau=args.tau, roots=args.roots, tau_max=args.tau_max,
-                       pade=args.pade, gains=args.gains, method=args.method,
-                       check=not args.no_check, structure=not args.no_structure,
-                       loop=sliding_loop(mode))
-        results.append(of_graph(result, mode.spec))
-    result = SwitchingExact(spec.name, spec.switching, tuple(results))
+    result = exact_modes(spec, values(args.set), tau=args.tau, roots=args.roots,
+                         tau_max=args.tau_max, pade=args.pade, gains=args.gains,
+                         method=args.method, check=not args.no_check,
+                         structure=not args.no_structure)
     emit(result, args)
     return EXIT_OK if result.ok else EXIT_NEGATIVE
 
