@@ -35,6 +35,18 @@ integrator's grid of step dt a switch happens at a step: a periodic signal's swi
 instants are rounded to the nearest step, a random signal's holds are rounded *up* to whole
 steps (so every hold on the grid is at least the dwell time). `schedule` gives the mode of
 every step [t_k, t_k + dt).
+
+The kernels (`delaystab.sim.linear_dde`, `delaystab.sim.closed_loop`, C and numba alike)
+take every mode's coupling (the linear DDE's A, B_k, F stacked by mode, terms matched by
+delay; the arms' edges of all modes, each tagged with its mode, and the pinning per mode)
+and that schedule, and use the step's mode in all four RK4 stages; a derivative recorded at
+a switching instant is the new mode's (the right limit). A "switching" network whose modes
+are one graph runs bit for bit as the plain network. In the arms' closed loop zeta2 jumps
+at a switch (the weights change) while the law's zeta2' is that of the smooth sum, so s
+jumps too and the loop leaves the sliding surface and reaches it again (K sigma): the arms
+depart from the linear error DDE by a reaching transient after every switch. Dropouts on a
+switching network are refused (a link's losses are drawn per edge, and each mode has its
+own copy of the link); sampled links are simulated.
 """
 
 from __future__ import annotations
@@ -191,8 +203,10 @@ def describe_modes(result) -> str:
 def derive_modes(net, values: dict | None = None) -> SwitchingDDE:
     """The exact error DDE of every mode of the switching network ``net`` (a path or a
     `Network`), with parameter ``values`` substituted first."""
+    from pathlib import Path
+
     from . import spec as specs
-    if not isinstance(net, tuple) and not hasattr(net, "modes"):
+    if isinstance(net, (str, Path)):
         net = specs.load(net)
     net = specs.with_values(net, values or {})
     return SwitchingDDE(net.name, net.switching, mode_systems(net))
