@@ -6,12 +6,12 @@
 # y' = -a(t) y(t - tau) is sharp, and 1.55 > 3/2: a signal that holds the strong link while
 # y(t - 1) has the sign opposite to y(t) pushes y away from zero. The periodic signal below
 # (period 2.4 s: strong 1.6 s, weak 0.8 s) does: over t = 0..300 s the envelope of |y| (max
-# over 12 s windows) grows at 0.0133 1/s in the linear error DDE (0.024 -> 0.94) and at
-# 0.020 1/s in the nonlinear arms (0.035 -> 6.4; every switch makes zeta2 and s jump, and
-# the reaching phase after it adds to the growth), while each mode alone decays (linear
-# runs: -0.1118 and -0.0094 1/s, the abscissae). So no common Lyapunov-Krasovskii functional
-# exists for arbitrary switching; `delaystab certify` refuses switching files (exit 3) until
-# the common functional over the modes lands.
+# over 12 s windows) grows at 0.0133 1/s in the linear error DDE (0.024 -> 1.1 rad) and at
+# 0.022 1/s in the nonlinear arms (0.035 -> 14 rad; every switch makes zeta2 and s jump, and
+# the reaching phase after it adds to the growth), while each mode alone decays (-0.112 and
+# -0.0095 1/s, linear and arms alike: the abscissae); `python examples/switching_growth.py`.
+# So no common Lyapunov-Krasovskii functional exists for arbitrary switching; `delaystab
+# certify` refuses switching files (exit 3) until the common functional over the modes lands.
 name: A weak and a strong delayed link, switching destabilises
 dof: 1
 agents: [R1, R2]
