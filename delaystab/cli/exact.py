@@ -53,6 +53,8 @@ def run(args) -> int:
     from ..exact_analysis import exact
 
     spec, symbolic, dde = load_numeric(args)
+    if getattr(spec, "is_switching", False):
+        return _switching(args, spec)
     if not dde.terms:
         raise SpecError("the system has no delayed term: nothing to analyse along the delay",
                         file=args.file)
@@ -87,6 +89,23 @@ def run(args) -> int:
     emit(result, args)
     if args.verbose:
         print(timing(result.seconds), file=sys.stderr)
+    return EXIT_OK if result.ok else EXIT_NEGATIVE
+
+
+def _switching(args, spec) -> int:
+    """Every mode of a switching file alone (`delaystab.switching.exact_modes`)."""
+    from ..errors import SpecError
+    from ..switching import exact_modes
+
+    for option in ("plot", "gain_range", "sparse"):
+        if getattr(args, option):
+            raise SpecError("not available for a switching file (coupling.modes) yet",
+                            key="--" + option.replace("_", "-"))
+    result = exact_modes(spec, values(args.set), tau=args.tau, roots=args.roots,
+                         tau_max=args.tau_max, pade=args.pade, gains=args.gains,
+                         method=args.method, check=not args.no_check,
+                         structure=not args.no_structure)
+    emit(result, args)
     return EXIT_OK if result.ok else EXIT_NEGATIVE
 
 
