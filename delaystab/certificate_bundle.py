@@ -155,6 +155,15 @@ def model_of_file(path, values: dict, forcing: bool = False, tau: float | None =
     from .symbolic.error_dde import derive
 
     spec = load(path)
+    if getattr(spec, "is_switching", False):     # the switched model of the modes
+        from .lmi.switching import switched_model
+        from .switching import mode_systems
+        if tau is not None:
+            raise SpecError("a switching network's certificates are at its own delays",
+                            key="--tau")
+        if forcing:
+            raise SpecError("a switching network has no tracking certificate", file=str(path))
+        return switched_model(mode_systems(with_values(spec, values) if values else spec))
     if tau is not None:
         if not (isinstance(tau, (int, float)) and math.isfinite(tau) and tau > 0):
             raise SpecError(f"must be a positive delay, got {tau!r}", key="--tau")

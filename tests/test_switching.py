@@ -178,6 +178,8 @@ def test_certify_refuses_a_switching_network():
     net = delaystab.load(EXAMPLES / "switching_ring_path.yaml")
     with pytest.raises(CertificationError, match="common Lyapunov-Krasovskii functional"):
         sw.refuse_certificate(net)
+    with pytest.raises(CertificationError, match="one mode's certificate"):
+        sw.refuse_certificate(net, "design")
     sw.refuse_certificate(delaystab.load(EXAMPLES / "self_delayed_ring.yaml"))   # no-op
 
 
@@ -203,6 +205,35 @@ def test_cli_derive_exact_certify_on_a_switching_file():
     assert margins == pytest.approx([np.pi / 2 / 0.1, np.pi / 2 / 1.55], rel=1e-8)
     text = cli("exact", path, "--no-check").stdout
     assert "say nothing about switching" in text
-    refused = cli("certify", path)
-    assert refused.returncode == 3 and "not yet" in refused.stderr
+    # the common functional is certified up to 0.773 s only: not the nominal 1 s (exit 1),
+    # as it must be, since a periodic signal destabilises it (tests/sim/test_switching_sim.py)
+    certified = cli("certify", path, "--json")
+    assert certified.returncode == 1, certified.stderr
+    data = json.loads(certified.stdout)
+    assert not data["ok"] and data["modes"] == 2
+    assert all(r["tau_certified"] is None or r["tau_certified"] < 1.0 for r in data["rows"])
+    refused = cli("certify", path, "--decay", "0.1")
+    assert refused.returncode == 2 and "common functional" in refused.stderr
     assert len(refused.stderr.strip().splitlines()) == 1
+    refused = cli("validate", path)
+    assert refused.returncode == 3 and "one mode's certificate" in refused.stderr
+
+
+def test_certify_and_verify_a_switching_file(tmp_path):
+    path, cert = EXAMPLES / "switching_ring_path.yaml", tmp_path / "c.json"
+    done = cli("certify", path, "--method", "wirtinger", "--out", cert)
+    assert done.returncode == 0, done.stderr
+    assert "for every switching signal" in done.stdout
+    assert cli("verify", cert, path).returncode == 0
+    # a file with one mode only (the ring) is another model
+    import yaml
+    data = yaml.safe_load(path.read_text())
+    ring = {k: v for k, v in data.items() if k != "simulation"}
+    ring["coupling"] = {"scheme": data["coupling"]["scheme"],
+                        "edges": data["coupling"]["modes"][0]["edges"]}
+    other = tmp_path / "ring.yaml"
+    other.write_text(yaml.safe_dump(ring))
+    assert cli("verify", cert, other).returncode == 1
+    # the library's one-system table refuses a switching network
+    with pytest.raises(CertificationError, match="one mode's certificate"):
+        delaystab.certify(delaystab.derive(path))

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, progress, load_numeric
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, load_numeric, progress, values
 
 
 def add_parser(sub, common) -> argparse.ArgumentParser:
@@ -91,8 +91,8 @@ def run(args) -> int:
     from ..lmi import certify
 
     spec, symbolic, dde = load_numeric(args)
-    from ..switching import refuse_certificate
-    refuse_certificate(spec)             # switching graphs: not one mode's certificate
+    if getattr(spec, "is_switching", False):
+        return _certify_switching(spec, args)
     if args.order is not None and args.method not in (None, "bessel-legendre",
                                                       "coupled-bessel-legendre"):
         raise SpecError("applies to --method bessel-legendre or coupled-bessel-legendre only",
@@ -119,3 +119,37 @@ def run(args) -> int:
     if args.out and not args.json:
         print(f"Certificates written to {args.out} (re-check: delaystab verify {args.out}).")
     return EXIT_OK if report.ok else EXIT_NEGATIVE
+
+
+def _certify_switching(spec, args) -> int:
+    """certify on a switching network: the common functional over its modes for arbitrary
+    switching (`delaystab.lmi.switching`), range claims of the Bessel-Legendre family."""
+    from ..certificate_bundle import write_bundle
+    from ..errors import SpecError
+    from ..lmi.switching import METHODS, certify_switching
+    from ..spec import with_values
+    from ..switching import mode_systems
+    for flag, given in (("--kind", args.kind), ("--rate", args.rate), ("--decay", args.decay),
+                        ("--l2", args.l2), ("--sparsity", args.sparsity)):
+        if given is not None:
+            raise SpecError("a switching network is certified by a common functional over its "
+                            "modes (range claims for arbitrary switching): no other kind of "
+                            "claim", key=flag)
+    if args.method in ("delay-independent", "coupled-bessel-legendre"):
+        raise SpecError("a switching network: jensen, wirtinger or bessel-legendre",
+                        key="--method")
+    if args.method is None:
+        methods = METHODS
+    elif args.method == "bessel-legendre":
+        methods = [(args.method, 2 if args.order is None else args.order)]
+    else:
+        methods = [_METHODS[args.method]]
+    net = with_values(spec, values(args.set)) if args.set else spec
+    result = certify_switching(mode_systems(net), methods=methods, solver=args.solver,
+                               tau_max=args.tau_max, name=spec.name)
+    if args.out:
+        write_bundle(result, args.out)
+    emit(result, args)
+    if args.out and not args.json:
+        print(f"Certificates written to {args.out} (re-check: delaystab verify {args.out}).")
+    return EXIT_OK if result.ok else EXIT_NEGATIVE

@@ -105,6 +105,8 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
 def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, progress, exact,
              thorough=False, sparsity=None):
     t_start = time.perf_counter()
+    from ..switching import refuse_certificate
+    refuse_certificate(getattr(source, "spec", None), "certify's table of one system")
     explicit = explicit_consensus(source)
     try:
         system = source if isinstance(source, CertSystem) else cert_system(source)
