@@ -125,6 +125,14 @@ def best(cert: dict | None, tau_max: float | None) -> str:
     them (decay-rate rows left out: they claim something else)."""
     if cert is None:
         return "-"
+    if cert.get("switching"):                  # issue 18: the common functional's rows
+        done = [r for r in cert["rows"] if r["tau_certified"] is not None]
+        if not done:
+            return "nothing certified"
+        top = max(done, key=lambda r: r["tau_certified"])
+        name = NAMES[top["method"]] + (f" N={top['order']}" if top["order"] is not None else "")
+        return (f"[0, {top['tau_certified']:.8g}] for arbitrary switching ({name}, common "
+                "functional)")
     rows = [c for c in cert["certificates"] if c["verified"] and c.get("decay") is None]
     if not rows:
         return "nothing certified"
@@ -153,6 +161,9 @@ def verdict(cert: dict | None, code: int, err: str) -> str:
     if cert is None:
         return f"error: {err.splitlines()[-1] if err else 'no output'}"
     tau = _num(cert["nominal_tau"])
+    if cert.get("switching"):
+        return (f"{tau} s certified for arbitrary switching" if cert["ok"] else
+                f"{tau} s NOT certified for arbitrary switching (the file's header says why)")
     if cert["nominal_certified"]:
         return f"{tau} s certified"
     return f"{tau} s NOT certified (the file's header says why)"

@@ -5,8 +5,9 @@
 # 0.4600756 s (path), about four times the delay 0.1 s, and the spectral abscissae -2.5917
 # and -0.62347 1/s, so a common Lyapunov-Krasovskii functional over the two modes plausibly
 # exists (at tau = 0, V = |disagreement|^2 is one: both L are positive definite on the same
-# disagreement subspace). `delaystab certify` refuses switching files (exit 3) until the
-# common functional over the modes lands. The simulation switches at random (seed 7), each
+# disagreement subspace). `delaystab certify` finds it: for every switching signal the
+# disagreement converges to 0 for every constant delay in [0, 0.38598543] s (Bessel-Legendre
+# N=2; Jensen 0.3425614, Wirtinger 0.38526976). The simulation switches at random (seed 7), each
 # graph held 0.3-0.6 s (33 switches in 15 s), and the arms synchronise: max_i |q_i - mean q|
 # falls from 0.15 rad to 4e-7 (linear error DDE) / 1.4e-5 (nonlinear arms) at t = 5 s and to
 # 7e-15 / 5e-13 at t = 15 s.

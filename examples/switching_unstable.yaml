@@ -10,8 +10,9 @@
 # 0.022 1/s in the nonlinear arms (0.035 -> 14 rad; every switch makes zeta2 and s jump, and
 # the reaching phase after it adds to the growth), while each mode alone decays (-0.112 and
 # -0.0095 1/s, linear and arms alike: the abscissae); `python examples/switching_growth.py`.
-# So no common Lyapunov-Krasovskii functional exists for arbitrary switching; `delaystab
-# certify` refuses switching files (exit 3) until the common functional over the modes lands.
+# So no common Lyapunov-Krasovskii functional exists for arbitrary switching at 1 s:
+# `delaystab certify` finds one only up to 0.7734108 s (Bessel-Legendre N=2; every delay in
+# [0, 0.773] s for every switching signal) and says the nominal 1 s is NOT certified (exit 1).
 name: A weak and a strong delayed link, switching destabilises
 dof: 1
 agents: [R1, R2]
