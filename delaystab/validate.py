@@ -225,8 +225,9 @@ def validate(source, *, values: dict | None = None, progress=None, exact=None,
     if isinstance(source, str) or hasattr(source, "read_text"):
         source = specs.load(source)
     source = specs.with_values(source, values or {})
-    from .switching import refuse_certificate
-    refuse_certificate(source, "validate")      # one mode's certificate is no answer
+    if getattr(source, "is_switching", False):  # the modes, their signal, the common functional
+        from .switching_validation import validate_switching
+        return validate_switching(source)
     dde = derive(source)
     num = dde.numeric()
     # several delays: the claims are along the ray of the file's delays (factor r times

@@ -3,6 +3,8 @@
 derivation, the switching schedule, and what derive / exact / certify say."""
 
 import json
+import tempfile
+from pathlib import Path
 import subprocess
 import sys
 
@@ -215,7 +217,7 @@ def test_cli_derive_exact_certify_on_a_switching_file():
     refused = cli("certify", path, "--decay", "0.1")
     assert refused.returncode == 2 and "common functional" in refused.stderr
     assert len(refused.stderr.strip().splitlines()) == 1
-    refused = cli("validate", path)
+    refused = cli("report", path, "-o", Path(tempfile.mkdtemp()) / "r.html")
     assert refused.returncode == 3 and "one mode's certificate" in refused.stderr
 
 
@@ -237,3 +239,23 @@ def test_certify_and_verify_a_switching_file(tmp_path):
     # the library's one-system table refuses a switching network
     with pytest.raises(CertificationError, match="one mode's certificate"):
         delaystab.certify(delaystab.derive(path))
+
+
+def test_validate_a_switching_network():
+    """validate on a switching file: each mode alone agrees with its exact rate; the file's
+    signal grows where no common functional exists (1 s), and decays where one is certified
+    (the same file at 0.3 s: a tau = 0.465 < 3/2 for every switching signal)."""
+    from delaystab.spec import at_factor
+    from delaystab.switching_validation import validate_switching
+    net = delaystab.load(EXAMPLES / "switching_unstable.yaml")
+    v = validate_switching(net)
+    assert v.ok and v.certified is None
+    runs = {(c.what, c.linear): c for c in v.checks}
+    assert runs[("switching", True)].rate > 0.005 and runs[("switching", False)].rate > 0.005
+    assert all(runs[(f"mode {k} alone", lin)].agrees for k in (0, 1) for lin in (True, False))
+    short = validate_switching(at_factor(net, 0.3))
+    assert short.ok and short.certified is not None and short.certified >= 0.3
+    assert all(c.agrees for c in short.checks)
+    assert all(c.rate < 0 for c in short.checks if c.what == "switching")
+    text = cli("validate", EXAMPLES / "switching_unstable.yaml", "--json")
+    assert text.returncode == 0 and json.loads(text.stdout)["modes"] == 2
