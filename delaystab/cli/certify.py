@@ -86,7 +86,6 @@ _METHODS = {"delay-independent": ("delay-independent", None), "jensen": ("jensen
 
 
 def run(args) -> int:
-    from ..certificate_bundle import write_bundle
     from ..errors import SpecError
     from ..lmi import certify
 
@@ -113,18 +112,23 @@ def run(args) -> int:
                          thorough=args.thorough, sparsity=args.sparsity)
     finally:
         closing(bar)
+    return _finish(report, args)
+
+
+def _finish(result, args) -> int:
+    """Write the certificates (--out), print the result, and its exit code."""
+    from ..certificate_bundle import write_bundle
     if args.out:
-        write_bundle(report, args.out)
-    emit(report, args)
+        write_bundle(result, args.out)
+    emit(result, args)
     if args.out and not args.json:
         print(f"Certificates written to {args.out} (re-check: delaystab verify {args.out}).")
-    return EXIT_OK if report.ok else EXIT_NEGATIVE
+    return EXIT_OK if result.ok else EXIT_NEGATIVE
 
 
 def _certify_switching(spec, args) -> int:
     """certify on a switching network: the common functional over its modes for arbitrary
     switching (`delaystab.lmi.switching`), range claims of the Bessel-Legendre family."""
-    from ..certificate_bundle import write_bundle
     from ..errors import SpecError
     from ..lmi.switching import METHODS, certify_switching
     from ..spec import with_values
@@ -145,11 +149,5 @@ def _certify_switching(spec, args) -> int:
     else:
         methods = [_METHODS[args.method]]
     net = with_values(spec, values(args.set)) if args.set else spec
-    result = certify_switching(mode_systems(net), methods=methods, solver=args.solver,
-                               tau_max=args.tau_max, name=spec.name)
-    if args.out:
-        write_bundle(result, args.out)
-    emit(result, args)
-    if args.out and not args.json:
-        print(f"Certificates written to {args.out} (re-check: delaystab verify {args.out}).")
-    return EXIT_OK if result.ok else EXIT_NEGATIVE
+    return _finish(certify_switching(mode_systems(net), methods=methods, solver=args.solver,
+                                     tau_max=args.tau_max, name=spec.name), args)
