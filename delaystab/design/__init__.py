@@ -331,11 +331,6 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
 PULL = 1e-2
 
 
-def _objective(family, kind, aim, at, p0, pull=PULL):
-    """The objective of one target (`delaystab.design.targets.objective`)."""
-    return objective(family, (Target(kind, aim),), at, p0, pull)
-
-
 def _lmi_gains(family, aim, at, p, notes, history):
     """The gains of the LMI synthesis for ``aim`` (rounded into the box); its LMI values
     per outer iteration go to ``history``, its status to ``notes`` when it falls short."""
