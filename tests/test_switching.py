@@ -217,8 +217,14 @@ def test_cli_derive_exact_certify_on_a_switching_file():
     refused = cli("certify", path, "--decay", "0.1")
     assert refused.returncode == 2 and "common functional" in refused.stderr
     assert len(refused.stderr.strip().splitlines()) == 1
-    refused = cli("report", path, "-o", Path(tempfile.mkdtemp()) / "r.html")
+    refused = cli("design", path, "--target", "margin=1")
     assert refused.returncode == 3 and "one mode's certificate" in refused.stderr
+    out = Path(tempfile.mkdtemp()) / "r.html"
+    done = cli("report", path, "-o", out, "--quick")
+    assert done.returncode == 1, done.stderr          # written; the verdict: not certified
+    page = out.read_text()
+    assert "Certificates for arbitrary switching" in page and "Mode 1" in page
+    assert "Not certified for arbitrary switching" in page
 
 
 def test_certify_and_verify_a_switching_file(tmp_path):

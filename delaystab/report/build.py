@@ -139,8 +139,9 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     seconds = {}
     path = str(source)
     spec = specs.load(source)
-    from ..switching import refuse_certificate
-    refuse_certificate(spec, "the report")       # one mode's certificate is no answer
+    if getattr(spec, "is_switching", False):     # the modes and the switched certificate
+        from .switching import build_switching
+        return build_switching(spec, path, command, values, quick, progress)
     data = ReportData(title=spec.name, file=path,
                       command=command or f"delaystab report {path} -o report.html",
                       verdict="", verdict_ok=False)
@@ -427,7 +428,9 @@ def render(data: ReportData) -> str:
         loader=jinja2.PackageLoader("delaystab.report", "templates"),   # inside the package
         autoescape=jinja2.select_autoescape(["html", "j2"]), trim_blocks=True, lstrip_blocks=True)
     env.filters["num"] = lambda v, d=8: "-" if v is None else ("inf" if v == float("inf") else f"{v:.{d}g}")
-    template = env.get_template("report.html.j2")
+    # a switching network's report has sections of its own (`delaystab.report.switching`)
+    template = env.get_template("switching.html.j2" if "switching" in data.sections
+                                else "report.html.j2")
     return template.render(d=data, markup=jinja2.utils.markupsafe.Markup)
 
 

@@ -228,3 +228,22 @@ def test_a_design_of_the_file_is_included_and_one_of_another_refused(tmp_path, c
     assert main(["report", str(DATA / "design_pinned_path.yaml"), "-o", str(tmp_path / "r.html"),
                  "--quick", "--quiet", "--design", str(record)]) == 2
     assert "designed another file" in capsys.readouterr().err
+
+
+def test_a_switching_network_gets_its_modes_and_the_switched_certificate():
+    """A switching file's report: every mode's graph and exact analysis, the common
+    functional's certificates (embedded), the validation of the file's signal."""
+    data = build(EXAMPLES / "switching_ring_path.yaml", quick=True)
+    sw = data.sections["switching"]
+    assert len(sw["modes"]) == 2 and data.verdict_ok and sw["ok"]
+    assert [m["margin"] for m in sw["modes"]] == pytest.approx([0.3926991, 0.4600756], rel=1e-6)
+    best = max(r["tau_certified"] for r in sw["rows"] if r["tau_certified"] is not None)
+    assert 0.1 <= best <= min(m["margin"] for m in sw["modes"])
+    assert all(json.loads(r["json"])["model"]["modes"] for r in sw["rows"] if r["json"])
+    html = render(data)
+    assert "for every switching signal" in html and "Mode 0" in html and "Mode 1" in html
+    assert html.count("data:image/png;base64,") >= 2             # one graph per mode
+    full = build(EXAMPLES / "switching_unstable.yaml")
+    va = full.sections["switching"]["validation"]
+    assert not full.verdict_ok and va["ok"]
+    assert any(c["what"] == "switching" and c["rate"] > 0 for c in va["checks"])
