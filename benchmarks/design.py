@@ -42,20 +42,15 @@ def grid_search(path, target, tune, points):
     """The best of the design's own objective over a log-spaced grid of the box."""
     from delaystab import spec as specs
     from delaystab.design import PULL, RAISE
-    from delaystab.design.family import AffineFamily
-    from delaystab.design.gains import apply, bounds, tunable
+    from delaystab.design.gains import bounds, family_of, tunable
     from delaystab.design.targets import objective, parse_targets
-    from delaystab.symbolic.error_dde import derive
     targets = parse_targets(target)
     net = specs.load(path)
-    gains = tunable(net, "all" if tune == "all" else tune, 10.0)
-    p0 = np.array([g.value for g in gains])
+    gains = tunable(net, tune, 10.0)
     lower, upper = bounds(gains)
-    base = derive(net).numeric()
-    family = AffineFamily.from_function(lambda p: derive(apply(net, gains, p)).numeric(), p0,
-                                        tuple(g.name for g in gains), lower, upper,
-                                        consensus_dimension=base.consensus_dimension)
-    f = objective(family, tuple(t.raised(RAISE[0]) for t in targets), max(base.taus), p0, PULL)
+    family = family_of(net, gains)
+    p0 = np.array([g.value for g in gains])
+    f = objective(family, tuple(t.raised(RAISE[0]) for t in targets), max(family.taus), p0, PULL)
     per = max(2, int(round(points ** (1 / len(gains)))))
     axes = [np.geomspace(lo, hi, per) for lo, hi in zip(lower, upper)]
     t0 = time.perf_counter()

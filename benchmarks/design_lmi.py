@@ -54,21 +54,16 @@ def lmi_design(path, target, tune):
     the same family (to compare both results with). -> dict."""
     from delaystab import spec as specs
     from delaystab.design import PULL, RAISE, design
-    from delaystab.design.family import AffineFamily
-    from delaystab.design.gains import apply, bounds, tunable
+    from delaystab.design.gains import bounds, family_of, tunable
     from delaystab.design.targets import objective, parse_targets
     from delaystab.errors import SpecError
-    from delaystab.symbolic.error_dde import derive
     t0 = time.perf_counter()
     targets = parse_targets(target)
     net = specs.load(path)
     gains = tunable(net, tune, 10.0)
-    base = derive(net).numeric()
+    family = family_of(net, gains)
     p0 = np.clip(np.array([g.value for g in gains]), *bounds(gains))
-    family = AffineFamily.from_function(lambda p: derive(apply(net, gains, p)).numeric(), p0,
-                                        tuple(g.name for g in gains), *bounds(gains),
-                                        consensus_dimension=base.consensus_dimension)
-    f = objective(family, tuple(t.raised(RAISE[0]) for t in targets), max(base.taus), p0, PULL)
+    f = objective(family, tuple(t.raised(RAISE[0]) for t in targets), max(family.taus), p0, PULL)
     out = {"f_design": lambda p: f(np.asarray(p, dtype=float))[0]}
     try:
         r = design(path, target, tune=tune, method="lmi")

@@ -20,7 +20,7 @@ Y^T (I + sum_k tau_k B_k) X is nonsingular (X, Y bases of the right and left ker
 Delta'(0) restricted to the kernel. Stability then means convergence to the consensus
 subspace: the zero root semisimple and every other root in the open left half-plane.
 
-Size: about 560 lines: collocation, Newton polishing, the completeness bound and the zero
+Size: about 470 lines: collocation, Newton polishing, the completeness bound and the zero
 root belong together (the bound is a promise about the polished list). The stability
 chart's data along the delay are `delaystab.chart`'s.
 """

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SpecError
-from .gains import TUNE, apply, bounds, tunable, write_values
+from .gains import TUNE, bounds, family_of, tunable, write_values
 from .targets import QUANTITY, Target, certified, measure, objective, parse_targets
 
 #: how many times the internal target is raised when the certificate falls short, and by
@@ -176,7 +176,6 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
     from .. import spec as specs
     from ..network import Network
     from ..symbolic.error_dde import derive
-    from .family import AffineFamily
     from .optimize import minimize
     t0 = time.perf_counter()
     targets = parse_targets(target)
@@ -227,12 +226,7 @@ def design(source, target: str = "margin=1", *, tau: float | None = None,
     notes = []
     family = None
     if gains:
-        def build(p):
-            return derive(apply(net, gains, p)).numeric()
-        family = AffineFamily.from_function(build, p0, tuple(g.name for g in gains),
-                                            lower, upper,
-                                            consensus_dimension=base.consensus_dimension,
-                                            name=net.name)
+        family = family_of(net, gains, p0)
     before = measure(targets, at, base, scale)
     history, rounds, p = [], 0, p0.copy()
     raise_by = {t.kind: RAISE[0] for t in targets}

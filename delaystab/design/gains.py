@@ -144,3 +144,20 @@ def write_values(data, gains, p) -> None:
         for k in keys[:-1]:
             here = here[k]
         here[keys[-1]] = value
+
+
+def family_of(net, gains, p0=None):
+    """The `delaystab.design.family.AffineFamily` of the network's error DDE over ``gains``
+    (seed eqs. 24-28 derived at each parameter vector, `AffineFamily.from_function`), from the
+    file's values (or ``p0``) inside the box of `bounds`, the network's consensus dimension
+    kept for every p."""
+    from ..symbolic.error_dde import derive
+    from .family import AffineFamily
+    lower, upper = bounds(gains)
+    p0 = np.clip(np.array([g.value for g in gains] if p0 is None else p0, dtype=float),
+                 lower, upper)
+    base = derive(net).numeric()
+    return AffineFamily.from_function(lambda p: derive(apply(net, gains, p)).numeric(), p0,
+                                      tuple(g.name for g in gains), lower, upper,
+                                      consensus_dimension=base.consensus_dimension,
+                                      name=net.name)

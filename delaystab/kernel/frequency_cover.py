@@ -57,15 +57,6 @@ def tail_bound(system) -> tuple[arb, arb]:
     return a, b
 
 
-def tail_start(system, gamma) -> Fraction:
-    """A rational Omega [rad/s] at which the tail is proven for ``gamma`` (a few per cent
-    above the least one)."""
-    ctx.prec = PRECISION
-    a, b = tail_bound(system)
-    least = float((a + b / ball(gamma)).upper()) * 1.02
-    return Fraction(int(least) + 1)
-
-
 class Transfer:
     """H on balls of frequencies, its constant matrices converted once."""
 

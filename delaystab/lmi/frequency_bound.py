@@ -40,11 +40,23 @@ def _up(x: float, digits: int = 6) -> Fraction:
     return q
 
 
+def tail_start(system, gamma) -> Fraction:
+    """A whole Omega [rad/s] at which the kernel proves the tail for ``gamma``
+    (`delaystab.kernel.frequency_cover.tail_bound`: 2 % above the least one)."""
+    from flint import ctx
+
+    from ..kernel.ops import PRECISION, ball
+    ctx.prec = PRECISION
+    a, b = fc.tail_bound(system)
+    least = float((a + b / ball(gamma)).upper()) * 1.02
+    return Fraction(int(least) + 1)
+
+
 def cover(system, gamma: Fraction, budget: int = BUDGET) -> list[Fraction] | None:
     """Frequencies 0 = w_0 < ... < w_M [rad/s] on whose intervals the kernel proves
     sigma_max(H(j omega)) < gamma, ending at the tail's start; None when more than
     ``budget`` intervals would be needed or an interval cannot be proven at any width."""
-    top = fc.tail_start(system, gamma)
+    top = tail_start(system, gamma)
     transfer = fc.Transfer(system)
     start = np.geomspace(float(top) * 1e-5, float(top), 48)[:-1]
     grid = sorted({Fraction(0), top} | {Fraction(f"{w:.2g}") for w in start})

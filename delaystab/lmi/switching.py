@@ -129,13 +129,13 @@ def switched_model(ddes) -> Model:
 def _reduction(model: Model):
     """The shared reduction basis W (None without a consensus mode): an invariant complement
     of the first mode's consensus subspace under every mode's matrices."""
-    from .system import _invariant_complement
+    from .system import invariant_complement
     C = consensus_basis(model.A, [B for _, B, _ in model.delays])
     if C.ncols() == 0:
         return None
     mats = [fmpq_of(model.mode(j).A) for j in range(model.n_modes)] + \
         [fmpq_of(B) for j in range(model.n_modes) for _, B, _ in model.mode(j).delays]
-    W = _invariant_complement(C, mats)
+    W = invariant_complement(C, mats)
     if W is None:
         raise CertificationError("the modes have a consensus mode but no common invariant "
                                  "complement of it: no reduced certificate of the switching")

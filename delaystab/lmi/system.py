@@ -116,7 +116,7 @@ def cert_system(dde, reference: bool = False) -> CertSystem:
         raise CertificationError("A + sum B_k = 0: the consensus subspace is the whole state "
                                  "space, so there is no disagreement to certify")
     mats = [fmpq_of(model.A)] + [fmpq_of(B) for B in Bs]
-    W = _invariant_complement(C, mats)
+    W = invariant_complement(C, mats)
     if W is None:
         raise CertificationError(
             "the system has a consensus mode (A + sum B_k singular) but does not decouple: "
@@ -129,7 +129,7 @@ def cert_system(dde, reference: bool = False) -> CertSystem:
         raise CertificationError(f"internal: the exact reduction failed ({err})") from None
 
 
-def _invariant_complement(C, mats):
+def invariant_complement(C, mats):
     """A rational basis of a complement of the consensus subspace C invariant (with C) under
     every matrix: the orthogonal complement when it is invariant (undirected graphs, the
     regular ones of the cross-coupled scheme), else the kernel of the left null vectors N of

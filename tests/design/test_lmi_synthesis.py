@@ -11,10 +11,9 @@ import pytest
 
 import delaystab
 from delaystab.design.family import AffineFamily
-from delaystab.design.gains import apply, bounds, tunable
+from delaystab.design.gains import family_of, tunable
 from delaystab.design.lmi_synthesis import LmiSynthesis, synthesize
 from delaystab.design.objectives import abscissa, delay_margin
-from delaystab.symbolic.error_dde import derive
 
 from conftest import DATA
 
@@ -37,13 +36,7 @@ def ring_family(tmp_path):
                     .replace("  pinning: {R1: 0.5}\n", ""))
     net = delaystab.load(ring)
     gains = tunable(net, "weights", 10.0)
-    p0 = np.array([g.value for g in gains])
-    lower, upper = bounds(gains)
-    base = derive(net).numeric()
-    fam = AffineFamily.from_function(lambda p: derive(apply(net, gains, p)).numeric(), p0,
-                                     tuple(g.name for g in gains), lower, upper,
-                                     consensus_dimension=base.consensus_dimension)
-    return fam, p0
+    return family_of(net, gains), np.array([g.value for g in gains])
 
 
 def check_common(r: LmiSynthesis, fam):

@@ -12,7 +12,7 @@ from delaystab.certificate_bundle import verify_bundle, write_bundle
 from delaystab.cli import main
 from delaystab.design import design
 from delaystab.design.family import AffineFamily
-from delaystab.design.gains import apply, bounds, tunable
+from delaystab.design.gains import family_of, tunable
 from delaystab.design.objectives import tracking_gain
 from delaystab.design.targets import Target, parse_targets
 from delaystab.frequency import peak_gain
@@ -26,10 +26,7 @@ PATH = DATA / "design_cross_path.yaml"
 def _family(path, tune="all"):
     net = delaystab.load(path)
     gains = tunable(net, tune, 10.0)
-    p0 = np.array([g.value for g in gains])
-    lo, hi = bounds(gains)
-    return AffineFamily.from_function(lambda p: derive(apply(net, gains, p)).numeric(), p0,
-                                      [g.name for g in gains], lo, hi), p0
+    return family_of(net, gains), np.array([g.value for g in gains])
 
 
 @pytest.mark.parametrize("path, tau", [(PATH, None), (PATH, 0.25),

@@ -7,13 +7,12 @@ libm is the same); the C path imports no numba; without a compiler the numba ker
 
 import dataclasses
 
-import numpy as np
 import pytest
 
 import delaystab
 from delaystab.sim import c_kernel, closed_loop, simulate
 
-from numba_free import imports_numba
+from c_kernel_checks import assert_agree, imports_numba
 from conftest import EXAMPLES
 
 pytestmark = pytest.mark.skipif(c_kernel.compiler() is None, reason="no C compiler")
@@ -37,17 +36,6 @@ def both(monkeypatch, net, setup, **options):
     return out
 
 
-def assert_agree(c, nb):
-    assert np.array_equal(c.status, nb.status)
-    for name in ("q", "dq", "u", "s"):
-        a, b = getattr(c, name), getattr(nb, name)
-        assert a.shape == b.shape
-        assert np.array_equal(np.isnan(a), np.isnan(b)), name
-        scale = max(float(np.nanmax(np.abs(b), initial=0.0)), 1e-300)
-        diff = float(np.nanmax(np.abs(a - b), initial=0.0))
-        assert diff <= 1e-10 * scale, (name, diff, scale)
-
-
 @pytest.mark.parametrize("example", ["paper_three_arms", "dropout_links",
                                      "sampled_communication", "mixed_weights_pinned",
                                      "time_varying_line", "self_delayed_ring",
@@ -58,7 +46,7 @@ def test_examples_agree(monkeypatch, example):
     net, setup = shortened(EXAMPLES / f"{example}.yaml")
     c, nb = both(monkeypatch, net, setup)
     assert c.status.tolist() == [-1]
-    assert_agree(c, nb)
+    assert_agree(c, nb, ("q", "dq", "u", "s"))
 
 
 def test_seed_literal_law_and_sign_switching_agree(monkeypatch):
@@ -66,7 +54,7 @@ def test_seed_literal_law_and_sign_switching_agree(monkeypatch):
     net, setup = shortened(SEED)
     ctrl = dataclasses.replace(setup.controller, law="seed-literal", boundary_layer=0.0)
     c, nb = both(monkeypatch, net, dataclasses.replace(setup, controller=ctrl))
-    assert_agree(c, nb)
+    assert_agree(c, nb, ("q", "dq", "u", "s"))
 
 
 def test_batch_of_delays_agrees(monkeypatch):
@@ -74,7 +62,7 @@ def test_batch_of_delays_agrees(monkeypatch):
     net, setup = shortened(SEED, t_end=1.0)
     c, nb = both(monkeypatch, net, setup, sweep=[0.0, 0.05, 0.2, 0.37, 0.8])
     assert c.q.shape[0] == 5
-    assert_agree(c, nb)
+    assert_agree(c, nb, ("q", "dq", "u", "s"))
 
 
 def test_blow_up_agrees(monkeypatch):
@@ -82,7 +70,7 @@ def test_blow_up_agrees(monkeypatch):
     net, setup = shortened(SEED, t_end=2.0, blowup=0.15)
     c, nb = both(monkeypatch, net, setup, sweep=[0.05, 0.6])
     assert (c.status >= 0).any()
-    assert_agree(c, nb)
+    assert_agree(c, nb, ("q", "dq", "u", "s"))
 
 
 def test_unstable_step_blows_up_alike(monkeypatch):
@@ -91,7 +79,7 @@ def test_unstable_step_blows_up_alike(monkeypatch):
     ctrl = dataclasses.replace(setup.controller, lam=(50.0,) * 3, K=(100.0,) * 3)
     c, nb = both(monkeypatch, net, dataclasses.replace(setup, controller=ctrl))
     assert c.status[0] >= 0
-    assert_agree(c, nb)
+    assert_agree(c, nb, ("q", "dq", "u", "s"))
 
 
 def test_c_path_imports_no_numba(tmp_path):

@@ -15,21 +15,10 @@ import delaystab
 from delaystab.sim import c_kernel, linear_dde, simulate
 from delaystab.symbolic.error_dde import derive
 
-from numba_free import imports_numba
+from c_kernel_checks import assert_agree, imports_numba
 from conftest import EXAMPLES, ROOT
 
 pytestmark = pytest.mark.skipif(c_kernel.compiler() is None, reason="no C compiler")
-
-
-def assert_agree(c, nb, names=("q", "dq")):
-    assert np.array_equal(c.status, nb.status)
-    for name in names:
-        a, b = getattr(c, name), getattr(nb, name)
-        assert a.shape == b.shape
-        assert np.array_equal(np.isnan(a), np.isnan(b)), name
-        scale = max(float(np.nanmax(np.abs(b), initial=0.0)), 1e-300)
-        diff = float(np.nanmax(np.abs(a - b), initial=0.0))
-        assert diff <= 1e-10 * scale, (name, diff, scale)
 
 
 def both(monkeypatch, run):
