@@ -52,7 +52,6 @@ import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
-import scipy.linalg
 
 from ..model.dde import LinearDDE
 from ..errors import AnalysisError, SpecError
@@ -416,7 +415,7 @@ def crossing_curves(dde: LinearDDE, tau1_max: float, tau2_max: float, *,
     segments = [seg for w, th1, th2 in loops for seg in
                 _box_copies(dde, w, th1, th2, (w > 0) & (w <= omega_max), (tau1_max, tau2_max))]
     c, line, X = dde.consensus_dimension, None, dde.consensus_basis
-    Y = scipy.linalg.null_space(dde.coupling_sum.T, rcond=1e-11)
+    Y = dde.reduction.left_basis
     if c == 1 and Y.shape[1] == 1:
         co = np.array([(Y.T @ M @ X).item() for M in (np.eye(N), B1, B2)])
         line = tuple(float(a) for a in co / np.abs(co).max())

@@ -266,7 +266,7 @@ def _zero_root_events(dde: LinearDDE, ray: Ray, scale_max: float) -> list[float]
     if not c:
         return []
     X = dde.consensus_basis
-    Y = scipy.linalg.null_space(dde.coupling_sum.T, rcond=1e-11)
+    Y = dde.reduction.left_basis
     if Y.shape[1] != c:
         return []
     S1 = sum(ck * B for B, ck in zip(dde.Bs, ray.c))

@@ -232,7 +232,7 @@ def zero_root_semisimple(dde: LinearDDE, taus=None) -> bool | None:
         return None
     taus = dde.taus if taus is None else taus
     X = dde.consensus_basis
-    Y = scipy.linalg.null_space(dde.coupling_sum.T, rcond=1e-11)
+    Y = dde.reduction.left_basis
     if Y.shape[1] != c:
         return False
     dD = np.eye(dde.n_states)

@@ -31,6 +31,7 @@ import numpy as np
 
 from ..model.dde import DelayTerm, ForcingTerm, LinearDDE
 from ..model.delay import Delay
+from ..model.reduction import ConsensusReduction
 
 #: Largest accepted relative residual of the affinity check in `AffineFamily.from_function`.
 AFFINE_RTOL = 1e-9
@@ -67,6 +68,10 @@ class AffineFamily:
     F0: one n x q matrix per term of the reference forcing (empty: no forcing).
     F: per parameter, a tuple with one n x q matrix per forcing term (dF_m/dp_i).
     input_delays: the forcing terms' delays s_m [s] (0 for q_d(t) itself).
+    reduction: the `ConsensusReduction` of the system the family was built around (a
+        network's, decided exactly by its derivation; `from_function` takes build(p0)'s),
+        which the LMI synthesis reduces the family by once it `accepts` every matrix of the
+        family; None: decided at p0 when needed.
     """
 
     A0: np.ndarray
@@ -82,6 +87,7 @@ class AffineFamily:
     F0: tuple = ()
     F: tuple = ()
     input_delays: tuple = ()
+    reduction: ConsensusReduction | None = None
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -178,7 +184,8 @@ class AffineFamily:
         return LinearDDE(A=A, terms=tuple(DelayTerm(B, Delay(t)) for B, t in zip(Bs, self.taus)),
                          forcing=tuple(ForcingTerm(F, None if s == 0 else Delay(s))
                                        for F, s in zip(self.forcing(p), self.input_delays)),
-                         consensus_basis=C, name=self.name)
+                         reduction=ConsensusReduction.numerically(A, Bs, consensus_basis=C),
+                         name=self.name)
 
     def forcing(self, p) -> tuple[np.ndarray, ...]:
         """(F_1(p), ..., F_M(p)): the reference forcing's matrices at p."""
@@ -231,7 +238,8 @@ class AffineFamily:
         c = base.consensus_dimension if consensus_dimension is None else consensus_dimension
         family = cls(A0=A0, A=tuple(A), B0=tuple(B0), B=tuple(B), taus=taus, lower=lower,
                      upper=upper, names=tuple(names), consensus_dimension=c, name=name,
-                     F0=tuple(F0), F=tuple(F) if F0 else (), input_delays=s_in)
+                     F0=tuple(F0), F=tuple(F) if F0 else (), input_delays=s_in,
+                     reduction=base.reduction if base.consensus_dimension == c else None)
         rng = np.random.default_rng(seed)
         lo, hi = family.lower, family.upper
         finite = np.isfinite(lo) & np.isfinite(hi)

@@ -33,12 +33,14 @@ ray (every delay in (0, h]), not a point. A decay rate alpha at the delay ``at``
 stability of z = e^{alpha t} x: z' = (A + alpha I) z + sum_k e^{alpha h_k} B_k z(t - h_k).
 
 A consensus family (``consensus_dimension`` c > 0) is reduced to its disagreement
-dynamics: C an orthonormal basis of ker(A(p) + sum B_k(p)) (checked to be the same at two
-points of the box), U one of its orthogonal complement, y = U^T x, y' = U^T A(p) U y + ...
-(affine in p). The reduction is exact only when range(U) is invariant under every matrix of
-the family (C^T M U = 0), and the consensus block C^T M C vanishes (its only root is then
-the zero root the family excludes): both are checked on A0, A_i, B0_k, B_ik (which is
-invariance at every p), else `ValueError`.
+dynamics by its `ConsensusReduction` (`delaystab.model.reduction`; the network's, decided
+exactly by the derivation, or that of its system at p0: C the kernel of A + sum B_k, U the
+disagreement subspace, y = Y x,
+y' = Y A(p) U y + ..., affine in p). The reduction is exact for every p only when it
+`accepts` every matrix of the family (both subspaces invariant under A0, A_i, B0_k, B_ik:
+invariance at every p) and the consensus block vanishes (Y_C M C = 0: its only root is then
+the zero root the family excludes, and C stays in the kernel for every p), else
+`ValueError`.
 
 Nothing here is a certificate: ``lmi_value`` is the float value for which the solver
 (cvxpy, Clarabel by default) returned a solution whose matrices pass a float eigenvalue
@@ -98,42 +100,31 @@ class LmiSynthesis:
 def _reduce(family: AffineFamily, p0):
     """(A0, [A_i], [B0_k], [[B_ik]_k]_i) of the disagreement dynamics (module docstring)."""
     mats = [family.A0, *family.A, *family.B0, *(b for row in family.B for b in row)]
-    c, n = family.consensus_dimension, family.n_states
-    if c == 0:
+    if family.consensus_dimension == 0:
         return family.A0, list(family.A), list(family.B0), [list(r) for r in family.B]
-
-    def kernel(p):
-        A, Bs = family.matrices(p)
-        S = A + sum(Bs, np.zeros_like(A))
-        _, s, vh = np.linalg.svd(S)
-        tol = INVARIANCE_RTOL * max(1.0, s[0])
-        if np.sum(s <= tol) != c:
-            raise ValueError(f"A(p) + sum B_k(p) at p = {np.round(p, 6).tolist()} has a "
-                             f"kernel of dimension {int(np.sum(s <= tol))}, not the family's "
-                             f"consensus_dimension {c}")
-        return vh[n - c:].T
-    lo, hi = family.lower, family.upper
-    p1 = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi), p0 + 0.37)
-    C, C1 = kernel(p0), kernel(family.clip(p1))
-    if np.linalg.norm(C1 - C @ (C.T @ C1)) > 1e-7:
+    red = family.reduction or family.system(p0).reduction
+    C = red.consensus_basis
+    sums = [family.A0 + sum(family.B0, np.zeros_like(family.A0))] + \
+        [Ai + sum(Bi, np.zeros_like(Ai)) for Ai, Bi in zip(family.A, family.B)]
+    if any(np.linalg.norm(S @ C, 2) > INVARIANCE_RTOL * max(1.0, np.linalg.norm(S, 2))
+           for S in sums):
         raise ValueError("the kernel of A(p) + sum B_k(p) changes with p: no fixed "
                          "disagreement subspace to reduce to")
-    import scipy.linalg
-    U = scipy.linalg.null_space(C.T)
+    if not red.accepts(mats, rtol=INVARIANCE_RTOL):
+        raise ValueError("the disagreement subspace of A(p) + sum B_k(p) is not invariant "
+                         "under A(p) and every B_k(p) for every p (checked on the family's "
+                         "coefficient matrices): y = Y x does not obey a closed DDE, so an "
+                         "LMI on Y A U, Y B_k U would not be a criterion of the family")
+    U, Y = red.disagreement_basis, red.coordinates
+    Yc = np.linalg.pinv(np.hstack([C, U]))[:C.shape[1]] if red.oblique else C.T
     for M in mats:
-        tol = 1e-7 * max(1.0, np.linalg.norm(M, 2))
-        if np.linalg.norm(C.T @ M @ U, 2) > tol:
-            raise ValueError("the disagreement subspace (orthogonal complement of ker(A(p) + "
-                             "sum B_k(p))) is not invariant under A(p) and every B_k(p): "
-                             "y = U^T x does not obey a closed DDE, so an LMI on U^T A U, "
-                             "U^T B_k U would not be a criterion of the family")
-        if np.linalg.norm(C.T @ M @ C, 2) > tol:
-            raise ValueError("the consensus block C^T A(p) C, C^T B_k(p) C does not vanish: "
-                             "it has roots other than the excluded zero root, which an LMI "
-                             "on the disagreement dynamics would not cover")
-    red = lambda M: U.T @ M @ U   # noqa: E731
-    return (red(family.A0), [red(M) for M in family.A], [red(M) for M in family.B0],
-            [[red(M) for M in row] for row in family.B])
+        if np.linalg.norm(Yc @ M @ C, 2) > INVARIANCE_RTOL * max(1.0, np.linalg.norm(M, 2)):
+            raise ValueError("the consensus block of A(p), B_k(p) does not vanish: it has "
+                             "roots other than the excluded zero root, which an LMI on the "
+                             "disagreement dynamics would not cover")
+    reduce = lambda M: Y @ M @ U   # noqa: E731
+    return (reduce(family.A0), [reduce(M) for M in family.A], [reduce(M) for M in family.B0],
+            [[reduce(M) for M in row] for row in family.B])
 
 
 class _Data:

@@ -288,6 +288,7 @@ def io_gain(system: CertSystem, stability=None) -> float:
     ``stability``: the stability set of ``system`` along its ray when known (the u-system is
     similar to it, so it has the same set)."""
     from ..model.dde import DelayTerm, ForcingTerm, LinearDDE
+    from ..model.reduction import ConsensusReduction
     from ..model.delay import Delay
     from ..exact_analysis.frequency import peak_gain
     E = system.io[0]
@@ -301,7 +302,7 @@ def io_gain(system: CertSystem, stability=None) -> float:
                   forcing=tuple(ForcingTerm(R @ np.asarray(M, dtype=object).astype(float),
                                             None if s == 0 else Delay(float(s)))
                                 for s, M in inputs),
-                  consensus_basis=np.zeros((system.n, 0)))
+                  reduction=ConsensusReduction.none(system.n))
     return peak_gain(u, input="reference", output="state", stability=stability).value
 
 

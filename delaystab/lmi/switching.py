@@ -29,7 +29,8 @@ from .certificate import Certificate, Piece
 from .result import row_label
 from .rounding import fmt_down
 from .search import RTOL, Certifier, largest
-from .system import CertSystem, consensus_basis, fmpq_of, fractions_from_fmpq
+from ..model.reduction import ConsensusReduction
+from .system import CertSystem
 
 #: the criteria searched, (method, order): those the kernel proves of a switched model
 #: (``switched`` in its registry), at their default orders, cheap first
@@ -169,19 +170,19 @@ class SwitchingResult:
 
 
 def _reduction(model: Model):
-    """The shared reduction basis W (None without a consensus mode): an invariant complement
-    of the first mode's consensus subspace under every mode's matrices."""
-    from .system import invariant_complement
-    C = consensus_basis(model.A, [B for _, B, _ in model.delays])
-    if C.ncols() == 0:
-        return None
-    mats = [fmpq_of(model.mode(j).A) for j in range(model.n_modes)] + \
-        [fmpq_of(B) for j in range(model.n_modes) for _, B, _ in model.mode(j).delays]
-    W = invariant_complement(C, mats)
-    if W is None:
+    """(the first mode's reduction, the shared reduction basis W: None without a consensus
+    mode): the first mode's
+    `ConsensusReduction`, which every mode's matrices must leave invariant (`accepts`)."""
+    first = [B for _, B, _ in model.delays]
+    red = ConsensusReduction.exactly(model.A, first)
+    if red.dimension == 0:
+        return red, None
+    others = [model.mode(j).A for j in range(model.n_modes)] + \
+        [B for j in range(model.n_modes) for _, B, _ in model.mode(j).delays]
+    if red.complement is None or not red.accepts(others):
         raise NotCertifiable("the modes have a consensus mode but no common invariant "
                              "complement of it: no reduced certificate of the switching")
-    return fractions_from_fmpq(W)
+    return red, red.complement
 
 
 def certify_switching(ddes, *, methods=METHODS, solver: str = "auto", tau_max=None,
@@ -194,7 +195,7 @@ def certify_switching(ddes, *, methods=METHODS, solver: str = "auto", tau_max=No
     check_methods(methods, [c.name for c in CRITERIA.values() if c.switched])
     t0 = time.perf_counter()
     model = switched_model(ddes)
-    W = _reduction(model)
+    red, W = _reduction(model)
     try:
         systems = mode_systems(model, W, name, cls=CertSystem)
     except ValueError as err:
@@ -235,7 +236,7 @@ def certify_switching(ddes, *, methods=METHODS, solver: str = "auto", tau_max=No
         rows.append(SwitchingRow(method, order, h, c, time.perf_counter() - t1, cert.solves,
                                  "certified up to the search cap tau_max" if capped else "",
                                  capped))
-    dim = consensus_basis(model.A, [B for _, B, _ in model.delays]).ncols()
+    dim = red.dimension
     from ..model.limit_set import of as limit_of            # the modes share the kernel
     return SwitchingResult(name or getattr(ddes[0], "name", ""), model.n_modes, c_max,
                            tuple(margins), tuple(rows), dim, time.perf_counter() - t0,

@@ -18,6 +18,7 @@ here in exact rational arithmetic (python-flint), and the invariance is checked 
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -27,8 +28,8 @@ from ..errors import InternalError, NotCertifiable, SpecError
 from ..model.exact_model import fractions_of, model_of
 from ..model.exact_model import to_fraction as _to_fraction
 from ..kernel import CertSystem as _KernelSystem
-from ..kernel import (consensus_basis, fmpq_of, fractions_from_fmpq, full, in_span,
-                      rational_nullspace, reduce)
+from ..kernel import fmpq_of, fractions_from_fmpq, full, rational_nullspace, reduce
+from ..model.reduction import ConsensusReduction
 
 __all__ = ["CertSystem", "cert_system", "consensus_block", "fmpq_of", "fractions_from_fmpq",
            "fractions_of", "rational_nullspace", "to_fraction"]
@@ -37,7 +38,11 @@ __all__ = ["CertSystem", "cert_system", "consensus_block", "fmpq_of", "fractions
 @dataclass(frozen=True, eq=False)
 class CertSystem(_KernelSystem):
     """The kernel's certified system (`delaystab.kernel.system.CertSystem`) with the solver's
-    floats and a JSON form of its own (not the certificate's; see `delaystab.kernel`)."""
+    floats and a JSON form of its own (not the certificate's; see `delaystab.kernel`).
+    ``consensus_reduction``: the `ConsensusReduction` it was reduced by (None when built
+    without one)."""
+
+    consensus_reduction: ConsensusReduction | None = None
 
     def __repr__(self) -> str:
         return (f"CertSystem({self.name[:60]!r}, {self.n} states, delays [s] "
@@ -113,15 +118,13 @@ def cert_system(dde, reference: bool = False) -> CertSystem:
     if missing:
         raise SpecError("parameters " + ", ".join(missing) + " need values (--set)")
     model = model_of(dde, reference)  # a SpecError for irrational or non-finite entries
-    Bs = [B for _, B, _ in model.delays]
-    C = consensus_basis(model.A, Bs)
-    if C.ncols() == 0:
+    red = reduction_of(dde, model)
+    if red.dimension == 0:
         return full(model, dde.name, CertSystem)
-    if C.ncols() == model.n:
+    if red.dimension == model.n:
         raise NotCertifiable("A + sum B_k = 0: the consensus subspace is the whole state "
                              "space, so there is no disagreement to certify")
-    mats = [fmpq_of(model.A)] + [fmpq_of(B) for B in Bs]
-    W = invariant_complement(C, mats)
+    W = red.complement
     if W is None:
         raise NotCertifiable(
             "the system has a consensus mode (A + sum B_k singular) but does not decouple: "
@@ -130,40 +133,21 @@ def cert_system(dde, reference: bool = False) -> CertSystem:
             "and every B_k: neither the orthogonal one nor the kernel of the left null "
             "vectors of A + sum B_k)")
     try:
-        return reduce(model, fractions_from_fmpq(W), dde.name, CertSystem)
+        system = reduce(model, W, dde.name, CertSystem)
     except ValueError as err:
         raise InternalError(f"the exact reduction failed ({err})") from None
+    return dataclasses.replace(system, consensus_reduction=red)
 
 
-def invariant_complement(C, mats):
-    """A rational basis of a complement of the consensus subspace C invariant (with C) under
-    every matrix: the orthogonal complement when it is invariant (undirected graphs, the
-    regular ones of the cross-coupled scheme), else the kernel of the left null vectors N of
-    A + sum B_k (N^T M in the span of N^T for every M: a directed graph's self-delayed
-    coupling, whose Laplacian's left null vector weights the agents); None when neither."""
-    if not all(in_span(M * C, C) for M in mats):
-        return None
-    W = rational_nullspace(C.transpose())
-    if all(in_span(M * W, W) for M in mats):
-        return W
-    S = mats[0]
-    for M in mats[1:]:
-        S = S + M
-    N = rational_nullspace(S.transpose())            # left null vectors: N^T S = 0
-    W = rational_nullspace(N.transpose())
-    if W.ncols() + C.ncols() != S.nrows() or not all(in_span(M * W, W) for M in mats):
-        return None
-    if _stacked(C, W).rank() != S.nrows():
-        return None         # W meets C (a zero eigenvalue of S that is not semisimple)
-    return W
-
-
-def _stacked(C, W):
-    """The matrix [C W] (fmpq columns side by side)."""
-    from flint import fmpq_mat
-    rows = [[C[i, j] for j in range(C.ncols())] + [W[i, j] for j in range(W.ncols())]
-            for i in range(C.nrows())]
-    return fmpq_mat(rows)
+def reduction_of(dde, model) -> ConsensusReduction:
+    """The exact `ConsensusReduction` of ``dde`` as certified: the one its derivation
+    decided (an `ErrorDDE`, or a `LinearDDE` that carries an exact one), else decided here
+    from the exact model (a `LinearDDE` built from floats: their binary values). The kernel
+    re-proves the reduction it uses (`delaystab.kernel.system.reduce`)."""
+    red = getattr(dde, "reduction", None)
+    if red is not None and red.exact and red.consensus is not None:
+        return red
+    return ConsensusReduction.exactly(model.A, [B for _, B, _ in model.delays])
 
 
 def consensus_block(system: CertSystem):
@@ -176,15 +160,8 @@ def consensus_block(system: CertSystem):
     if system.reduction != "disagreement" or system.original is None:
         raise InternalError("no consensus block without a reduction")
     A, Bs = system.original["A"], system.original["Bs"]
-    mats = [fmpq_of(A)] + [fmpq_of(B) for B in Bs]
-    S = mats[0]
-    for M in mats[1:]:
-        S = S + M
-    C = rational_nullspace(S)
-    G = C.transpose() * C
-    blocks = [G.solve(C.transpose() * M * C) for M in mats]
-    for M, R in zip(mats, blocks):
-        if M * C != C * R:
-            raise InternalError("the consensus subspace is not invariant")
-    return (fractions_from_fmpq(C), fractions_from_fmpq(blocks[0]),
-            [fractions_from_fmpq(R) for R in blocks[1:]])
+    red = system.consensus_reduction or ConsensusReduction.exactly(A, Bs)
+    try:
+        return red.consensus_block(A, Bs)
+    except ValueError as err:
+        raise InternalError(str(err)) from None

@@ -2,11 +2,13 @@
 
     x'(t) = A x(t) + sum_k B_k x(t - tau_k) + d(t),   d(t) = sum_m F_m q_d(t - s_m)
 
-`LinearDDE` holds float matrices and the structure the analyses need: the consensus
-subspace ker(A + sum_k B_k) (a zero characteristic root for every delay when it is not
-trivial), an orthonormal basis of its orthogonal complement (the disagreement subspace),
-and whether both are invariant under A and each B_k separately, in which case the system
-decouples and `LinearDDE.reduced` gives the exact dynamics of the disagreement.
+`LinearDDE` holds float matrices and the structure the analyses need: its
+`ConsensusReduction` (`delaystab.model.reduction`: the consensus subspace
+ker(A + sum_k B_k), a zero characteristic root for every delay when it is not trivial, the
+disagreement subspace, and whether both are invariant under A and each B_k separately, in
+which case the system decouples and `LinearDDE.reduced` gives the exact dynamics of the
+disagreement). A derived network carries the reduction its derivation decided exactly; a
+system built from floats decides it numerically.
 
 Build one from a file with ``delaystab.derive(path).numeric()``, or directly:
 ``LinearDDE.from_matrices(A, [(B, 1.0)])``.
@@ -21,15 +23,10 @@ from functools import cached_property
 import numpy as np
 
 from .delay import Delay
+from .reduction import ConsensusReduction
 from ..errors import SpecError
 from ..jsonio import jsonable
 from ..presentation.wording import count
-
-#: Relative tolerance on singular values for the numeric kernel of A + sum B_k.
-KERNEL_RTOL = 1e-11
-#: Relative tolerance of the numeric invariance test ||U^T M C|| <= tol * max(1, ||M||).
-INVARIANCE_RTOL = 1e-10
-
 
 def _matrix(value, name: str, shape=None) -> np.ndarray:
     try:
@@ -61,33 +58,6 @@ def _delay(value, name: str) -> Delay:
         if v is not None and v < 0:
             raise SpecError(f"a delay cannot be negative, got {v}", key=name)
     return delay
-
-
-def _oblique(C: np.ndarray, U: np.ndarray) -> bool:
-    """Whether span(U) is not orthogonal to span(C) (orthonormal bases)."""
-    return bool(C.shape[1] and U.shape[1] and np.linalg.norm(U.T @ C, 2) > INVARIANCE_RTOL)
-
-
-def _invariance(C: np.ndarray, U: np.ndarray, mats) -> tuple[bool, bool]:
-    """(span C invariant, span U invariant) under every matrix of ``mats``, numerically:
-    with [C U]^-1 = [Y_C; Y_U] (C^T, U^T when orthogonal), Y_U M C = 0 and Y_C M U = 0, to
-    `INVARIANCE_RTOL` relative."""
-    if C.shape[1] == 0 or U.shape[1] == 0:
-        return True, True
-    if _oblique(C, U):
-        CU = np.hstack([C, U])
-        if np.linalg.cond(CU) > 1e10:        # no complement (a non-semisimple zero root)
-            return False, False
-        T = np.linalg.inv(CU)
-        Yc, Yu = T[:C.shape[1]], T[C.shape[1]:]
-    else:
-        Yc, Yu = C.T, U.T
-    cons = disc = True
-    for M in mats:
-        tol = INVARIANCE_RTOL * max(1.0, np.linalg.norm(M, 2))
-        cons = cons and np.linalg.norm(Yu @ M @ C, 2) <= tol
-        disc = disc and np.linalg.norm(Yc @ M @ U, 2) <= tol
-    return bool(cons), bool(disc)
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,24 +94,18 @@ class LinearDDE:
     A: N x N.
     terms: the delayed terms (`DelayTerm`), one per delay.
     forcing: d(t) = sum F q_d(t - tau) (`ForcingTerm`; empty when there is no reference).
-    consensus_basis: N x c orthonormal basis of ker(A + sum B_k); computed (SVD, relative
-        tolerance `KERNEL_RTOL`) when not given.
-    disagreement_basis: N x (N - c) orthonormal basis of the disagreement subspace: the
-        orthogonal complement of the consensus subspace when A + sum B_k is symmetric, else
-        range(A + sum B_k) (the kernel of the left null vectors' transpose; an oblique
-        complement, as for a directed network). Coordinates: `disagreement_coordinates`.
-    consensus_invariant, disagreement_invariant: whether each subspace is invariant under A
-        and every B_k; computed numerically when not given (networks pass exact values).
+    reduction: the `ConsensusReduction` (consensus subspace ker(A + sum B_k), disagreement
+        subspace, whether both are invariant under A and every B_k); decided numerically
+        (`ConsensusReduction.numerically`) when not given (a derived network passes the one its
+        derivation decided exactly). Its bases are `consensus_basis` and
+        `disagreement_basis`.
     state_labels, name: for display.
     """
 
     A: np.ndarray
     terms: tuple[DelayTerm, ...] = ()
     forcing: tuple[ForcingTerm, ...] = ()
-    consensus_basis: np.ndarray | None = None
-    disagreement_basis: np.ndarray | None = None
-    consensus_invariant: bool | None = None
-    disagreement_invariant: bool | None = None
+    reduction: ConsensusReduction | None = None
     state_labels: tuple[str, ...] = ()
     name: str = ""
 
@@ -180,37 +144,11 @@ class LinearDDE:
             raise SpecError(f"expected {N} state labels", key="state_labels")
         set_(self, "state_labels", tuple(self.state_labels))
 
-        import scipy.linalg          # here, not at import: `delaystab simulate` starts faster
-
-        if self.consensus_basis is None:
-            C = scipy.linalg.null_space(self.coupling_sum, rcond=KERNEL_RTOL)
-        else:
-            C = np.array(self.consensus_basis, dtype=float).reshape(N, -1)
-        C.setflags(write=False)
-        set_(self, "consensus_basis", C)
-        if self.disagreement_basis is None:
-            U = scipy.linalg.null_space(C.T) if C.shape[1] else np.eye(N)
-        else:
-            U = np.array(self.disagreement_basis, dtype=float).reshape(N, -1)
-        mats = (A,) + tuple(t.B for t in terms)
-        if self.disagreement_basis is None and C.shape[1] and \
-                not np.array_equal(self.coupling_sum, self.coupling_sum.T) and \
-                not _invariance(C, U, mats)[1]:
-            # non-symmetric (a raw system; networks pass their own basis): the complement
-            # the dynamics can leave invariant is range(A + sum B_k) = ker Y^T, Y the left
-            # null vectors; taken when it is a complement (a semisimple zero eigenvalue)
-            # and invariant where the orthogonal one is not
-            R = np.linalg.svd(self.coupling_sum)[0][:, :N - C.shape[1]]
-            if np.linalg.cond(np.hstack([C, R])) < 1e8 and _invariance(C, R, mats)[1]:
-                U = R.copy()
-        U.setflags(write=False)
-        set_(self, "disagreement_basis", U)
-        if self.consensus_invariant is None or self.disagreement_invariant is None:
-            cons, disc = self._numeric_invariance()
-            if self.consensus_invariant is None:
-                set_(self, "consensus_invariant", cons)
-            if self.disagreement_invariant is None:
-                set_(self, "disagreement_invariant", disc)
+        if self.reduction is None:
+            set_(self, "reduction", ConsensusReduction.numerically(A, [t.B for t in terms]))
+        elif self.reduction.n_states != N:
+            raise SpecError(f"the reduction is of {self.reduction.n_states} states, not {N}",
+                            key="reduction")
 
     @classmethod
     def from_matrices(cls, A, delays=(), **kwargs) -> "LinearDDE":
@@ -242,10 +180,31 @@ class LinearDDE:
         return S
 
     @property
+    def consensus_basis(self) -> np.ndarray:
+        """N x c orthonormal basis of ker(A + sum B_k) (`reduction`'s)."""
+        return self.reduction.consensus_basis
+
+    @property
+    def disagreement_basis(self) -> np.ndarray:
+        """N x (N - c) orthonormal basis of the disagreement subspace: the orthogonal
+        complement of the consensus subspace when A + sum B_k is symmetric, else
+        range(A + sum B_k) (an oblique complement, as for a directed network). Coordinates:
+        `disagreement_coordinates`."""
+        return self.reduction.disagreement_basis
+
+    @property
+    def consensus_invariant(self) -> bool:
+        return self.reduction.consensus_invariant
+
+    @property
+    def disagreement_invariant(self) -> bool:
+        return self.reduction.disagreement_invariant
+
+    @property
     def consensus_dimension(self) -> int:
         """dim ker(A + sum B_k): the multiplicity of the zero root present for every delay
         (0 when A + sum B_k is nonsingular)."""
-        return self.consensus_basis.shape[1]
+        return self.reduction.dimension
 
     @property
     def has_consensus_mode(self) -> bool:
@@ -255,30 +214,19 @@ class LinearDDE:
     def decouples(self) -> bool:
         """Both subspaces invariant under A and every B_k: the characteristic roots split
         into those of `reduced` and those of the consensus block."""
-        return bool(self.consensus_invariant and self.disagreement_invariant)
+        return self.reduction.decouples
 
-    @cached_property
+    @property
     def disagreement_oblique(self) -> bool:
         """Whether the disagreement subspace is not orthogonal to the consensus subspace (a
         non-symmetric coupling, as for a directed graph): then U^T x is no measure of the
         disagreement and `disagreement_coordinates` differ from U^T."""
-        return _oblique(self.consensus_basis, self.disagreement_basis)
+        return self.reduction.oblique
 
-    @cached_property
+    @property
     def disagreement_coordinates(self) -> np.ndarray:
-        """Y ((N - c) x N) with x = C a + U y  =>  y = Y x, i.e. the last N - c rows of
-        [C U]^-1: U^T itself when U is orthogonal to C (the symmetric case); for an oblique
-        U, Y x = 0 exactly on the consensus subspace. y = Y x measures the disagreement."""
-        C, U = self.consensus_basis, self.disagreement_basis
-        if not self.disagreement_oblique:
-            Y = U.T.copy()
-        else:
-            Y = np.linalg.pinv(np.hstack([C, U]))[C.shape[1]:].copy()
-        Y.setflags(write=False)
-        return Y
-
-    def _numeric_invariance(self) -> tuple[bool, bool]:
-        return _invariance(self.consensus_basis, self.disagreement_basis, (self.A,) + self.Bs)
+        """Y ((N - c) x N) with x = C a + U y  =>  y = Y x (`ConsensusReduction.coordinates`)."""
+        return self.reduction.coordinates
 
     # ------------------------------------------------------------------ transforms
     def reduced(self) -> "LinearDDE":
@@ -288,12 +236,12 @@ class LinearDDE:
         if not self.decouples:
             raise SpecError("the disagreement subspace is not invariant under A and every "
                             "B_k: the reduced system would be wrong; analyse the full system")
-        U, Y = self.disagreement_basis, self.disagreement_coordinates
+        A, Bs, Fs = self.reduction.apply(self.A, self.Bs, [f.F for f in self.forcing])
+        m = A.shape[0]
         return LinearDDE(
-            A=Y @ self.A @ U,
-            terms=tuple(DelayTerm(Y @ t.B @ U, t.delay) for t in self.terms),
-            forcing=tuple(ForcingTerm(Y @ f.F, f.delay) for f in self.forcing),
-            consensus_basis=np.zeros((U.shape[1], 0)),
+            A=A, terms=tuple(DelayTerm(B, t.delay) for B, t in zip(Bs, self.terms)),
+            forcing=tuple(ForcingTerm(F, f.delay) for F, f in zip(Fs, self.forcing)),
+            reduction=ConsensusReduction.none(m),
             name=f"{self.name} (disagreement)" if self.name else "disagreement")
 
     def with_delays(self, taus) -> "LinearDDE":
@@ -321,8 +269,7 @@ class LinearDDE:
         return dataclasses.replace(
             self, A=self.A * gain if undelayed else self.A,
             terms=tuple(DelayTerm(t.B * gain, t.delay) for t in self.terms),
-            consensus_basis=self.consensus_basis if gain != 0 else None,
-            disagreement_basis=self.disagreement_basis if gain != 0 else None)
+            reduction=self.reduction if gain != 0 else None)
 
     def characteristic_matrix(self, s: complex) -> np.ndarray:
         """Delta(s) = s I - A - sum_k B_k e^{-s tau_k}: the roots of det Delta(s) = 0 are the

@@ -46,6 +46,7 @@ from ..model import network as graph
 from ..spec import network_file as specs
 from ..model.dde import DelayTerm, ForcingTerm, LinearDDE
 from ..model.delay import Delay
+from ..model.reduction import ConsensusReduction
 from ..model.switching import SwitchingNetwork
 from ..errors import InternalError, SpecError
 from ..model.network import Network
@@ -137,33 +138,42 @@ class ErrorDDE:
         return None if self.consensus is None else self.consensus.shape[1]
 
     @cached_property
+    def reduction(self) -> ConsensusReduction | None:
+        """The consensus reduction (`delaystab.model.reduction`), decided once and exactly
+        from these matrices: for a network from its structural consensus basis (the
+        components' 0/1 indicators of an undirected graph; the exact kernel of a directed
+        one), carrying the graph's orthonormal float bases (Helmert contrasts); for a raw
+        system from the exact kernel of A + sum B_k, carrying the SVD's float bases when
+        they span a subspace of the same dimension. Decided in python-flint rationals, in
+        sympy when entries are irrational or free parameters remain (then 'invariant' means
+        for all their values). None for a raw system with free parameters (its `LinearDDE` decides numerically)."""
+        mats = [self.A] + [t.B for t in self.terms]
+        if self.consensus is None:
+            if self.free_parameters:
+                return None
+            exact = ConsensusReduction.exactly(mats[0], mats[1:])
+            num = ConsensusReduction.numerically(_floats(self.A), [_floats(t.B) for t in self.terms])
+            if exact.dimension != num.dimension:
+                return exact
+            return dataclasses.replace(exact, consensus_basis=num.consensus_basis,
+                                       disagreement_basis=num.disagreement_basis)
+        if self.free_parameters:                     # decided in sympy, for all values
+            return ConsensusReduction.exactly(mats[0], mats[1:], consensus=self.consensus)
+        W = None if self.spec.directed else \
+            self.consensus.applyfunc(lambda v: sp.Integer(1) if v != 0 else sp.Integer(0))
+        return ConsensusReduction.exactly(
+            mats[0], mats[1:], consensus=W, consensus_basis=_floats(self.consensus),
+            disagreement_basis=graph.disagreement_basis(self.spec))
+
+    @property
     def invariance(self) -> tuple[bool, bool] | None:
         """(consensus subspace invariant, disagreement subspace invariant) under A and every
-        B_k separately, decided exactly (networks; None for raw systems).
-
-        With W a basis of the consensus subspace (undirected: its 0/1 indicator basis) and
-        P = W (W^T W)^-1 W^T, span(W) is invariant under M iff (I - P) M W = 0. The
-        disagreement subspace is range(L + K) = ker V^T, V the left null vectors of L + K
-        (V = W for an undirected graph): invariant under M iff V^T M (I - P_V) = 0, with
-        P_V the projector onto span(V). False means 'not for all parameter values'.
-        """
+        B_k separately, decided exactly (`reduction`; networks; None for raw systems).
+        False means 'not for all parameter values'."""
         if self.consensus is None:
             return None
-        if self.consensus.shape[1] == 0:
-            return True, True
-        W = self.consensus
-        if not self.spec.directed:
-            W = W.applyfunc(lambda v: sp.Integer(1) if v != 0 else sp.Integer(0))
-        V = graph.left_kernel(self.spec) if self.spec.directed else W
-        Q = sp.eye(self.n_states) - W * (W.T * W).inv() * W.T
-        QV = sp.eye(self.n_states) - V * (V.T * V).inv() * V.T
-        zero = (lambda v: sp.simplify(v) == 0) if self.spec.directed else \
-            (lambda v: sp.expand(v) == 0)
-        cons = disc = True
-        for M in [self.A] + [t.B for t in self.terms]:
-            cons = cons and all(zero(v) for v in Q * (M * W))
-            disc = disc and all(zero(v) for v in (V.T * M) * QV)
-        return cons, disc
+        r = self.reduction
+        return r.consensus_invariant, r.disagreement_invariant
 
     def subs(self, values: dict) -> "ErrorDDE":
         """The derivation redone with parameter values (``{"a": 2}``), validated again."""
@@ -179,18 +189,12 @@ class ErrorDDE:
             names = ", ".join(missing)
             raise SpecError(f"parameters {names} need values for a numeric analysis "
                             f"(use --set {missing[0]}=VALUE)", file=self.spec.file)
-        kwargs = {}
-        if self.consensus is not None:
-            cons, disc = self.invariance
-            kwargs = dict(consensus_basis=_floats(self.consensus),
-                          disagreement_basis=graph.disagreement_basis(self.spec),
-                          consensus_invariant=cons, disagreement_invariant=disc)
         return LinearDDE(
             A=_floats(self.A),
             terms=tuple(DelayTerm(_floats(t.B), t.delay.numeric()) for t in self.terms),
             forcing=tuple(ForcingTerm(_floats(f.F), f.delay.numeric() if f.delay else None)
                           for f in self.forcing),
-            state_labels=self.state_labels, name=self.name, **kwargs)
+            state_labels=self.state_labels, name=self.name, reduction=self.reduction)
 
     def structure(self, num: LinearDDE | None = None):
         """The independent blocks of the numeric system (`delaystab.model.decomposition.summary`), or
