@@ -86,23 +86,28 @@ def exact(dde, *, tau=None, roots=10, tau_max=None, pade=False, gains=False, met
     return with_proof(dde, result)
 
 
-def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rtol=1e-6,
-            decay=None, rate="file", l2=False, progress=None, exact=None, structure=True,
-            thorough=False, sparsity=None):
+def certify(source, *, methods=None, method=None, order=None, values=None, kinds=None,
+            solver="auto", tau_max=None, rtol=1e-6, decay=None, rate="file", l2=False,
+            progress=None, exact=None, structure=True, thorough=False, sparsity=None):
     """Lyapunov–Krasovskii certificates of the delay margin beside the exact margin: what
     ``delaystab certify`` prints (cvxpy is imported on first use).
 
     Returns a `delaystab.lmi.CertifyResult` (rows of certified delays [s], each with its
     `Certificate` proven in ball arithmetic, and the verdict at the nominal delay); see
-    `delaystab.lmi.table.certify`.
+    `delaystab.lmi.table.certify`. For a switching network (a file with ``coupling.modes``):
+    a `delaystab.lmi.switching.SwitchingResult`, the common functional over its modes for
+    arbitrary switching, as the command prints it.
 
     Parameters
     ----------
-    source: an `ErrorDDE`, a `LinearDDE` or the path of a network file.
+    source: an `ErrorDDE`, a `LinearDDE`, a loaded network file (`load`) or its path.
     methods: [(method, order)], e.g. ``[("bessel-legendre", 3)]`` (default None: the
         hierarchy delay-independent, Jensen, Wirtinger, Bessel–Legendre orders 2 and 3, cut
         to the criteria whose matrix inequalities have at most 36 rows unless ``thorough``,
         `delaystab.lmi.default_table`).
+    method, order: one criterion instead (``--method``, ``--order``: the criterion's default
+        order when None).
+    values: the file's parameter values (``--set``), e.g. ``{"a": 2}``.
     kinds: the claims searched: ``"range"``, ``"point"``, ``"time-varying"`` (default None:
         range and point, and time-varying too when the file's delay is time-varying).
     solver: ``"auto"`` (default: Clarabel, SCS for large programs), ``"clarabel"`` or ``"scs"``.
@@ -128,7 +133,8 @@ def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rt
         conservative, scales with the graph (`delaystab.lmi.sparsity`).
     """
     from .lmi import certify as run
-    return run(source, methods=methods, kinds=kinds, solver=solver, tau_max=tau_max,
+    return run(source, methods=methods, method=method, order=order, values=values,
+               kinds=kinds, solver=solver, tau_max=tau_max,
                rtol=rtol, decay=decay, rate=rate, l2=l2, progress=progress, exact=exact,
                structure=structure, thorough=thorough, sparsity=sparsity)
 

@@ -250,9 +250,14 @@ def test_certify_and_verify_a_switching_file(tmp_path):
     other = tmp_path / "ring.yaml"
     other.write_text(yaml.safe_dump(ring))
     assert cli("verify", cert, other).returncode == 1
-    # the library's one-system table refuses a switching network
-    with pytest.raises(SpecError, match="one mode's certificate"):
-        delaystab.certify(path)
+    # the library's certify is the command's: the common functional over the modes
+    result = delaystab.certify(path, method="wirtinger")
+    assert result.ok and "for every switching signal" in result.to_text()
+    with pytest.raises(SpecError, match="no other kind of claim"):
+        delaystab.certify(path, decay=0.5)
+    from delaystab.lmi.table import certify as one_table
+    with pytest.raises(SpecError, match="one mode's certificate"):     # one system's table
+        one_table(delaystab.load(path))
 
 
 def test_validate_a_switching_network():

@@ -73,57 +73,31 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 
 
 def method_choices() -> list[str]:
-    """The ``--method`` choices: the criteria of the kernel's registry
-    (`delaystab.kernel.CRITERIA`) with a programme for constant delays (the time-varying
-    ones run with ``--kind time-varying``)."""
-    from ..kernel import CRITERIA
-    return [c.name for c in CRITERIA.values() if c.build is not None
-            and {"point", "range", "delay-independent"} & set(c.kinds)]
-
-
-def _either(names) -> str:
-    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
-
-
-def _method(args) -> tuple:
-    """(method, order) of ``--method`` and ``--order`` (the criterion's default order)."""
-    from ..kernel import CRITERIA
-    crit = CRITERIA[args.method]
-    if not crit.orders:
-        return args.method, None
-    return args.method, crit.default_order if args.order is None else args.order
+    """The ``--method`` choices (`delaystab.lmi.request.method_choices`)."""
+    from ..lmi.request import method_choices as choices
+    return choices()
 
 
 def run(args) -> int:
-    from ..errors import NotCertifiable, SpecError
-    from ..kernel import CRITERIA
+    from ..errors import NotCertifiable
     from ..lmi import certify
-    from ..lmi.default_table import check_methods
-    from ..lmi.result import NotCertified
+    from ..lmi.request import not_certified, resolve_methods
 
-    if args.order is not None and (args.method is None or not CRITERIA[args.method].orders):
-        ordered = [m for m in method_choices() if CRITERIA[m].orders]
-        raise SpecError(f"applies to --method {_either(ordered)} only (the default table runs "
-                        "its own orders)", key="--order")
-    if args.order is not None:
-        check_methods([(args.method, args.order)], (args.method,))    # before any work
+    resolve_methods(args.method, args.order)          # a bad criterion: before any work
     spec = load(args)
-    if isinstance(spec, SwitchingNetwork):
-        from ..spec.network_file import largest_delay, with_values
-        return _certify_switching(spec, args,
-                                  largest_delay(with_values(spec, values(args.set))))
-    spec, symbolic, dde = load_numeric(args, spec)
-    methods = None if args.method is None else [_method(args)]
-    kinds = None if args.kind is None else (args.kind,)
-    rate = "file" if args.rate is None else args.rate
-    bar = progress(args, "certify")
+    switching = isinstance(spec, SwitchingNetwork)
+    source = spec if switching else load_numeric(args, spec)[1]
+    bar = None if switching else progress(args, "certify")
     try:
-        result = certify(symbolic, methods=methods, kinds=kinds, solver=args.solver,
-                         tau_max=args.tau_max, rate=rate, decay=args.decay, l2=args.l2,
-                         progress=bar, structure=not args.no_structure,
-                         thorough=args.thorough, sparsity=args.sparsity)
+        result = certify(source, values=values(args.set) if switching else None,
+                         method=args.method, order=args.order,
+                         kinds=None if args.kind is None else (args.kind,), solver=args.solver,
+                         tau_max=args.tau_max, rate="file" if args.rate is None else args.rate,
+                         decay=args.decay, l2=args.l2, progress=bar,
+                         structure=not args.no_structure, thorough=args.thorough,
+                         sparsity=args.sparsity)
     except NotCertifiable as err:            # an answer: exit 1 with the reason
-        result = NotCertified(symbolic.name, max(dde.taus, default=0.0), str(err))
+        result = not_certified(source, err, values(args.set) if switching else None)
     finally:
         closing(bar)
     return _finish(result, args)
@@ -140,31 +114,3 @@ def _finish(result, args) -> int:
               if bundle(result)["certificates"] else
               f"An empty list of certificates written to {args.out}: nothing is certified.")
     return EXIT_OK if result.ok else EXIT_NEGATIVE
-
-
-def _certify_switching(spec, args, nominal_tau) -> int:
-    """certify on a switching network: the common functional over its modes for arbitrary
-    switching (`delaystab.lmi.switching`), range claims of the Bessel-Legendre family."""
-    from ..errors import NotCertifiable, SpecError
-    from ..kernel import CRITERIA
-    from ..lmi.result import NotCertified
-    from ..lmi.switching import METHODS, certify_switching
-    from ..spec.network_file import with_values
-    from ..symbolic.switching import mode_systems
-    for flag, given in (("--kind", args.kind), ("--rate", args.rate), ("--decay", args.decay),
-                        ("--l2", args.l2), ("--sparsity", args.sparsity)):
-        if given is not None:
-            raise SpecError("a switching network is certified by a common functional over its "
-                            "modes (range claims for arbitrary switching): no other kind of "
-                            "claim", key=flag)
-    if args.method is not None and not CRITERIA[args.method].switched:
-        switched = [m for m in method_choices() if CRITERIA[m].switched]
-        raise SpecError(f"a switching network: {_either(switched)}", key="--method")
-    methods = METHODS if args.method is None else [_method(args)]
-    net = with_values(spec, values(args.set)) if args.set else spec
-    try:
-        result = certify_switching(mode_systems(net), methods=methods, solver=args.solver,
-                                   tau_max=args.tau_max, name=spec.name)
-    except NotCertifiable as err:            # an answer: exit 1 with the reason
-        result = NotCertified(spec.name, nominal_tau, str(err))
-    return _finish(result, args)

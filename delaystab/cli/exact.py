@@ -78,14 +78,12 @@ def run(args) -> int:
     if not dde.terms:
         raise SpecError("the system has no delayed term: nothing to analyse along the delay",
                         file=args.file)
-    if args.gain_range:
-        if not args.plot:
-            raise SpecError("draws a chart: give --plot PATH too", key="--gain-range")
-        name = _gain_range(args.gain_range)[0]
-        if name != "gain" and name not in symbolic.parameters:
-            raise SpecError(f"the file has no parameter {name!r} (its parameters: "
-                            f"{', '.join(symbolic.parameters) or 'none'}; or give LO:HI to scale "
-                            "all coupling weights)", key="--gain-range")
+    if args.gain_range and not args.plot:
+        raise SpecError("draws a chart: give --plot PATH too", key="--gain-range")
+    gain_range = _gain_range(args.gain_range) if args.gain_range else None
+    if gain_range is not None:
+        from ..exact_analysis.gain_curve import check_name
+        check_name(symbolic, gain_range[0])
     if args.sparse:
         from ..exact_analysis.sparse_margin import exact_sparse
         result = exact_sparse(dde, tau=args.tau, roots=args.roots, tau_max=args.tau_max)
@@ -108,7 +106,7 @@ def run(args) -> int:
     if args.plot:
         from threadpoolctl import threadpool_limits
         with threadpool_limits(limits=1, user_api="blas"):     # as the analysis itself
-            _plot(args, spec, symbolic, dde, result)
+            _plot(args, symbolic, dde, result, gain_range)
     emit(result, args, table=args.table)
     if args.verbose:
         print(result.timing_text(), file=sys.stderr)
@@ -132,29 +130,19 @@ def _switching(args, spec) -> int:
     return EXIT_OK if result.ok else EXIT_NEGATIVE
 
 
-def _plot(args, spec, symbolic, dde, result):
+def _plot(args, symbolic, dde, result, gain_range):
     import numpy as np
 
-    from ..exact_analysis.spectrum import spectral_abscissa
+    from ..exact_analysis.gain_curve import gain_curve
     from ..presentation.plotting import detached_figures
-    from ..symbolic.error_dde import derive
 
-    gain_curve = None
-    if args.gain_range:
-        name, lo, hi, n = _gain_range(args.gain_range)
-        gains = np.linspace(lo, hi, n)
-        taus = result.nominal_taus
-        points = []
-        for g in gains:
-            if name == "gain":
-                sys_g = dde.with_gain(g, undelayed=symbolic.kind == "network")
-            else:
-                sys_g = derive(spec, {**values(args.set), name: float(g)}).numeric()
-            points.append(spectral_abscissa(sys_g, taus=None if name != "gain" else taus))
-        gain_curve = ("coupling gain (factor on the weights)" if name == "gain" else name,
-                      gains, np.array(points))
+    curve = None
+    if gain_range is not None:
+        name, lo, hi, n = gain_range
+        curve = gain_curve(symbolic, name, np.linspace(lo, hi, n), taus=result.nominal_taus,
+                           values=values(args.set))
     with detached_figures():
-        figure_files.write(result.plot(system=dde, gain_curve=gain_curve), args.plot)
+        figure_files.write(result.plot(system=dde, gain_curve=curve), args.plot)
 
 
 def _gain_range(text: str):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .common import EXIT_NEGATIVE, EXIT_OK, closing, is_json, progress, print_json, values
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, progress, values
 from .parents import inputs
 
 
@@ -47,14 +47,8 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
-    from ..errors import SpecError
     from ..reporting import report
 
-    if not args.out.lower().endswith((".html", ".htm")):
-        raise SpecError(f"the report is HTML: give a .html path, got {args.out!r}", key="-o")
-    if args.pdf and not args.pdf.lower().endswith(".pdf"):
-        raise SpecError(f"give a .pdf path, got {args.pdf!r}", key="--pdf")
-    set_values = values(args.set)
     shown = " ".join(["delaystab report", args.file, "-o", args.out]
                      + (["--quick"] if args.quick else [])
                      + (["--thorough"] if args.thorough else [])
@@ -73,17 +67,9 @@ def run(args) -> int:
 
     try:
         data = report(args.file, args.out, pdf=args.pdf, paper=args.paper, quick=args.quick,
-                      thorough=args.thorough, values=set_values, sweeps=args.sweep,
+                      thorough=args.thorough, values=values(args.set), sweeps=args.sweep,
                       designs=args.design, progress=report_progress, command=shown)
     finally:
         closing(bar)
-    html_text = data.html
-    if is_json(args):
-        print_json({"ok": data.ok, "status": str(data.status), "file": args.file, "out": args.out, "pdf": args.pdf,
-                    "verdict": data.verdict, "verdict_ok": data.verdict_ok,
-                    "seconds": data.seconds, "bytes": len(html_text.encode())})
-    else:
-        print(data.verdict)
-        print(f"wrote {args.out} ({len(html_text.encode()) / 1e3:.0f} kB)"
-              + (f" and {args.pdf}" if args.pdf else ""))
-    return EXIT_OK if data.verdict_ok else EXIT_NEGATIVE
+    emit(data, args)
+    return EXIT_OK if data.ok else EXIT_NEGATIVE

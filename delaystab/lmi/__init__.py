@@ -25,28 +25,51 @@ from pathlib import Path
 
 from .certificate import Certificate, Verification
 from .default_table import check_methods
+from .request import certify_switching_network, resolve_methods
 from .result import ClaimKind, CertifyResult, Row
 from .table import certify as _certify
 
 __all__ = ["certify", "Certificate", "Verification", "CertifyResult", "Row", "ClaimKind"]
 
 
-def certify(source, **options) -> CertifyResult:
-    """Certify an `ErrorDDE`, a `LinearDDE` or a file path (see `table.certify`).
+def certify(source, *, values=None, method=None, order=None, **options):
+    """Certify an `ErrorDDE`, a `LinearDDE`, a loaded network file (`Network`, `RawSystem`,
+    `SwitchingNetwork`) or a file path: `table.certify`'s table (a `CertifyResult`), or for a
+    switching network the common functional over its modes (a `SwitchingResult`,
+    `request.certify_switching_network`). ``values``: the file's parameters (``--set``);
+    ``method`` and ``order``: one criterion (`request.resolve_methods`), instead of
+    ``methods``.
 
     Raises `SpecError` (before any solve) for a system without a delayed term, an unknown
     criterion or an order the trusted kernel does not prove in ``methods``
     (`default_table.check_methods`), a ``tau_max`` or ``decay`` not positive, and a negative
     ``rate``; keys are the command line's option names. Raises
     `delaystab.errors.NotCertifiable` (an answer, not a failure) for a system of a class no
-    criterion certifies (`result.NotCertified` is that answer as a result)."""
+    criterion certifies (`request.not_certified` is that answer as a result)."""
+    from ..model.switching import SwitchingNetwork
+    named = resolve_methods(method, order)
+    if named is not None:
+        if options.get("methods") is not None:
+            from ..errors import SpecError
+            raise SpecError("give one criterion (method, order) or a list (methods), not both",
+                            key="--method")
+        options["methods"] = named
     if isinstance(source, (str, Path)):
-        from ..model.switching import refuse_certificate
         from ..spec.network_file import load
+        source = load(source)
+    if isinstance(source, SwitchingNetwork):
+        return certify_switching_network(source, values=values, **options)
+    from ..model.network import Network
+    from ..model.raw_system import RawSystem
+    if isinstance(source, (Network, RawSystem)):
         from ..symbolic.error_dde import derive
-        spec = load(source)
-        refuse_certificate(spec)            # a switching network: the common functional's
-        source = derive(spec)
+        source = derive(source, values or {})
+    elif values:
+        if not hasattr(source, "subs"):
+            from ..errors import SpecError
+            raise SpecError("parameter values need a network file or its derivation (a "
+                            "numeric system has no parameters)", key="--set")
+        source = source.subs(values)
     _check_options(source, **options)
     return _certify(source, **options)
 

@@ -110,7 +110,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
              thorough=False, sparsity=None):
     t_start = time.perf_counter()
     from ..model.switching import refuse_certificate
-    refuse_certificate(getattr(source, "spec", None), "certify's table of one system")
+    refuse_certificate(getattr(source, "spec", source), "certify's table of one system")
     explicit = explicit_consensus(source)
     try:
         system = source if isinstance(source, CertSystem) else cert_system(source)

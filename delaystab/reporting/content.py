@@ -20,7 +20,7 @@ import time
 from ..errors import DelaystabError, SpecError
 from ..model.network import Network
 from ..presentation.plotting import detached_figures
-from .data import ReportData, provenance as _provenance
+from .data import ReportData, ReportDraft, provenance as _provenance
 from .matrices import equation, matrices
 from .setting import setting as _setting
 from ..model.switching import SwitchingNetwork
@@ -92,7 +92,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     if isinstance(spec, SwitchingNetwork):     # the modes and the switched certificate
         from .switching import build_switching
         return build_switching(spec, path, command, values, quick, progress)
-    data = ReportData(title=spec.name, file=path,
+    data = ReportDraft(title=spec.name, file=path,
                       command=command or f"delaystab report {path} -o report.html",
                       verdict="", verdict_ok=False)
     data.sections["warnings"] = list(spec.warnings)
@@ -206,7 +206,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
                         f"{analysis.summary()}.")
     data.seconds = seconds
     data.provenance = _provenance(data.command, seconds, path)
-    return data
+    return data.result()
 
 
 _GAIN_LABELS = {

@@ -5,17 +5,20 @@ from __future__ import annotations
 
 import platform
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
+from types import MappingProxyType
 
 from ..status import CertifyStatus
 from .._version import __version__
 
 
 @dataclass
-class ReportData:
-    """The report's content (plain data and rendered fragments)."""
+class ReportDraft:
+    """The report's content while the stages fill it in (`delaystab.reporting.content.build`
+    writes into ``sections``, ``figures``, ``verdict``); `result` freezes it."""
 
     title: str
     file: str
@@ -26,8 +29,33 @@ class ReportData:
     figures: dict = field(default_factory=dict)
     provenance: dict = field(default_factory=dict)
     seconds: dict = field(default_factory=dict)
-    #: the rendered page (`delaystab.reporting.report` sets it; `render` computes it)
+
+    def result(self) -> "ReportData":
+        return ReportData(self.title, self.file, self.command, self.verdict, self.verdict_ok,
+                          MappingProxyType(dict(self.sections)),
+                          MappingProxyType(dict(self.figures)),
+                          MappingProxyType(dict(self.provenance)),
+                          MappingProxyType(dict(self.seconds)))
+
+
+@dataclass(frozen=True)
+class ReportData:
+    """The report's content (plain data and rendered fragments), frozen (read-only
+    mappings). ``html``: the rendered page; ``out``, ``pdf``: where it was written
+    (`delaystab.reporting.report` sets them; `render` computes the page)."""
+
+    title: str
+    file: str
+    command: str
+    verdict: str
+    verdict_ok: bool
+    sections: Mapping = field(default_factory=lambda: MappingProxyType({}))
+    figures: Mapping = field(default_factory=lambda: MappingProxyType({}))
+    provenance: Mapping = field(default_factory=lambda: MappingProxyType({}))
+    seconds: Mapping = field(default_factory=lambda: MappingProxyType({}))
     html: str | None = field(default=None, repr=False)
+    out: str | None = None
+    pdf: str | None = None
 
     @property
     def status(self) -> CertifyStatus:
@@ -39,6 +67,26 @@ class ReportData:
     def ok(self) -> bool:
         """``status.ok``: ``delaystab report`` exits 0."""
         return self.status.ok
+
+    @property
+    def bytes(self) -> int:
+        """The size of the HTML page [bytes] (0 before it is rendered)."""
+        return len(self.html.encode()) if self.html else 0
+
+    def to_json(self) -> dict:
+        """What ``delaystab report --json`` prints (``verdict_ok`` is ``ok``, kept for
+        scripts; `docs/reference/json.md`)."""
+        return {"ok": self.ok, "status": str(self.status), "file": self.file, "out": self.out,
+                "pdf": self.pdf, "verdict": self.verdict, "verdict_ok": self.verdict_ok,
+                "seconds": dict(self.seconds), "bytes": self.bytes}
+
+    def to_text(self) -> str:
+        """What ``delaystab report`` prints: the verdict and what was written."""
+        lines = [self.verdict]
+        if self.out:
+            lines.append(f"wrote {self.out} ({self.bytes / 1e3:.0f} kB)"
+                         + (f" and {self.pdf}" if self.pdf else ""))
+        return "\n".join(lines)
 
     def __repr__(self) -> str:
         state = "certified" if self.verdict_ok else "NOT certified"

@@ -4,7 +4,10 @@ renders it as one self-contained HTML page and writes it (and a PDF) where asked
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
+
+from ..errors import SpecError
 
 from .content import build
 from .data import ReportData
@@ -20,10 +23,17 @@ def report(source, out=None, *, pdf=None, paper: str = "a4", quick: bool = False
     """Run every stage on the network file ``source`` (`build`), render the HTML and write
     it to ``out`` (and a PDF to ``pdf``, on ``paper`` ``a4`` or ``letter``) when given.
     Returns the `ReportData` with ``html`` set (the page, also when nothing is written).
-    The other parameters are `build`'s."""
+    The other parameters are `build`'s. A path that is not .html/.htm (``out``) or .pdf
+    (``pdf``) is refused before any work (`SpecError`; keys are the command line's option
+    names, as in `delaystab.certify`)."""
+    if out is not None and not str(out).lower().endswith((".html", ".htm")):
+        raise SpecError(f"the report is HTML: give a .html path, got {str(out)!r}", key="-o")
+    if pdf is not None and not str(pdf).lower().endswith(".pdf"):
+        raise SpecError(f"give a .pdf path, got {str(pdf)!r}", key="--pdf")
     data = build(source, values=values, quick=quick, progress=progress, command=command,
                  thorough=thorough, sweeps=sweeps, designs=designs)
-    data.html = render(data)
+    data = replace(data, html=render(data), out=None if out is None else str(out),
+                   pdf=None if pdf is None else str(pdf))
     if out is not None:
         Path(out).write_text(data.html, encoding="utf-8")
     if pdf is not None:

@@ -14,7 +14,7 @@ import json
 import math
 import time
 
-from .data import ReportData, provenance as _provenance
+from .data import ReportData, ReportDraft, provenance as _provenance
 
 
 def build_switching(spec, path: str, command: str | None, values: dict | None = None,
@@ -30,7 +30,7 @@ def build_switching(spec, path: str, command: str | None, values: dict | None = 
 
     seconds = {}
     net = with_values(spec, values) if values else spec
-    data = ReportData(title=spec.name, file=path,
+    data = ReportDraft(title=spec.name, file=path,
                       command=command or f"delaystab report {path} -o report.html",
                       verdict="", verdict_ok=False)
     data.sections["warnings"] = list(spec.warnings)
@@ -95,4 +95,4 @@ def build_switching(spec, path: str, command: str | None, values: dict | None = 
         progress("done", 1.0)
     data.seconds = seconds
     data.provenance = _provenance(data.command, seconds, path)
-    return data
+    return data.result()

@@ -28,7 +28,7 @@ def copy_of_jensen(monkeypatch):
 
 
 def test_a_registered_criterion_is_certified_printed_offered_and_proven(copy_of_jensen):
-    from delaystab.cli.certify import method_choices
+    from delaystab.lmi.request import method_choices
     from delaystab.lmi.default_table import check_methods
     from delaystab.lmi.table import certify
 
