@@ -37,6 +37,7 @@ from fractions import Fraction
 from ..errors import SpecError
 from ..status import BindingStatus
 from ..kernel import Model, first_difference
+from ..model.exact_model import float_fraction
 from ..model.switching import SwitchingNetwork
 
 #: a delay typed on the command line: a decimal (with an optional exponent) or p/q
@@ -46,7 +47,8 @@ _DELAY_TEXT = re.compile(r"[0-9]{1,60}(\.[0-9]{0,60})?([eE][+-]?[0-9]{1,3})?|\.[
 
 def exact_delay(value, key: str = "--tau") -> Fraction:
     """A delay [s] exactly as given: text (``"0.1"`` is 1/10, ``"3/7"``, ``"1e-3"``), a
-    Fraction or an int; a float at its exact binary value. `SpecError` (located at ``key``)
+    Fraction or an int; a float by the package's one convention (`float_fraction`: 0.3 is
+    3/10). `SpecError` (located at ``key``)
     unless it is a finite positive number (at most 60 digits per part, exponent at most 3
     digits)."""
     if isinstance(value, bool):
@@ -62,8 +64,8 @@ def exact_delay(value, key: str = "--tau") -> Fraction:
             raise SpecError(f"must be a positive delay [s], got {text} (a zero denominator)",
                             key=key) from None
     elif isinstance(value, (int, float, Fraction)):
-        try:
-            q = Fraction(value)
+        try:                # a float by the package's one convention (0.3 is 3/10)
+            q = float_fraction(value) if isinstance(value, float) else Fraction(value)
         except (ValueError, OverflowError):
             raise SpecError(f"must be a finite positive delay [s], got {value!r}",
                             key=key) from None

@@ -21,6 +21,7 @@ import numpy as np
 import sympy as sp
 
 from ..errors import SpecError
+from ..model.exact_numbers import exact_value
 
 TUNE = ("weights", "pinning", "lambda", "all")
 
@@ -95,12 +96,12 @@ def bounds(gains) -> tuple[np.ndarray, np.ndarray]:
 def _matrix(gains, p, n) -> sp.ImmutableMatrix:
     g = gains[0]
     if g.structure == "scalar":
-        return sp.ImmutableMatrix(sp.eye(n) * sp.nsimplify(float(p[0]), rational=True))
+        return sp.ImmutableMatrix(sp.eye(n) * exact_value(float(p[0])))
     if g.structure == "diagonal":
-        return sp.ImmutableMatrix(sp.diag(*[sp.nsimplify(float(v), rational=True) for v in p]))
-    c = sp.nsimplify(float(p[0]), rational=True)
+        return sp.ImmutableMatrix(sp.diag(*[exact_value(float(v)) for v in p]))
+    c = exact_value(float(p[0]))
     return sp.ImmutableMatrix(sp.Matrix(g.base).applyfunc(
-        lambda x: sp.nsimplify(float(x), rational=True)) * c)
+        lambda x: exact_value(float(x))) * c)
 
 
 def _groups(gains, p):

@@ -2,7 +2,8 @@
 certificate stores (`delaystab.kernel.model.Model`) and what ``delaystab verify CERT MODEL``
 re-derives from a network or raw-system file to compare (a switching network's: the
 switched model of its modes, `switched_model`). Matrices are read exactly: the
-derivation's rationals (decimals as typed) as they are, a float as its binary value.
+derivation's rationals (decimals as typed) as they are, a float as its shortest round-trip
+decimal (`float_fraction`).
 """
 
 from __future__ import annotations
@@ -16,8 +17,22 @@ from ..errors import SpecError
 from ..kernel import Model
 
 
+def float_fraction(x) -> Fraction:
+    """The package's one conversion of a float to an exact rational: the shortest decimal
+    that reads back as the same float (Python's ``repr``), exactly, so that
+    ``float(float_fraction(x)) == x`` always and a value typed as ``0.3`` is 3/10 whether
+    it came from the file or through a float (never ``sympy.nsimplify``, which rounds to 15
+    digits and may return an irrational such as sqrt(2)). ValueError when not finite."""
+    x = float(x)
+    if not math.isfinite(x):
+        raise ValueError(f"not a finite number: {x}")
+    return Fraction(repr(x))
+
+
 def to_fraction(v) -> Fraction:
-    """An exact rational from a sympy Rational, int, Fraction or float (its binary value)."""
+    """An exact rational from a sympy Rational, int, Fraction or float (by the package's one
+    convention, `float_fraction`: its shortest round-trip decimal,
+    so that a derived system and its float form have one exact model)."""
     if isinstance(v, Fraction):
         return v
     if isinstance(v, (int, np.integer)):
@@ -25,7 +40,7 @@ def to_fraction(v) -> Fraction:
     if isinstance(v, (float, np.floating)):
         if not math.isfinite(v):
             raise SpecError(f"non-finite matrix entry {v}")
-        return Fraction(float(v))
+        return float_fraction(v)
     if isinstance(v, str):
         try:
             return Fraction(v.strip())                       # a decimal or p/q, exactly

@@ -1,7 +1,9 @@
 """Numbers as typed, and as double precision can carry them.
 
 `decimal_number` reads a decimal's text into the exact rational of its digits (never
-through a float: ``0.20000000000000000001`` stays itself, ``1e-400`` is not 0);
+through a float: ``0.20000000000000000001`` stays itself, ``1e-400`` is not 0); `exact_value`
+holds the package's one conversion of a float into an exact rational (its shortest
+round-trip decimal);
 `float_value` computes a numeric sympy expression in Python floats, node by node (never by
 sympy's arbitrary precision, which a tower such as exp(exp(exp(40))) would keep busy for
 hours); `check_magnitude` refuses a number outside what the numeric analyses can carry
@@ -38,6 +40,21 @@ def decimal_number(text: str) -> sp.Rational:
     shift = (int(exponent) if exponent else 0) - len(frac)
     return sp.Rational(sign * p * 10 ** shift) if shift >= 0 else \
         sp.Rational(sign * p, 10 ** -shift)
+
+
+def exact_value(x) -> sp.Expr:
+    """``x`` as an exact sympy value: a float (a Python, numpy or sympy Float) by the
+    package's one convention (`delaystab.model.exact_model.float_fraction`: its shortest
+    round-trip decimal, so that ``float(exact_value(x)) == x``), an int as an Integer, and
+    a sympy expression that is exact already (a Rational, a parameter, sqrt(2)/10) as it
+    is."""
+    if isinstance(x, sp.Basic) and not x.is_Float:
+        return x
+    if isinstance(x, int) or type(x).__name__.startswith(("int", "uint")):
+        return sp.Integer(int(x))
+    from .exact_model import float_fraction
+    q = float_fraction(x)
+    return sp.Rational(q.numerator, q.denominator)
 
 
 def check_magnitude(value: sp.Expr, text: str) -> None:

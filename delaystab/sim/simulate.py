@@ -26,6 +26,7 @@ import numpy as np
 import sympy as sp
 
 from ..model.delay import Delay
+from ..model.exact_numbers import exact_value
 from ..errors import SpecError
 from ..model.expression import TIME
 from ..model.raw_system import RawSystem
@@ -313,7 +314,7 @@ def _tau_record(batch: _Delays | None) -> dict:
 
 
 def _with_constant_delay(net: Network, tau: float) -> Network:
-    d = Delay(sp.nsimplify(tau, rational=True))
+    d = Delay(exact_value(tau))
 
     def graph(g):
         return dataclasses.replace(g, edges=tuple(dataclasses.replace(e, delay=d)

@@ -24,6 +24,7 @@ import dataclasses
 import sympy as sp
 
 from ..model import expression
+from ..model.exact_numbers import exact_value
 from ..model.switching import SwitchingNetwork, graphs as graphs_of
 from .. import limits
 from . import plausibility, simulation as spec_simulation, switching
@@ -412,10 +413,10 @@ def at_factor(spec, r: float):
     """The spec with every delay replaced by the constant r times its nominal value (a
     time-varying delay's upper bound): the point r of the ray of delays that exact and
     certify analyse, exactly (r as a rational)."""
-    factor = sp.nsimplify(r, rational=True)
+    factor = exact_value(r)
 
     def scaled(d):
-        return None if d is None else Delay(sp.nsimplify(d.nominal) * factor)
+        return None if d is None else Delay(exact_value(d.nominal) * factor)
     if isinstance(spec, RawSystem):
         return dataclasses.replace(spec, delays=tuple((B, scaled(d)) for B, d in spec.delays))
 

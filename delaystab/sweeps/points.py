@@ -132,11 +132,11 @@ def _weights_scaled(net, factor: float):
     """The network with every coupling weight times ``factor`` (> 0, exactly rational)."""
     import dataclasses
 
-    import sympy as sp
+    from ..model.exact_numbers import exact_value
     if not factor > 0:
         raise ValueError(f"weights = {factor:g}: the weights' factor must be > 0 (a weight "
                          "must stay positive definite)")
-    f = sp.nsimplify(factor, rational=True)
+    f = exact_value(factor)
     return dataclasses.replace(net, edges=tuple(dataclasses.replace(e, weight=e.weight * f)
                                                 for e in net.edges))
 

@@ -40,6 +40,7 @@ import numpy as np
 import sympy as sp
 
 from ..model.dde import DelayTerm, LinearDDE
+from ..model.exact_numbers import exact_value
 
 #: Names of the loop's three kinds of mode, as `slowest_mode` reports them.
 COUPLING, SURFACE, LAYER = "coupling (error DDE)", "sliding surface (-lambda)", \
@@ -101,12 +102,12 @@ def sliding_loop(dde, controller=None) -> SlidingLoop | None:
         return None
     p, n = len(spec.agents), spec.dof
     N = p * n
-    lam = sp.diag(*[sp.nsimplify(v) for v in c.lam] * p)
+    lam = sp.diag(*[exact_value(v) for v in c.lam] * p)
     phi = float(c.boundary_layer)
     I, Z = sp.eye(N), sp.zeros(N, N)
     A = sp.Matrix(dde.A)
     if phi > 0:
-        gain = sp.diag(*[sp.nsimplify(k) / sp.nsimplify(phi) for k in c.K] * p)
+        gain = sp.diag(*[exact_value(k) / exact_value(phi) for k in c.K] * p)
         top = sp.BlockMatrix([[A, -lam, I], [Z, -lam, I], [Z, Z, -gain]]).as_explicit()
         blocks = 3
     else:

@@ -112,3 +112,39 @@ def test_free_parameters_are_decided_for_all_values():
     red = dde.reduction
     assert red.exact and red.consensus is None and red.decouples
     assert np.isnan(red.disagreement_basis).all()           # no float view without values
+
+
+# ---------------------------------------------------------------- one float -> rational rule
+
+def test_one_float_to_rational_convention_round_trips():
+    import sympy as sp
+    from delaystab.model.exact_model import float_fraction, to_fraction
+    from delaystab.model.exact_numbers import exact_value
+    for x in (0.3, 0.1 + 0.2, 1.4142135623730951, 1e-20, 2.5, 12345.678901234567):
+        q = exact_value(x)
+        assert q.is_Rational and float(q) == x                 # nsimplify: sqrt(2), 3/10
+        assert Fraction(int(q.p), int(q.q)) == float_fraction(x) == to_fraction(x)
+    assert exact_value(0.3) == sp.Rational(3, 10)
+    h = sp.Symbol("h")
+    assert exact_value(h / 3) == h / 3                         # exact already: as it is
+    with pytest.raises(ValueError):
+        float_fraction(float("nan"))
+
+
+def test_a_file_and_its_float_form_have_one_exact_model():
+    """certify(dde) and certify(dde.numeric()) certify the same exact model (decimal
+    entries typed in the file survive the float form)."""
+    from delaystab.model.exact_model import model_of
+    for name in ("paper_three_arms.yaml", "mixed_weights_pinned.yaml",
+                 "literature/gu_p192.yaml"):
+        dde = derive(EXAMPLES / name)
+        assert model_of(dde).sha256() == model_of(dde.numeric()).sha256(), name
+
+
+def test_a_ray_point_is_the_float_factor_exactly():
+    from delaystab.spec.network_file import at_factor, load
+    spec = load(EXAMPLES / "paper_three_arms.yaml")
+    r = 0.1 + 0.2
+    scaled = at_factor(spec, r)
+    assert all(float(e.delay.max / d.delay.max) == r
+               for e, d in zip(scaled.edges, spec.edges))
