@@ -56,6 +56,17 @@ class LimitRecorder:
             self.last[kind] = np.where(hit, t, self.last[kind])
             self.worst[kind] = np.where(hit, np.maximum(self.worst[kind], e), self.worst[kind])
 
+    def adopt(self, count, first, last, worst, *, steps: int) -> None:
+        """Take the counts, first and last instants [s] and worst excesses of a run recorded
+        elsewhere (the compiled loop's), each (3, p, n) in `KINDS` order, over ``steps``
+        steps."""
+        for k, (kind, _, _) in enumerate(KINDS):
+            self.count[kind] = np.array(count[k], dtype=np.int64)
+            self.first[kind] = np.array(first[k], dtype=float)
+            self.last[kind] = np.array(last[k], dtype=float)
+            self.worst[kind] = np.array(worst[k], dtype=float)
+        self.steps = int(steps)
+
     def record(self, agents, joints, clipped) -> "LimitRecord":
         """The `LimitRecord` of the run (``joints``: per agent its joint names; ``clipped``:
         per agent whether its torques were clipped)."""

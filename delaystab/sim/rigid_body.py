@@ -5,9 +5,12 @@ steps), set up by the same `closed_loop.prepare` (delays per link, time-varying 
 dropouts and sampled links through `delaystab.sim.channel.held_time`, measurement errors,
 torque disturbances, pinning, directed edges, both coupling schemes, switching graphs) and
 integrated by the same scheme (classical RK4 on the fixed step, the delayed values read from
-the dense cubic-Hermite history of `delaystab.sim.integrator`, its `locate` included), in
-plain Python with numpy over the agents instead of compiled code, because the arms' terms
-come from Pinocchio (`delaystab.robots.pinocchio_model`):
+the dense cubic-Hermite history of `delaystab.sim.integrator`, its `locate` included).
+`integrate` runs it compiled (`delaystab.sim.rigid_body_compiled`: the same loop in numba,
+M and C q' + G by `delaystab.robots.tree_dynamics` on the Pinocchio model's parameters);
+this module's loop, in plain Python with numpy over the agents, is the reference it is
+tested against (``reference=True``, and the path of arms with joints the compiled loop
+does not know), its terms straight from Pinocchio (`delaystab.robots.pinocchio_model`):
 
 - the equivalent control plus switching term of the corrected law, u = M (a - K sigma) +
   C q' + G, is Pinocchio's inverse dynamics (RNEA) at the measured state and the commanded
@@ -31,14 +34,10 @@ import numpy as np
 from ..robots import pinocchio_model
 from ..robots.limits import LimitRecorder
 from ..symbolic import smc
-from . import closed_loop, integrator
+from . import closed_loop, integrator, rigid_body_compiled
 from .channel import held_time
 from .closed_loop import gaussian
 from .integrator import locate, table_linear
-
-#: the parameter tuple's index of the torque limits umax (`closed_loop.closed_loop_rhs`)
-UMAX = 28
-
 
 def models(net, setup) -> list:
     """Each agent's `delaystab.robots.pinocchio_model.RigidModel` (one per distinct arm);
@@ -61,22 +60,23 @@ def _kernel():
     return space["sliding_variable"], space["acceleration_command"]
 
 
-def integrate(net, setup, arms, *, taus=None, seeds=None, progress=None, plant=None):
+def integrate(net, setup, arms, *, taus=None, seeds=None, progress=None, plant=None,
+              reference=False):
     """Run the closed loop of ``net`` with ``setup`` on the `RigidModel`s ``arms`` (one per
     agent, `models`: the controllers' model, and the arms' dynamics unless ``plant`` is given)
     for a batch of scenarios (``taus``, ``seeds`` as for `closed_loop.prepare`). ``plant``:
-    None, RK4 on Pinocchio's forward dynamics (`_Loop.run`); else a callable ``plant(loop,
-    x0, out_x, out_aux, recorder, blowup, report) -> status`` that moves the arms with
-    ``loop.control``'s torques (`delaystab.sim.mujoco_loop.MujocoPlant`). Returns (the
-    integrator's `Run`, one `delaystab.robots.limits.LimitRecord` per scenario)."""
+    None, RK4 on the arms' forward dynamics: compiled (`delaystab.sim.rigid_body_compiled`)
+    unless ``reference`` or an arm has a joint it does not know, else this module's loop on
+    Pinocchio's RNEA and ABA (`_Loop.run`); else a callable ``plant(loop, x0, out_x, out_aux,
+    recorder, blowup, report) -> status`` that moves the arms with ``loop.control``'s torques.
+    Returns (the integrator's `Run`, one `delaystab.robots.limits.LimitRecord` per
+    scenario)."""
+    if plant is None and not reference and rigid_body_compiled.unsupported(arms) is None:
+        return rigid_body_compiled.integrate(net, setup, arms, taus=taus, seeds=seeds,
+                                             progress=progress)
     prep = closed_loop.prepare(net, setup, taus=taus, seeds=seeds)
     p, n = len(net.agents), net.dof
-    clipped = np.array([a.body.saturate for a in setup.robot.arms(net.agents)])
-    effort = np.array([m.effort for m in arms])
-    umax = np.array(prep.params[UMAX], dtype=float)
-    umax = np.where(clipped[:, None], np.minimum(umax, effort), umax)
-    params = prep.params[:UMAX] + (umax,) + prep.params[UMAX + 1:]
-    limit = np.where(clipped[:, None], umax, np.minimum(effort, umax))
+    params, limit, clipped = rigid_body_compiled.torque_limits(prep, setup, net, arms)
     x0 = prep.x0
     S, NX = x0.shape
     grid = prep.grid
