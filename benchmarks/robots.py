@@ -40,10 +40,10 @@ def main() -> None:
     chain = dataclasses.replace(net.setup, robot=Robot(tuple(Link(m, l) for m, l in CHAIN)))
     simulate(net, chain, t_end=0.01)                  # compile (or load) the C loop first
     rows = []
-    cases = [("URDF arms (Pinocchio, Python loop)", net.setup, "pinocchio")]
+    cases = [("URDF arms (Pinocchio model, compiled loop)", net.setup, "pinocchio")]
     try:
         import mujoco  # noqa: F401
-        cases.append(("URDF arms (MuJoCo, Python loop)", net.setup, "mujoco"))
+        cases.append(("URDF arms (MuJoCo step, compiled control)", net.setup, "mujoco"))
     except ImportError:
         print("MuJoCo is not installed: its row is left out (pip install 'delaystab[mujoco]')")
     cases.append(("planar-rods chain (C loop)", chain, "pinocchio"))
@@ -56,7 +56,7 @@ def main() -> None:
             walls.append(run.seconds.get("integrate", wall))
         per_second = statistics.median(walls) / args.t_end
         rows.append((label, per_second))
-        print(f"{label:<38} {per_second * 1e3:9.2f} ms per simulated second "
+        print(f"{label:<44} {per_second * 1e3:9.2f} ms per simulated second "
               f"({len(net.agents)} agents x {net.dof} joints, dt = {run.dt:g} s, "
               f"{args.t_end:g} s simulated, median of {args.repeat})", flush=True)
     for label, per_second in rows[:-1]:

@@ -154,30 +154,27 @@ def _add_point_mass(mj, model, body_id: int, mass: float, com) -> None:
     model.body_iquat[body_id] = quat
 
 
-def build(body: RigidBody, gravity: float, dt: float, *, ideal: bool = False,
-          file: str | None = None) -> MujocoArm:
-    """The `MujocoArm` of ``body`` (gravity [m/s^2] along -z, RK4 at the step ``dt`` [s]);
-    ``ideal``: without the joints' damping, friction, armature, stiffness and stops."""
-    mj = mujoco(file=file)
+def _text(body: RigidBody, file) -> str:
+    """The prepared URDF of ``body`` (`prepared_urdf`), or the one-line `SpecError`."""
     if not body.urdf:
         raise SpecError(f"robot model {body.model} needs the robots extra (example-robot-data "
                         "ships it): pip install 'delaystab[robots]'", file=file,
                         key="robot.model")
     try:
         with open(body.urdf, encoding="utf-8") as fh:
-            text = prepared_urdf(body, fh.read())
-        model = mj.MjModel.from_xml_string(text)
+            return prepared_urdf(body, fh.read())
     except (OSError, ValueError, ET.ParseError) as err:
-        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
-        raise SpecError(f"URDF {body.urdf}: MuJoCo cannot build it ({first})", file=file,
+        raise SpecError(f"URDF {body.urdf}: MuJoCo cannot build it ({_first(err)})", file=file,
                         key="robot") from None
-    names = [model.joint(k).name for k in range(model.njnt)]
-    joints = body.joints or tuple(names)
-    if sorted(names) != sorted(joints):
-        raise SpecError(f"URDF {body.urdf}: MuJoCo's movable joints ({', '.join(names)}) are "
-                        f"not the actuated ones ({', '.join(joints)})", file=file,
-                        key="robot.joints")
-    ids = [names.index(j) for j in joints]
+
+
+def _first(err) -> str:
+    return str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+
+
+def _settle(mj, model, gravity: float, dt: float, ideal: bool) -> None:
+    """Gravity [m/s^2] along -z, RK4 at the step ``dt`` [s]; ``ideal``: no damping, armature,
+    friction loss, stiffness or stops."""
     model.opt.gravity[:] = (0.0, 0.0, -float(gravity))
     model.opt.timestep = float(dt)
     model.opt.integrator = mj.mjtIntegrator.mjINT_RK4
@@ -185,9 +182,88 @@ def build(body: RigidBody, gravity: float, dt: float, *, ideal: bool = False,
         for field in ("dof_damping", "dof_armature", "dof_frictionloss", "jnt_stiffness"):
             getattr(model, field)[:] = 0.0
         model.jnt_limited[:] = 0
+
+
+def _joint_ids(model, body: RigidBody, names, prefix: str, file) -> list[int]:
+    """The MuJoCo joint ids of ``body``'s actuated joints (``names``: its movable joints)."""
+    joints = body.joints or tuple(names)
+    if sorted(names) != sorted(joints):
+        raise SpecError(f"URDF {body.urdf}: MuJoCo's movable joints ({', '.join(names)}) are "
+                        f"not the actuated ones ({', '.join(joints)})", file=file,
+                        key="robot.joints")
+    return [int(model.joint(prefix + j).id) for j in joints]
+
+
+def build(body: RigidBody, gravity: float, dt: float, *, ideal: bool = False,
+          file: str | None = None) -> MujocoArm:
+    """The `MujocoArm` of ``body`` (gravity [m/s^2] along -z, RK4 at the step ``dt`` [s]);
+    ``ideal``: without the joints' damping, friction, armature, stiffness and stops."""
+    mj = mujoco(file=file)
+    text = _text(body, file)
+    try:
+        model = mj.MjModel.from_xml_string(text)
+    except ValueError as err:
+        raise SpecError(f"URDF {body.urdf}: MuJoCo cannot build it ({_first(err)})", file=file,
+                        key="robot") from None
+    names = [model.joint(k).name for k in range(model.njnt)]
+    ids = _joint_ids(model, body, names, "", file)
+    _settle(mj, model, gravity, dt, ideal)
     if body.payload is not None:
         _add_point_mass(mj, model, int(model.jnt_bodyid[ids[-1]]), body.payload.mass,
                         body.payload.com)
         mj.mj_setConst(model, mj.MjData(model))
-    return MujocoArm(model, tuple(joints), np.array([model.jnt_qposadr[k] for k in ids]),
+    return MujocoArm(model, tuple(body.joints or names),
+                     np.array([model.jnt_qposadr[k] for k in ids]),
                      np.array([model.jnt_dofadr[k] for k in ids]))
+
+
+@dataclass(frozen=True, eq=False)
+class MujocoTeam:
+    """One compiled MuJoCo model holding every agent's arm (agent i's bodies and joints
+    named ``agent{i}/...``): ``qpos``, ``dof``: per agent, the addresses of its actuated
+    joints in the network's order."""
+
+    model: object
+    qpos: tuple
+    dof: tuple
+
+    def data(self):
+        """A fresh ``MjData`` of the model."""
+        import mujoco as mj
+        return mj.MjData(self.model)
+
+
+def team(bodies, gravity: float, dt: float, *, ideal: bool = False,
+         file: str | None = None) -> MujocoTeam:
+    """The `MujocoTeam` of the agents' arms ``bodies`` (one `RigidBody` each, in the
+    network's agent order): each prepared URDF (`prepared_urdf`) read into an ``MjSpec`` and
+    attached to one world at the origin (the arms have no geometry, so nothing collides),
+    then compiled once; gravity, step and ``ideal`` as for `build`."""
+    mj = mujoco(file=file)
+    world = mj.MjSpec()
+    world.compiler.boundinertia = 1e-12
+    movable = []
+    for i, body in enumerate(bodies):
+        try:
+            child = mj.MjSpec.from_string(_text(body, file))
+        except ValueError as err:
+            raise SpecError(f"URDF {body.urdf}: MuJoCo cannot build it ({_first(err)})",
+                            file=file, key="robot") from None
+        movable.append([j.name for j in child.joints])
+        world.attach(child, prefix=f"agent{i}/", frame=world.worldbody.add_frame())
+    try:
+        model = world.compile()
+    except ValueError as err:
+        urdfs = ", ".join(dict.fromkeys(b.urdf for b in bodies))
+        raise SpecError(f"URDF {urdfs}: MuJoCo cannot build the arms' model ({_first(err)})",
+                        file=file, key="robot") from None
+    ids = [_joint_ids(model, body, names, f"agent{i}/", file)
+           for i, (body, names) in enumerate(zip(bodies, movable))]
+    _settle(mj, model, gravity, dt, ideal)
+    payloads = [(i, body.payload) for i, body in enumerate(bodies) if body.payload is not None]
+    for i, payload in payloads:
+        _add_point_mass(mj, model, int(model.jnt_bodyid[ids[i][-1]]), payload.mass, payload.com)
+    if payloads:
+        mj.mj_setConst(model, mj.MjData(model))
+    return MujocoTeam(model, tuple(np.array([model.jnt_qposadr[k] for k in row]) for row in ids),
+                      tuple(np.array([model.jnt_dofadr[k] for k in row]) for row in ids))

@@ -116,9 +116,14 @@ def tree_frames(par, q):
 def bias(par, q, dq, out):
     """out = C(q, q') q' + G(q) [N m]: the RNEA at zero joint acceleration, gravity as the
     base's acceleration -g (Featherstone sec. 5.3)."""
+    tree_frames(par, q)
+    framed_bias(par, dq, out)
+
+
+def framed_bias(par, dq, out):
+    """`bias` on the frames `tree_frames` left in the scratch."""
     n = int(par[3])
     base = HEAD + PER_JOINT * n
-    tree_frames(par, q)
     for k in range(n):
         o = HEAD + PER_JOINT * k
         s = base + SCRATCH * k
@@ -242,9 +247,14 @@ def mass_matrix(par, q, M):
     6.2), each composite inertia as mass, first moment h = m c and inertia about the joint
     frame's origin, moved to the parent by I' = R I R^T - p (R h)^T - (R h) p^T
     + 2 (R h . p) 1 - m (p p^T - |p|^2 1), h' = R h + m p."""
+    tree_frames(par, q)
+    framed_mass_matrix(par, M)
+
+
+def framed_mass_matrix(par, M):
+    """`mass_matrix` on the frames `tree_frames` left in the scratch."""
     n = int(par[3])
     base = HEAD + PER_JOINT * n
-    tree_frames(par, q)
     for k in range(n):
         o = HEAD + PER_JOINT * k
         s = base + SCRATCH * k
@@ -310,11 +320,11 @@ def mass_matrix(par, q, M):
             gp = g0 * px + g1 * py + g2 * pz
             pp = px * px + py * py + pz * pz
             for r in range(3):
+                ri0 = R[3 * r] * I[0] + R[3 * r + 1] * I[3] + R[3 * r + 2] * I[6]   # (R I)[r]
+                ri1 = R[3 * r] * I[1] + R[3 * r + 1] * I[4] + R[3 * r + 2] * I[7]
+                ri2 = R[3 * r] * I[2] + R[3 * r + 1] * I[5] + R[3 * r + 2] * I[8]
                 for col in range(3):
-                    rot = 0.0
-                    for a in range(3):
-                        for b in range(3):
-                            rot += R[3 * r + a] * I[3 * a + b] * R[3 * col + b]
+                    rot = ri0 * R[3 * col] + ri1 * R[3 * col + 1] + ri2 * R[3 * col + 2]
                     diag = (2.0 * gp + m * pp) if r == col else 0.0
                     par[t + 34 + 3 * r + col] += (rot - p[r] * g[col] - g[r] * p[col] + diag
                                                   - m * p[r] * p[col])
@@ -327,7 +337,8 @@ def mass_matrix(par, q, M):
 def rigid_arm_terms(model, q, dq, par, M, h, G):
     """The closed loop's ``arm_terms`` for URDF arms (`delaystab.sim.closed_loop`): M(q),
     h = C(q, q') q' + G(q) and G = 0 (the loop uses h + G only); ``model`` is unused."""
-    mass_matrix(par, q, M)
-    bias(par, q, dq, h)
+    tree_frames(par, q)
+    framed_mass_matrix(par, M)
+    framed_bias(par, dq, h)
     for k in range(G.shape[0]):
         G[k] = 0.0

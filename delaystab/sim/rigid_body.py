@@ -67,11 +67,12 @@ def integrate(net, setup, arms, *, taus=None, seeds=None, progress=None, plant=N
     for a batch of scenarios (``taus``, ``seeds`` as for `closed_loop.prepare`). ``plant``:
     None, RK4 on the arms' forward dynamics: compiled (`delaystab.sim.rigid_body_compiled`)
     unless ``reference`` or an arm has a joint it does not know, else this module's loop on
-    Pinocchio's RNEA and ABA (`_Loop.run`); else a callable ``plant(loop, x0, out_x, out_aux,
-    recorder, blowup, report) -> status`` that moves the arms with ``loop.control``'s torques.
-    Returns (the integrator's `Run`, one `delaystab.robots.limits.LimitRecord` per
-    scenario)."""
-    if plant is None and not reference and rigid_body_compiled.unsupported(arms) is None:
+    Pinocchio's RNEA and ABA (`_Loop.run`); else an object whose ``integrate`` takes these
+    arguments and moves the arms (`delaystab.sim.mujoco_loop.MujocoPlant`). Returns (the
+    integrator's `Run`, one `delaystab.robots.limits.LimitRecord` per scenario)."""
+    if plant is not None:
+        return plant.integrate(net, setup, arms, taus=taus, seeds=seeds, progress=progress)
+    if not reference and rigid_body_compiled.unsupported(arms) is None:
         return rigid_body_compiled.integrate(net, setup, arms, taus=taus, seeds=seeds,
                                              progress=progress)
     prep = closed_loop.prepare(net, setup, taus=taus, seeds=seeds)
@@ -95,10 +96,7 @@ def integrate(net, setup, arms, *, taus=None, seeds=None, progress=None, plant=N
         def report(k, b=b):
             if progress is not None:
                 progress((b * (grid.n_steps + 1) + k) / total)
-        if plant is None:
-            status[b] = loop.run(x0[b], out_x[b], out_aux[b], recorder, prep.blowup, report)
-        else:
-            status[b] = plant(loop, x0[b], out_x[b], out_aux[b], recorder, prep.blowup, report)
+        status[b] = loop.run(x0[b], out_x[b], out_aux[b], recorder, prep.blowup, report)
         records.append(recorder.record(net.agents, [m.joints for m in arms], clipped))
     if progress is not None:
         progress(1.0)

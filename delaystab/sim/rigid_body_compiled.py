@@ -192,19 +192,19 @@ def rigid_chunk(k0, k1, n_steps, h, t0, Lh, rec, x, Y, D, Hy, Hd, out_x, out_aux
         D[b, :, :] = Db
 
 
-def control_step(k, h, t0, Lh, x, Y, D, Hy, Hd, params, free, nv_rows, nv_len, nm_count,
+def control_step(b, k, h, t0, Lh, x, Y, D, Hy, Hd, params, free, nv_rows, nv_len, nm_count,
                  nm_size, dx, aux, cmd, joint_torque, lower, upper, velocity, limit, count,
                  first, last, worst):
-    """The controllers of scenario 0 at step k on the state x (history Y, D): dx (its last
+    """The controllers of scenario b at step k on the state x (history Y, D): dx (its last
     p n entries zeta2), aux = [u, s], the torques applied (u + tau_ext) into joint_torque,
-    and `record_step`."""
+    and `record_step` into the scenario's (3, p, n) count, first, last, worst."""
     vec = np.empty((nv_rows, nv_len))
     mat = np.empty((nm_count, nm_size, nm_size))
     t = t0 + k * h
     j = 2 * (k + Lh)
-    rhs(0, t, j, k - 1, True, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, params, vec, mat)
+    rhs(b, t, j, k - 1, True, x, dx, aux, h, t0, Lh, Y, D, Hy, Hd, params, vec, mat)
     scratch = np.empty(dx.shape[0])
-    commanded(0, t, j, k - 1, x, aux, h, t0, Lh, Y, D, Hy, Hd, params, free, vec, mat, scratch,
+    commanded(b, t, j, k - 1, x, aux, h, t0, Lh, Y, D, Hy, Hd, params, free, vec, mat, scratch,
               cmd)
     NC = Y.shape[1]
     pn = NC // 2
@@ -223,8 +223,9 @@ def _text() -> str:
     constants = "".join(f"{name} = {getattr(tree_dynamics, name)}\n"
                         for name in ("HEAD", "PER_JOINT", "SCRATCH"))
     return compiled.assemble(
-        [constants, tree_dynamics.tree_frames, tree_dynamics.bias, tree_dynamics._force_to_parent,
-         tree_dynamics.mass_matrix, tree_dynamics.rigid_arm_terms, smc.kernel_source(),
+        [constants, tree_dynamics.tree_frames, tree_dynamics.bias, tree_dynamics.framed_bias,
+         tree_dynamics._force_to_parent, tree_dynamics.mass_matrix,
+         tree_dynamics.framed_mass_matrix, tree_dynamics.rigid_arm_terms, smc.kernel_source(),
          locate, lookup_pair, table_linear, splitmix, gaussian, link_uniform, held_time,
          measure, solve, closed_loop_thread_local, closed_loop_rhs, record_step, commanded,
          rigid_chunk, control_step],
@@ -239,54 +240,68 @@ def module():
                                                channel, compiled, sys.modules[__name__]], _text)
 
 
-def recorder_arrays(S, p, n):
-    """Empty (count, first, last, worst) for S scenarios, each (S, 3, p, n)."""
-    shape = (S, 3, p, n)
-    return (np.zeros(shape, dtype=np.int64), np.full(shape, np.nan), np.full(shape, np.nan),
-            np.zeros(shape))
+class Batch:
+    """A batch of runs of URDF arms ready for the compiled loop: the parameter tuple with
+    the arms' trees and torque limits (``params``; ``free``: unclipped), the initial states
+    ``x`` (S, NX), the history ring buffers ``Y``, ``D`` and table ``Hy``, ``Hd``, the outputs
+    ``out_x``, ``out_aux``, ``status``, and the limit recorder's ``limits`` (lower, upper,
+    velocity, limit, each (p, n)) and ``arrays`` (count, first, last, worst, (S, 3, p, n))."""
+
+    def __init__(self, net, setup, arms, *, taus=None, seeds=None):
+        prep = closed_loop.prepare(net, setup, taus=taus, seeds=seeds)
+        params, limit, self.clipped = torque_limits(prep, setup, net, arms)
+        self.params = with_trees(params, arms)
+        self.free = unclipped(self.params)
+        self.net, self.arms, self.grid, self.work = net, arms, prep.grid, prep.work
+        self.blowup = float(prep.blowup)
+        p, n = len(net.agents), net.dof
+        self.limits = (np.array([m.lower for m in arms]), np.array([m.upper for m in arms]),
+                       np.array([m.velocity for m in arms]), limit)
+        self.x = np.array(prep.x0, dtype=float, order="C")
+        S, NX = self.x.shape
+        NC = 2 * p * n
+        self.Hy, self.Hd = (np.ascontiguousarray(a, dtype=float) for a in prep.history)
+        L = self.grid.history_nodes + 4
+        self.Y = np.zeros((S, L, NC))
+        self.D = np.zeros((S, L, NC))
+        self.Y[:, 0, :] = self.x[:, :NC]
+        n_rec = self.grid.n_steps // self.grid.record_every + 1
+        self.out_x = np.full((S, n_rec, NX), np.nan)
+        self.out_aux = np.full((S, n_rec, NC), np.nan)
+        self.status = np.full(S, -1, dtype=np.int64)
+        shape = (S, 3, p, n)
+        self.arrays = (np.zeros(shape, dtype=np.int64), np.full(shape, np.nan),
+                       np.full(shape, np.nan), np.zeros(shape))
+
+    def result(self):
+        """(the integrator's `Run`, one `LimitRecord` per scenario)."""
+        from ..robots.limits import LimitRecorder
+        g = self.grid
+        records = []
+        for b, stop in enumerate(self.status):
+            recorder = LimitRecorder(*self.limits, g.h)
+            recorder.adopt(*(a[b] for a in self.arrays),
+                           steps=g.n_steps + 1 if stop < 0 else int(stop))
+            records.append(recorder.record(self.net.agents, [m.joints for m in self.arms],
+                                           self.clipped))
+        return (integrator.Run(g.record_times, self.out_x, self.out_aux, self.status),
+                tuple(records))
 
 
 def integrate(net, setup, arms, *, taus=None, seeds=None, progress=None):
     """`delaystab.sim.rigid_body.integrate` compiled (same arguments and results)."""
-    from ..robots.limits import LimitRecorder
-    prep = closed_loop.prepare(net, setup, taus=taus, seeds=seeds)
-    params, limit, clipped = torque_limits(prep, setup, net, arms)
-    params = with_trees(params, arms)
-    p, n = len(net.agents), net.dof
-    lower = np.array([m.lower for m in arms])
-    upper = np.array([m.upper for m in arms])
-    velocity = np.array([m.velocity for m in arms])
-    grid = prep.grid
-    x = np.array(prep.x0, dtype=float, order="C")
-    S, NX = x.shape
-    NC = 2 * p * n
-    Hy, Hd = (np.ascontiguousarray(a, dtype=float) for a in prep.history)
-    L = grid.history_nodes + 4
-    Y = np.zeros((S, L, NC))
-    D = np.zeros((S, L, NC))
-    Y[:, 0, :] = x[:, :NC]
-    n_rec = grid.n_steps // grid.record_every + 1
-    out_x = np.full((S, n_rec, NX), np.nan)
-    out_aux = np.full((S, n_rec, NC), np.nan)
-    status = np.full(S, -1, dtype=np.int64)
-    arrays = recorder_arrays(S, p, n)
+    run = Batch(net, setup, arms, taus=taus, seeds=seeds)
+    g = run.grid
     loop = module().rigid_chunk
-    chunks = 1 if progress is None else max(1, min(100, grid.n_steps // 200))
-    edges = np.linspace(0, grid.n_steps, chunks + 1).round().astype(int)
+    chunks = 1 if progress is None else max(1, min(100, g.n_steps // 200))
+    edges = np.linspace(0, g.n_steps, chunks + 1).round().astype(int)
     for c in range(chunks):
-        loop(int(edges[c]), int(edges[c + 1]), grid.n_steps, grid.h, grid.t0,
-             grid.history_nodes, grid.record_every, x, Y, D, Hy, Hd, out_x, out_aux, status,
-             float(prep.blowup), params, unclipped(params), *prep.work, lower, upper, velocity,
-             limit, *arrays)
+        loop(int(edges[c]), int(edges[c + 1]), g.n_steps, g.h, g.t0, g.history_nodes,
+             g.record_every, run.x, run.Y, run.D, run.Hy, run.Hd, run.out_x, run.out_aux,
+             run.status, run.blowup, run.params, run.free, *run.work, *run.limits, *run.arrays)
         if progress is not None:
             progress((c + 1) / chunks)
-    records = []
-    for b in range(S):
-        recorder = LimitRecorder(lower, upper, velocity, limit, grid.h)
-        recorder.adopt(*(a[b] for a in arrays),
-                       steps=grid.n_steps + 1 if status[b] < 0 else int(status[b]))
-        records.append(recorder.record(net.agents, [m.joints for m in arms], clipped))
-    return integrator.Run(grid.record_times, out_x, out_aux, status), tuple(records)
+    return run.result()
 
 
 #: numba's ``prange`` outside compiled code (the assembled module imports numba's own)
