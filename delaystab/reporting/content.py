@@ -178,6 +178,7 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     t0 = time.perf_counter()
     data.sections["simulate"] = _simulations(spec, dde, quick, data.figures, values,
                                              exact=analysis, certified=certified)
+    data.sections["engines"] = _engines(spec, quick, values)
     seconds["simulate"] = time.perf_counter() - t0
     data.sections["sweeps"] = inclusions.sweeps(sweeps, path, data.figures)
     data.sections["designs"] = inclusions.designs(designs, path, data.figures)
@@ -314,6 +315,40 @@ def _simulations(spec, dde, quick, figures, values, exact=None, certified=None) 
             out["validation"] = v.to_json()
         except DelaystabError as err:
             out["validation_error"] = getattr(err, "problem", None) or str(err)
+    return out
+
+
+def _engines(spec, quick, values) -> dict | None:
+    """URDF arms: the file's run on both physics engines side by side (Pinocchio's dynamics,
+    the reference, and MuJoCo's step with the URDF's damping, friction and stops), one row
+    each: final and tail disagreement [rad], peak torque [N m], limit events and whether
+    the certified margin's premise holds, and the largest difference of the two
+    trajectories [rad]. None for link-table arms; a reason instead of rows with ``quick``
+    or without the mujoco extra."""
+    import numpy as np
+
+    from ..sim import simulate
+    if not isinstance(spec, Network) or not spec.setup.has_robots or not spec.setup.robot.rigid:
+        return None
+    if quick:
+        return {"rows": [], "reason": "--quick: the engines' runs were skipped"}
+    rows, runs = [], []
+    for engine in ("pinocchio", "mujoco"):
+        try:
+            run = simulate(spec, values=values, engine=engine)
+        except SpecError as err:         # the mujoco extra is missing
+            rows.append({"engine": engine, "error": err.problem})
+            continue
+        sm, limits = run.summary(0), run.limits[0]
+        rows.append({"engine": run.dynamics, "final_disagreement": sm["final_disagreement"],
+                     "tail_disagreement": sm["tail_disagreement"],
+                     "max_torque": max(sm["max_torque"].values()),
+                     "events": len(limits.events), "premise": limits.premise(),
+                     "seconds": run.seconds.get("integrate")})
+        runs.append(run)
+    out = {"rows": rows, "difference": None}
+    if len(runs) == 2:
+        out["difference"] = float(np.nanmax(np.abs(runs[0].q - runs[1].q)))
     return out
 
 
