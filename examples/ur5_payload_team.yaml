@@ -3,6 +3,10 @@
 # reference, a triangle of links with delays 0.25, 0.25 and 0.4 s.
 # delaystab certify: certified, exit 0: the explicit LaSalle certificate proves every constant
 # delay (about 4 s); the payloads change the arms, not the error DDE.
+# delaystab validate: agree, exit 0: at tau = 0.4, 2 and 4 s the full loop of the three UR5s
+# decays at -0.14736, -0.04947, -0.02699 1/s, the exact abscissae to five digits (about 64 s).
+# validate --engine mujoco (MuJoCo moving the arms, pip install 'delaystab[mujoco]'): agree,
+# exit 0, full loop -0.14737, -0.04947, -0.02699 1/s (about 122 s).
 # Saturation check (delaystab simulate, 10 s, about 3 s of integration): no torque reaches its
 # URDF effort limit (peak |u| U1 85.2, U2 85.1, U3 124.1 N m; shoulder_lift_joint's limit is
 # 150) and every joint stays within its position and velocity limits. With 3 kg at

@@ -4,19 +4,22 @@ section of both physics engines."""
 
 import dataclasses
 import os
+import re
 
 import pytest
 
 pin = pytest.importorskip("pinocchio")
 
 import delaystab  # noqa: E402
+from delaystab.model.rigid_body import ROBOT_MODELS  # noqa: E402
 from delaystab.spec.robot_section import robots_folder  # noqa: E402
 
 from conftest import EXAMPLES  # noqa: E402
 
 #: every example whose arms are URDF arms (found, not listed: a new one is checked too)
 REAL = sorted(p.name for p in EXAMPLES.glob("*.yaml")
-              if "\nrobot:\n  model:" in p.read_text() or "\nrobot:\n  urdf:" in p.read_text())
+              if re.search(r"^robot:\n  (urdf:|model: (%s)\b)" % "|".join(ROBOT_MODELS),
+                           p.read_text(), flags=re.M))
 
 
 def test_the_real_robot_examples_are_found():
