@@ -1,13 +1,13 @@
-"""Speed of the URDF arms' loops (Pinocchio, `delaystab.sim.rigid_body`; MuJoCo,
-`delaystab.sim.mujoco_loop`) against the link-table arms' C loop on a network of the same size.
+"""Speed of the URDF arms' loops (compiled on the Pinocchio model, `delaystab.sim.rigid_body`;
+MuJoCo's step with the compiled controllers, `delaystab.sim.mujoco_loop`) against the link-table arms' C loop on a network of the same size.
 
     python benchmarks/robots.py [--t-end 10] [--repeat 3]
 
 The URDF run is examples/ur5_ring.yaml (four UR5s on a ring, 6 joints each, per-link delays,
 dt = 1 ms); the C run is the same file with each arm replaced by a 6-link planar-rods chain
 (the same agents, dof, graph, delays, controller, reference and step). Printed: the wall time
-per simulated second of each (the integration alone, median of ``--repeat``; the C loop's
-compilation is done before timing), and the ratios to the C loop. The MuJoCo row is left out
+per simulated second of each (the integration alone, median of ``--repeat``; every loop is
+compiled or loaded from the cache by a short run before timing), and the ratios to the C loop. The MuJoCo row is left out
 when MuJoCo is not installed. Not a test: nothing here fails on a slow
 machine.
 """
@@ -26,6 +26,17 @@ UR5_RING = ROOT / "examples" / "ur5_ring.yaml"
 CHAIN = ((3.7, 0.09), (8.4, 0.43), (2.3, 0.39), (1.2, 0.09), (1.2, 0.09), (0.2, 0.08))
 
 
+def cases_warm(net, chain):
+    """The (setup, engine) pairs to run once before timing."""
+    out = [(chain, "pinocchio"), (net.setup, "pinocchio")]
+    try:
+        import mujoco  # noqa: F401
+        out.append((net.setup, "mujoco"))
+    except ImportError:
+        pass
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--t-end", type=float, default=10.0, help="simulated seconds")
@@ -38,7 +49,8 @@ def main() -> None:
 
     net = delaystab.load(UR5_RING)
     chain = dataclasses.replace(net.setup, robot=Robot(tuple(Link(m, l) for m, l in CHAIN)))
-    simulate(net, chain, t_end=0.01)                  # compile (or load) the C loop first
+    for setup, engine in cases_warm(net, chain):      # compile (or load) the loops first
+        simulate(net, setup, t_end=0.01, engine=engine)
     rows = []
     cases = [("URDF arms (Pinocchio model, compiled loop)", net.setup, "pinocchio")]
     try:
