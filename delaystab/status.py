@@ -93,3 +93,10 @@ class SweepStatus(Status):
     """A stored sweep: whether every point was computed."""
     COMPLETE = ("complete", 0)
     POINTS_FAILED = ("points failed", 1)
+
+
+class ProofsStatus(Status):
+    """``delaystab proofs``: every derivation's steps hold (whatever its verdict)."""
+    HOLD = ("every step holds", 0)
+    FAILED = ("a step failed", 1)           # a statement or a formula fed in is wrong
+    ERROR = ("a proof could not run", 3)    # a bug in a proof

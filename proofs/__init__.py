@@ -108,7 +108,65 @@ def select(ids=None) -> list:
     return [m for m in modules if names(m) & set(ids)]
 
 
-def run(ids=None, on_result=None) -> list[dict]:
+@dataclass(frozen=True)
+class Checklist:
+    """The result of `run`: one entry per proof (a sequence of them: ``len``, iteration,
+    indexing), its `status` (`delaystab.status.ProofsStatus`: an ``error`` entry is
+    ERROR, exit 3; a ``failed`` one FAILED, exit 1; else HOLD), ``to_json`` (what ``delaystab
+    proofs --json`` prints) and ``to_text`` (its checklist)."""
+
+    entries: tuple
+
+    def __len__(self) -> int:
+        return len(self.entries)
+
+    def __iter__(self):
+        return iter(self.entries)
+
+    def __getitem__(self, k):
+        return self.entries[k]
+
+    @property
+    def status(self):
+        from ..status import ProofsStatus
+        verdicts = {e["verdict"] for e in self.entries}
+        return ProofsStatus.ERROR if "error" in verdicts else \
+            ProofsStatus.FAILED if "failed" in verdicts else ProofsStatus.HOLD
+
+    @property
+    def ok(self) -> bool:
+        return self.status.ok
+
+    def to_json(self) -> list:
+        return [{k: e[k] for k in ("id", "statement", "seed_equations", "verdict", "details")}
+                for e in self.entries]
+
+    def summary(self) -> str:
+        """``N statements: a confirmed, b corrected, c refuted[, f failed][, e errors]``."""
+        failed = sum(e["verdict"] == "failed" for e in self.entries)
+        broken = sum(e["verdict"] == "error" for e in self.entries)
+        counts = {v: sum(e["verdict"] == v for e in self.entries) for v in VERDICTS}
+        return (f"{len(self.entries)} statements: "
+                + ", ".join(f"{n} {v}" for v, n in counts.items())
+                + (f", {failed} failed" if failed else "") + (f", {broken} errors" if broken else ""))
+
+    def to_text(self) -> str:
+        return "\n".join([entry_text(e) for e in self.entries] + [self.summary()])
+
+
+def entry_text(entry: dict) -> str:
+    """One checklist item: ``[verdict] id (seed eqs., seconds)``, the statement and the
+    details, wrapped at 100 columns, and a blank line."""
+    import textwrap
+    lines = [f"[{entry['verdict']}] {entry['id']} ({entry['seed_label']}, "
+             f"{entry['seconds']:.1f} s)"]
+    for text in (entry["statement"], entry["details"]):
+        lines.append(textwrap.fill(text, width=100, initial_indent="    ",
+                                   subsequent_indent="    "))
+    return "\n".join(lines) + "\n"
+
+
+def run(ids=None, on_result=None) -> Checklist:
     """Run the proofs ``ids`` (`select`) and return one entry per proof: its `Proof`'s JSON
     with the verdict as derived, or verdict ``failed`` (a step does not hold: details say
     which) or ``error`` (the proof itself crashed: a bug, reported, never fatal to the
@@ -134,7 +192,7 @@ def run(ids=None, on_result=None) -> list[dict]:
         out.append(entry)
         if on_result is not None:
             on_result(entry)
-    return out
+    return Checklist(tuple(out))
 
 
 def main(prove, argv=None) -> int:

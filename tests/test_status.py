@@ -46,3 +46,19 @@ def test_the_command_exits_with_the_status_code(command, capsys):
     assert data["status"] in {m.value for kind in Status.__subclasses__() for m in kind}
     assert code == next(m.code for kind in Status.__subclasses__() for m in kind
                         if m.value == data["status"])
+
+
+def test_the_proofs_checklist_is_a_typed_result(monkeypatch):
+    """`delaystab.proofs.run` returns a `Checklist` whose status decides the exit code: an
+    error (a bug in a proof) is 3, a failed step 1, else 0."""
+    from delaystab import proofs
+    from delaystab.status import ProofsStatus
+    first, second = (proofs.load(n) for n in proofs.MODULES[:2])
+    assert proofs.run([first.ID]).status is ProofsStatus.HOLD
+    monkeypatch.setattr(first, "prove", lambda: (_ for _ in ()).throw(
+        proofs.ProofFailure("step 2")))
+    result = proofs.run([first.ID])
+    assert result.status is ProofsStatus.FAILED and not result.ok and len(result) == 1
+    assert result.to_json()[0]["verdict"] == "failed" and "1 failed" in result.to_text()
+    monkeypatch.setattr(second, "prove", lambda: 1 / 0)
+    assert proofs.run([first.ID, second.ID]).status.code == 3

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import argparse
 
-from .common import EXIT_FAILURE, EXIT_NEGATIVE, EXIT_OK, is_json, print_json
+from .common import is_json
+from ..jsonio import dumps
 from .parents import inputs
 
 
@@ -29,30 +30,12 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
-    import textwrap
-
     from .. import proofs
-
-    def show(entry):
-        print(f"[{entry['verdict']}] {entry['id']} ({entry['seed_label']}, "
-              f"{entry['seconds']:.1f} s)")
-        for text in (entry["statement"], entry["details"]):
-            print(textwrap.fill(text, width=100, initial_indent="    ",
-                                subsequent_indent="    "))
-        print()
 
     # proofs.run: one runner for the command and the report (a failed step is an entry with
     # verdict "failed", a crashing proof one with "error"); SpecError for an unknown id
-    results = proofs.run(args.ids, on_result=None if is_json(args) else show)
-    failed = sum(r["verdict"] == "failed" for r in results)
-    broken = sum(r["verdict"] == "error" for r in results)
-    if is_json(args):
-        print_json([{k: r[k] for k in ("id", "statement", "seed_equations", "verdict",
-                                        "details")} for r in results])
-    else:
-        counts = {v: sum(r["verdict"] == v for r in results) for v in proofs.VERDICTS}
-        print(f"{len(results)} statements: " + ", ".join(f"{n} {v}" for v, n in counts.items())
-              + (f", {failed} failed" if failed else "") + (f", {broken} errors" if broken else ""))
-    if broken:
-        return EXIT_FAILURE
-    return EXIT_NEGATIVE if failed else EXIT_OK
+    text = not is_json(args)
+    result = proofs.run(args.ids, on_result=(lambda e: print(proofs.entry_text(e)))
+                        if text else None)
+    print(result.summary() if text else dumps(result.to_json()))
+    return result.status.code
