@@ -57,15 +57,14 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
-    from ..errors import SpecError
     from ..sim import simulate
-    from ..model.setup import Setup
+    from ..sim.result import SimulationResult
 
     if args.plot:
         figure_files.checked(args.plot)
     spec = load(args)
-    if args.out and not args.out.endswith((".npz", ".csv")):
-        raise SpecError(f"the output must end in .npz or .csv, got {args.out!r}", key="--out")
+    if args.out:
+        SimulationResult.check_path(args.out)
     sweep = _sweep(args.sweep_tau) if args.sweep_tau else None
     bar = progress(args, "simulating")
     try:
@@ -87,14 +86,8 @@ def run(args) -> int:
         with detached_figures():
             figure_files.write(result.plot(), args.plot)
     emit(result, args)
-    failed = [b for b in range(result.n_scenarios) if result.blowup_step[b] >= 0]
-    bound = getattr(spec, "setup", Setup()).simulation.blowup   # raw DDE: the default
-    for b in failed:
-        where = "" if result.tau is None else f"tau = {result.tau[b]:g} s: "
-        print(f"delaystab: simulate: {where}the run blew up at t = {result.blowup_time(b):.6g} s "
-              f"(a state left |x| <= {bound:g} or became NaN); outputs after that "
-              "are NaN. A smaller --dt helps if the integration, not the system, is unstable",
-              file=sys.stderr)
+    for line in result.blowup_notes():
+        print(f"delaystab: simulate: {line}", file=sys.stderr)
     return EXIT_OK if result.ok else EXIT_NEGATIVE   # a diverging run is an answer
 
 

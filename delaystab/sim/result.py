@@ -74,6 +74,7 @@ class SimulationResult:
     link_delays: np.ndarray | None = None
     limits: tuple | None = None
     dynamics: str | None = None
+    blowup_bound: float = 1e6
 
     def __repr__(self) -> str:
         runs = count(self.n_scenarios, "run")
@@ -110,6 +111,27 @@ class SimulationResult:
         """The time [s] at which scenario's state left the bound, or None."""
         k = int(self.blowup_step[scenario])
         return None if k < 0 else k * self.dt
+
+    def blowup_notes(self) -> list[str]:
+        """One line per run that blew up: when, and what the outputs after it are."""
+        out = []
+        for b in np.flatnonzero(self.blowup_step >= 0):
+            where = "" if self.tau is None else f"tau = {self.tau[b]:g} s: "
+            out.append(f"{where}the run blew up at t = {self.blowup_time(b):.6g} s (a state "
+                       f"left |x| <= {self.blowup_bound:g} or became NaN); outputs after that "
+                       "are NaN. A smaller --dt helps if the integration, not the system, is "
+                       "unstable")
+        return out
+
+    @staticmethod
+    def check_path(path) -> Path:
+        """``path`` if `save` can write it (.npz or .csv), else `SpecError` (``--out``)."""
+        path = Path(path)
+        if path.suffix not in (".npz", ".csv"):
+            from ..errors import SpecError
+            raise SpecError(f"the output must end in .npz or .csv, got {str(path)!r}",
+                            key="--out")
+        return path
 
     def disagreement(self, scenario: int | None = None) -> np.ndarray:
         """(S, R), or (R,) for one scenario: max over agents of |q_i - mean_j q_j|
@@ -295,13 +317,11 @@ class SimulationResult:
     def save(self, path) -> Path:
         """Write ``.npz`` (`arrays`) or ``.csv`` (one row per time, and per scenario with a
         sweep: columns tau, t, q_d*, then agent.q*, agent.dq*, agent.u*, agent.s*)."""
-        path = Path(path)
+        path = self.check_path(path)
         if path.suffix == ".npz":
             np.savez(path, **self.arrays())
-        elif path.suffix == ".csv":
-            self._save_csv(path)
         else:
-            raise ValueError(f"unknown output format {path.suffix!r} (use .npz or .csv)")
+            self._save_csv(path)
         return path
 
     def _save_csv(self, path: Path) -> None:

@@ -169,6 +169,7 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
         name=source.name, kind="closed-loop", agents=source.agents, dof=n, t=run.t,
         q=x[:, :, 0], dq=x[:, :, 1], u=aux[:, :, 0], s=aux[:, :, 1], q_d=qd, dq_d=dqd,
         tau=taus, blowup_step=run.status, dt=setup.simulation.dt, law=setup.controller.law,
+        blowup_bound=setup.simulation.blowup,
         seconds={"compile": built - start, "integrate": done - built, "compiled": not cached},
         switching=_switching_record(source, setup.simulation), limits=limits, dynamics=dynamics,
         **_tau_record(batch))
@@ -380,7 +381,7 @@ def _linear(net: Network, setup: Setup, taus, progress, batch=None,
     return SimulationResult(
         name=name, kind="linear-error-dde", agents=net.agents, dof=n, t=run.t,
         q=zeta + v[None, :, None, :], dq=dzeta + d[None, :, None, :], u=nan, s=nan.copy(),
-        q_d=v, dq_d=d, tau=taus, blowup_step=run.status, dt=st.dt,
+        q_d=v, dq_d=d, tau=taus, blowup_step=run.status, dt=st.dt, blowup_bound=st.blowup,
         seconds={"compile": built - start, "integrate": done - built, "compiled": not cached},
         switching=_switching_record(net, st), **_tau_record(batch))
 
@@ -424,5 +425,6 @@ def _raw(raw: RawSystem, taus, t_end, dt, record_dt, progress, state=None,
         name=raw.name, kind="linear-dde", agents=("x",), dof=N, t=run.t,
         q=run.x.reshape(S, R, 1, N), dq=run.dx.reshape(S, R, 1, N), u=nan, s=nan.copy(),
         q_d=np.zeros((R, N)), dq_d=np.zeros((R, N)), tau=taus, blowup_step=run.status, dt=st.dt,
+        blowup_bound=st.blowup,
         seconds={"compile": built - start, "integrate": done - built, "compiled": not cached},
         **_tau_record(batch))
