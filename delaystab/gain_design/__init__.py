@@ -419,7 +419,7 @@ def _certify(designed, targets, at, scale):
         runs.append((designed, {"tau_max": max(10.0, 2 * goal)} | (
             {"decay": decay, "l2": track} if same else {})))
     if (kinds - {"margin"}) and not (same and "margin" in kinds):
-        checked = designed if same else specs.at_factor(designed, at / scale)
+        checked = designed if same else specs.at_tau(designed, at)
         runs.append((checked, {"decay": decay, "l2": track}))
     results = [certify(derive(net), **options) for net, options in runs]
     status = {}

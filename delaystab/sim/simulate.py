@@ -271,11 +271,11 @@ class _Delays:
         """``spec`` with constant delays at the largest factor (uniform: at the largest
         tau), from which the batch's terms are derived: each scenario's delays are then
         those delays times its factor over the top one (uniform: its tau)."""
-        from ..spec.network_file import at_factor
+        from ..spec.network_file import at_factor, at_tau
         if self.uniform:
             return (_with_constant_delay(spec, float(np.max(self.taus)))
                     if not isinstance(spec, RawSystem) else at_factor(spec, 1))
-        return at_factor(spec, self.top)
+        return at_tau(spec, float(np.max(self.taus))) if self.top > 0 else at_factor(spec, 0)
 
     def terms(self, delays) -> np.ndarray:
         """(S, K) the scenarios' delays [s] of the K terms of the spec `at_top` gave, whose

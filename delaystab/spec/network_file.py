@@ -409,10 +409,12 @@ def _coupling_values(r: "_Reader", net: Network, subs: dict, delay) -> Network:
     return dataclasses.replace(net, edges=tuple(edges), pinning=pinning, delay=delay)
 
 
-def at_factor(spec, r: float):
+def at_factor(spec, r):
     """The spec with every delay replaced by the constant r times its nominal value (a
     time-varying delay's upper bound): the point r of the ray of delays that exact and
-    certify analyse, exactly (r as a rational)."""
+    certify analyse, exactly (r a float by the package's one convention,
+    `delaystab.model.exact_numbers.exact_value`, or an exact rational). For a point given
+    by its largest delay use `at_tau`."""
     factor = exact_value(r)
 
     def scaled(d):
@@ -427,6 +429,20 @@ def at_factor(spec, r: float):
         return dataclasses.replace(spec, delay=scaled(spec.delay),
                                    modes=tuple(graph(m) for m in spec.modes))
     return graph(spec)
+
+
+def at_tau(spec, tau):
+    """The point of the ray whose largest delay is ``tau`` [s], exactly: `at_factor` with
+    the factor exact(tau) / max_k c_k computed in rationals (so the largest delay is tau
+    itself, not tau / max_k c_k rounded in floating point and multiplied back). `ValueError`
+    when the file has no positive delay."""
+    delays = [d for _, d in spec.delays] if isinstance(spec, RawSystem) else \
+        [e.delay for m in graphs_of(spec) for e in m.edges]
+    exact = [exact_value(d.nominal) for d in delays if d is not None]
+    largest = max(exact, key=float, default=0)
+    if not float(largest) > 0:
+        raise ValueError("the file has no delay to scale to tau")
+    return at_factor(spec, exact_value(tau) / largest)
 
 
 def largest_delay(spec) -> float:

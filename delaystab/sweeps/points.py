@@ -158,10 +158,7 @@ def _scaled(task: Task, point: dict, cache: dict):
     spec = _spec(task, point, cache)
     if "tau" not in point:
         return spec
-    largest = specs.largest_delay(spec)
-    if not largest > 0:
-        raise ValueError("the file has no delay to scale to tau")
-    return specs.at_factor(spec, point["tau"] / largest)
+    return specs.at_tau(spec, point["tau"])
 
 
 def _point(task: Task, point: dict, cache: dict) -> dict:

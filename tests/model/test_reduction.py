@@ -148,3 +148,13 @@ def test_a_ray_point_is_the_float_factor_exactly():
     scaled = at_factor(spec, r)
     assert all(float(e.delay.max / d.delay.max) == r
                for e, d in zip(scaled.edges, spec.edges))
+
+
+def test_a_ray_point_given_by_its_largest_delay_is_that_delay_exactly():
+    """at_tau: the factor tau / max c_k in rationals (0.3 / 0.4 in floats is 0.7499999999999999,
+    which times 0.4 is not 0.3)."""
+    import sympy as sp
+    from delaystab.spec.network_file import at_tau, load
+    spec = load(EXAMPLES / "paper_three_arms.yaml")
+    point = at_tau(spec, 0.3)
+    assert max(e.delay.max for e in point.edges) == sp.Rational(3, 10)
