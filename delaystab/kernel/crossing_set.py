@@ -19,11 +19,12 @@ system alone (and rational block bases, checked):
 2. *Every crossing* (`_point`). If s = j omega is a root with |z| = 1, conj F(s, z) =
    F(-s, 1/z), so z is a root of R(z) = Res_s(F, F~), F~(s, z) = z^d F(-s, 1/z) (d = deg_z F;
    R = 0 is refused). With R = c prod g^e (the product, g squarefree and pairwise coprime,
-   checked exactly) a root z0 on the unit circle of g is one of q = gcd(g, g*) (g* the
+   checked exactly; flint's squarefree factorisation, each part split by its gcd with
+   F(0, z)) a root z0 on the unit circle of g is one of q = gcd(g, g*) (g* the
    reversed g): z0 = +-1 (divided out exactly), or, q being then palindromic of degree 2m,
    q(z) = z^m T(z + 1/z) and z0 = e^{-+j theta}, theta = arccos(x0 / 2) for the real roots
-   x0 of T in (-2, 2) (`_circle_points`; realness proven by the conjugate symmetry of
-   disjoint isolating balls). At z0 the roots of F(., z0) are isolated in disjoint balls
+   x0 of T in (-2, 2) (`_circle_points`; isolated exactly by Descartes' rule of signs,
+   `real_roots`: only real roots are sought). At z0 the roots of F(., z0) are isolated in disjoint balls
    D_i. Near z0, R = c' prod_{i,j} (alpha_i(z) - beta_j(z)), alpha_i the roots of F(., z) and
    beta_j those of F~(., z), which at z0 are the mirror images -conj(alpha_j(z0)). Apart from
    mirrored pairs of balls (below), only the factors of roots on the axis vanish
@@ -54,8 +55,8 @@ system alone (and rational block bases, checked):
    (roots x direction) at each crossing factor, and every crossing frequency is known.
 
 Python-flint is trusted for exact arithmetic (products, gcds, resultants, determinants of
-rational matrices) and for the enclosures of arb/acb; its factorisations are checked, not
-trusted. Size: about 480 lines, 290 of them code: the five steps above are one proof
+rational matrices, Taylor shifts) and for the enclosures of arb/acb; its factorisations
+are checked, not trusted. Size: about 490 lines, 300 of them code: the five steps above are one proof
 (each step's balls feed the next), its claims and theorem being `crossing_claim`'s.
 """
 
@@ -69,6 +70,7 @@ from math import comb, factorial, gcd, lcm
 from flint import (acb, acb_poly, arb, ctx, fmpq, fmpq_mat, fmpq_mpoly_ctx, fmpq_poly,
                    fmpz_poly)
 
+from .real_roots import IsolationError, enclose, isolate
 from .system import fmpq_of
 
 VARS = fmpq_mpoly_ctx.get(("s", "z"), "lex")
@@ -175,6 +177,13 @@ def blocks(gens, bases) -> list:
     return out
 
 
+def _rows(terms: dict, n: int, d: int) -> list:
+    rows = [[fmpq(0)] * (d + 1) for _ in range(n + 1)]
+    for (a, b), v in terms.items():
+        rows[a][b] += v
+    return rows
+
+
 def _integer(coeffs) -> fmpz_poly:
     """The primitive-up-to-sign integer multiple of a polynomial with rational coefficients."""
     den = fold(lcm, (int(c.q) for c in coeffs), 1)
@@ -182,7 +191,8 @@ def _integer(coeffs) -> fmpz_poly:
 
 
 class _Factor:
-    """A factor F(s, z) of P, monic in s, with its partial derivatives as {(a, b): v}."""
+    """A factor F(s, z) of P, monic in s, with its partial derivatives as rows: the
+    coefficient of s^a, a polynomial in z (fmpq, lowest first), for a = 0, 1, ..."""
 
     def __init__(self, F):
         self.n, self.d = F.degrees()
@@ -197,18 +207,21 @@ class _Factor:
         self.terms = {"F": self.F.to_dict(), "Fs": ds.to_dict(), "Fz": dz.to_dict(),
                       "Fss": ds.derivative("s").to_dict(), "Fsz": ds.derivative("z").to_dict(),
                       "Fzz": dz.derivative("z").to_dict()}
+        self.rows = {k: _rows(t, self.n, self.d) for k, t in self.terms.items()}
 
     def at(self, name, s, z):
-        return sum((acb(arb(v)) * s ** a * z ** b for (a, b), v in self.terms[name].items()),
-                   acb(0))
+        """The partial derivative ``name`` at (s, z), balls (Horner's rule in z, then s)."""
+        out = acb(0)
+        for row in reversed(self.rows[name]):
+            value = acb(0)
+            for c in reversed(row):
+                value = value * z + c
+            out = out * s + value
+        return out
 
     def coefficient(self, a: int) -> list:
         """The coefficient of s^a, a polynomial in z (fmpq list, lowest first)."""
-        c = [fmpq(0)] * (self.d + 1)
-        for (i, b), v in self.terms["F"].items():
-            if i == a:
-                c[b] += v
-        return c
+        return list(self.rows["F"][a])
 
     def in_s(self, z) -> acb_poly:
         """F(., z) with ball coefficients."""
@@ -251,10 +264,12 @@ def _interpolate(values) -> fmpz_poly:
     return fmpz_poly([int(c) // scale for c in S.coeffs()])
 
 
-def _squarefree_parts(R: fmpz_poly) -> list:
-    """[(g, e)] with R = c prod g^e, each g squarefree and the g pairwise coprime (flint's
-    factorisation, checked)."""
-    content, parts = R.factor()
+def _squarefree_parts(R: fmpz_poly, F0: fmpz_poly) -> list:
+    """[(g, e)] with R = c prod g^e, each g squarefree, the g pairwise coprime, and each g
+    either a divisor of F0 or coprime to it (flint's squarefree factorisation, each part
+    split by its gcd with F0; checked)."""
+    content, parts = R.factor_squarefree()
+    parts = [(p, e) for g, e in parts for p in _split(g, F0) if p.degree() > 0]
     product = fmpz_poly([content])
     for g, e in parts:
         product *= g ** e
@@ -264,23 +279,22 @@ def _squarefree_parts(R: fmpz_poly) -> list:
     return parts
 
 
-def _mirror_fixed(roots, mirror) -> list:
-    """Per disjoint isolating ball of the roots of a polynomial whose root set ``mirror``
-    maps onto itself: True (its root is a fixed point: the mirrored ball meets this ball
-    alone), False (it does not meet this ball) or None (undecided)."""
-    out = []
-    for i, r in enumerate(roots):
-        hits = [k for k, o in enumerate(roots) if mirror(r).overlaps(o)]
-        out.append(True if hits == [i] else False if i not in hits else None)
-    return out
+def _split(g: fmpz_poly, F0: fmpz_poly) -> tuple:
+    if F0.is_zero():
+        return (g,)
+    common = g.gcd(F0)
+    return (common, g // common)
 
 
-def _circle_parts(R: fmpz_poly) -> list:
-    """[(g, e, ends, T)] per squarefree part g of R of multiplicity e: ``ends`` its roots
-    among z = 1, -1 (exactly), T the polynomial with q(z) = z^m T(z + 1/z) for the rest q of
-    gcd(g, g*), palindromic of degree 2 m (None when q is constant)."""
+def _circle_parts(R: fmpz_poly, F0: fmpz_poly) -> list:
+    """[(g, e, ends, T, intervals)] per squarefree part g of R of multiplicity e: ``ends`` its
+    roots among z = 1, -1 (exactly), T the polynomial with q(z) = z^m T(z + 1/z) for the rest
+    q of gcd(g, g*), palindromic of degree 2 m (None when q is constant), and ``intervals``
+    the isolating intervals of the real roots of T in (-2, 2) (`real_roots.isolate`, exact:
+    x0 = z0 + 1/z0 = 2 cos theta is real in (-2, 2) exactly when z0 != +-1 is on the unit
+    circle; T(+-2) != 0, since q(+-1) != 0)."""
     out = []
-    for g, e in _squarefree_parts(R):
+    for g, e in _squarefree_parts(R, F0):
         q, ends = g.gcd(fmpz_poly(g.coeffs()[::-1])), []
         for x in (1, -1):
             if q(x) == 0:
@@ -296,7 +310,11 @@ def _circle_parts(R: fmpz_poly) -> list:
             for _ in range(m - 1):
                 D.append(x * D[-1] - D[-2])
             T = fmpz_poly([c[m]]) + sum((c[m + k] * D[k] for k in range(1, m + 1)), fmpz_poly([]))
-        out.append((g, e, ends, T))
+        try:
+            intervals = isolate(T, -2, 2) if T is not None else []
+        except IsolationError as err:
+            raise Refused(f"the unit-circle roots of the resultant: {err}") from None
+        out.append((g, e, ends, T, intervals))
     return out
 
 
@@ -305,20 +323,13 @@ def _circle_points(parts) -> list:
     `_circle_parts`, theta in [0, 2 pi) a ball at the working precision (``exact`` 0 or 1 for
     theta = 0 or pi exactly), of the squarefree part g of multiplicity e."""
     out = []
-    for g, e, ends, T in parts:
+    for g, e, ends, T, intervals in parts:
         out += [(arb(0) if x == 1 else arb.pi(), 0 if x == 1 else 1, e, g) for x in ends]
-        if T is None:
-            continue
-        roots = [r for r, _ in T.complex_roots()]
-        real = _mirror_fixed(roots, lambda b: b.conjugate())
-        if None in real:
-            raise _Imprecise("the unit-circle roots of the resultant could not be isolated")
-        for r in (r for r, is_real in zip(roots, real) if is_real):
-            if r.real < 2 and r.real > -2:
-                theta = (r.real / 2).acos()
-                out += [(theta, None, e, g), (2 * arb.pi() - theta, None, e, g)]
-            elif not (r.real > 2 or r.real < -2):
+        for a, b in intervals:
+            theta = (enclose(T, a, b) / 2).acos()
+            if not theta.is_finite():
                 raise _Imprecise("a root of the resultant could not be placed off z = +-1")
+            out += [(theta, None, e, g), (2 * arb.pi() - theta, None, e, g)]
     return out
 
 
@@ -390,7 +401,7 @@ def analyse(F, multiplicity: int) -> tuple[int, list]:
     if sum(f.coefficient(0), fmpq(0)) == 0:
         raise Refused("a root at s = 0 for every delay (A + sum B_k singular): a consensus "
                       "mode, certified on its disagreement (a reduction basis W)")
-    parts = _circle_parts(f.resultant())
+    parts = _circle_parts(f.resultant(), _integer(f.coefficient(0)))
     for prec in PRECISIONS:
         ctx.prec = prec
         try:
