@@ -273,3 +273,53 @@ def kronecker_singular(dde: LinearDDE, ray: Ray) -> bool:
         if sv[-1] > 1e-10 * max(1.0, sv[0]):
             return False
     return True
+
+
+#: a polished axis point with omega below this, relative to the system's scale, is examined
+#: as a point of the root s = 0 (`zero_root_point`)
+ZERO_BRANCH = 1e-3
+#: M(phi0) is singular when its smallest singular value is below this, relative to the scale
+SINGULAR_TOL = 1e-10
+
+
+def _branch(dde: LinearDDE, ray: Ray, phi: float, near: complex, tol: float) -> complex:
+    """The eigenvalue of M(phi) nearest ``near``, averaged over its cluster (within ``tol``):
+    a semisimple multiple eigenvalue moves as one branch, and the mean of a cluster is smooth
+    in phi (the trace of its spectral projection)."""
+    lam = np.linalg.eigvals(phase_matrix(dde, ray, phi)[0])
+    k = int(np.argmin(np.abs(lam - near)))
+    return complex(lam[np.abs(lam - lam[k]) <= tol].mean())
+
+
+def zero_root_point(dde: LinearDDE, ray: Ray, phi: float, omega: float, scale: float) -> bool:
+    """Whether the axis point j omega of M(phi), |omega| small (below `ZERO_BRANCH` times
+    ``scale``), is the root s = 0 seen through rounding: the eigenvalue branch through j omega
+    reaches 0 at a phase phi0 near phi where M(phi0) is singular (smallest singular value below
+    `SINGULAR_TOL` times ``scale``), staying on the axis to rounding in between. Such a point
+    is no crossing: s = 0 is reached at no finite factor r when phi0 != 0 (r = phi0 / omega
+    with omega = 0; det(-A - sum B_k e^{-j phi0 c_k}) = 0 does not make s = 0 a root at any
+    delay, e^{-0 tau} = 1), and at phi0 = 0 it is the consensus zero root, present for every
+    delay and counted apart (`crossings._zero_root_events`). The branch there is tangent to
+    the axis (its real part is second order in phi - phi0), so Newton's polishing stops about
+    sqrt(eps) from it, at a small spurious omega and a factor phi / omega far beyond any
+    range. phi0 is found by Newton's method on the branch, lambda(phi) = 0 (derivative by a
+    central difference)."""
+    if abs(omega) > ZERO_BRANCH * scale:
+        return False
+    tol, x, lam, slope = 1e-6 * scale, phi, 1j * omega, 0.0
+    for _ in range(12):
+        lam = _branch(dde, ray, x, lam, tol)
+        h = 1e-7 * (1.0 + abs(x))
+        slope = (_branch(dde, ray, x + h, lam, tol) - _branch(dde, ray, x - h, lam, tol)) / (2 * h)
+        if slope == 0:
+            return False
+        step = (lam / slope).real
+        x -= step
+        if abs(step) <= 1e-15 * (1.0 + abs(x)):
+            break
+    if abs(x - phi) > 10 * abs(omega) / abs(slope) + 1e-12 * (1.0 + abs(phi)):
+        return False                         # a singular phase, but not this branch's
+    if np.linalg.svd(phase_matrix(dde, ray, x)[0], compute_uv=False)[-1] > SINGULAR_TOL * scale:
+        return False
+    middle = _branch(dde, ray, 0.5 * (x + phi), 0.5j * omega, tol)
+    return abs(middle.real) <= 1e-9 * scale

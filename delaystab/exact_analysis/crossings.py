@@ -55,7 +55,8 @@ import numpy as np
 import scipy.linalg
 from threadpoolctl import threadpool_limits
 
-from .crossing_candidates import kronecker_candidates, kronecker_singular, sweep_candidates
+from .crossing_candidates import (kronecker_candidates, kronecker_singular, sweep_candidates,
+                                  zero_root_point)
 from ..model.dde import LinearDDE
 from ..errors import SpecError
 from ..jsonio import jsonable
@@ -346,6 +347,8 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
         phi, omega, v, res = polish_crossing(dde, ray, phi0, lam0.imag, v0)
         if res > ROOT_RESIDUAL_TOL or abs(omega) <= omega_tol or not np.isfinite(phi):
             continue
+        if zero_root_point(dde, ray, phi, omega, rho):
+            continue                           # the root s = 0, tangent to the axis: no crossing
         if omega < 0:
             if not complete:
                 continue
