@@ -29,7 +29,7 @@ imports these names from `delaystab.kernel` and nothing from its modules
   (`mode_systems`, `switched_program`); the coupled criterion's pieces
   (`commensurate_pieces`); the explicit consensus certificate (`check_consensus`); the
   frequency cover of an L2 gain (`Transfer`, `tail_bound`, `interval_bounded`); the
-  crossing set (`ray`, `derive_crossings`, `MAX_MULTIPLE`, `ball_bounds`,
+  crossing set (`ray`, `derive_crossings`, `MAX_MULTIPLE`, `MAX_STATES`, `ball_bounds`,
   `decimal_outward`).
 
 It reads JSON *data*: read a file with the strict reader `delaystab.jsonio.load` (no
@@ -45,7 +45,7 @@ from .checker import FORMAT, Result, certificates, check, read, theorem
 from .consensus import check as check_consensus
 from .criteria import CRITERIA, CROSSING_SET, EXPLICIT, Criterion, criteria_for
 from .crossing_claim import bounds as ball_bounds, decimal_outward
-from .crossing_set import MAX_MULTIPLE, derive as derive_crossings, ray
+from .crossing_set import MAX_MULTIPLE, MAX_STATES, derive as derive_crossings, ray
 from .delay_independent import program as delay_independent_program
 from .frequency_cover import Transfer, interval_bounded, tail_bound
 from .model import FormatError, Model, first_difference
@@ -69,5 +69,5 @@ DEFINITIONS = (
     "CertSystem", "consensus_basis", "fmpq_of", "fractions_from_fmpq", "full", "in_span",
     "rational_nullspace", "reduce", "mode_systems", "switched_program", "commensurate_pieces",
     "check_consensus", "Transfer", "interval_bounded", "tail_bound", "MAX_MULTIPLE",
-    "ball_bounds", "decimal_outward", "derive_crossings", "ray")
+    "MAX_STATES", "ball_bounds", "decimal_outward", "derive_crossings", "ray")
 __all__ = list(CHECKING + DEFINITIONS)

@@ -137,7 +137,7 @@ def prove(dde, *, limit: Fraction | None = None, structure: bool = True,
     kernel and compared with the floating-point analysis ``analysis`` (a `DelayStability`
     of the certified system examined up to ``limit``, computed when not given). ``system``:
     the `delaystab.lmi.system.cert_system` of ``dde`` when already computed."""
-    from ..kernel import MAX_MULTIPLE, ray
+    from ..kernel import MAX_MULTIPLE, MAX_STATES, ray
     from .system import cert_system
     t0 = time.perf_counter()
     if getattr(getattr(dde, "spec", None), "is_switching", False):
@@ -163,6 +163,9 @@ def prove(dde, *, limit: Fraction | None = None, structure: bool = True,
         from .rational_blocks import rational_blocks
         bases = rational_blocks(system.A, system.Bs)
     sizes = tuple(int(T.shape[1]) for T in bases) if bases else ()
+    if not bases and system.n > MAX_STATES:
+        return ProvenSet(_unsplit(system), tau_scale=tau_scale,
+                         seconds={"find": time.perf_counter() - t0})
     if analysis is None:
         analysis = _analysis(system, float(limit))
     claims = _from_analysis(analysis, h)
@@ -179,6 +182,19 @@ def prove(dde, *, limit: Fraction | None = None, structure: bool = True,
     out = _certified(system, bases, limit, claims, "proof",
                      found + time.perf_counter() - t0, sizes, tau_scale)
     return _agreeing(out, analysis)
+
+
+def _unsplit(system) -> str:
+    """Why a system of more states than one block may have is not proven: no exact split
+    exists (proven), or none was found."""
+    from ..kernel import MAX_STATES
+    from .rational_blocks import indecomposable
+    why = {True: "no exact split exists (only the multiples of I commute with A and every "
+                 "B_k, computed exactly)",
+           False: "no rational split into blocks was found",
+           None: "no rational split into blocks was found"}[indecomposable(system.A, system.Bs)]
+    return (f"not applicable: {system.n} states in one block, beyond the kernel's budget of "
+            f"{MAX_STATES} states per block: {why}")
 
 
 def _analysis(system, scale_max: float):

@@ -117,6 +117,34 @@ def rational_blocks(A, Bs) -> list | None:
     return [fractions_from_fmpq(U) for U in parts]
 
 
+#: the commutant is computed exactly up to this many states (n^2 unknowns: about 1.5 s at 30)
+MAX_COMMUTANT_STATES = 32
+
+
+def indecomposable(A, Bs) -> bool | None:
+    """True when no split into blocks exists at all: the matrices X with X G = G X for A and
+    every B_k are the multiples of I, computed exactly (the rank of the linear system in the
+    n^2 entries of X is n^2 - 1). A direct sum of two invariant subspaces would give the
+    projection onto one along the other, which commutes with every G (over any field: the
+    rank of a rational system does not depend on it). False when other matrices commute;
+    None beyond `MAX_COMMUTANT_STATES` states (not computed)."""
+    gens = [fmpq_of(A)] + [fmpq_of(B) for B in Bs]
+    n = gens[0].nrows()
+    if n > MAX_COMMUTANT_STATES:
+        return None
+    M, row = fmpq_mat(len(gens) * n * n, n * n), 0
+    for G in gens:
+        for i in range(n):              # (X G - G X)_ij = sum_k X_ik G_kj - G_ik X_kj
+            for j in range(n):
+                for k in range(n):
+                    if G[k, j] != 0:
+                        M[row, i * n + k] += G[k, j]
+                    if G[i, k] != 0:
+                        M[row, k * n + j] -= G[i, k]
+                row += 1
+    return M.rank() == n * n - 1
+
+
 def block_sizes(bases) -> list[int]:
     """The sizes of the blocks (for messages)."""
     return [int(np.shape(T)[1]) for T in bases]
