@@ -51,6 +51,7 @@ FILES = sorted([*(ROOT / "examples").glob("*.yaml"), *(ROOT / "examples" / "lite
                 ROOT / "benchmarks" / "data" / "pinned_ring_mixed.yaml",
                 ROOT / "benchmarks" / "data" / "pinned_ring_30.yaml",
                 ROOT / "tests" / "data" / "tangency.yaml",
+                ROOT / "tests" / "data" / "dense_three_delays.yaml",
                 ROOT / "tests" / "data" / "stability_switches.yaml",
                 ROOT / "tests" / "data" / "ring_touch.yaml"])
 

@@ -269,7 +269,8 @@ def _squarefree_parts(R: fmpz_poly, F0: fmpz_poly) -> list:
     either a divisor of F0 or coprime to it (flint's squarefree factorisation, each part
     split by its gcd with F0; checked)."""
     content, parts = R.factor_squarefree()
-    parts = [(p, e) for g, e in parts for p in _split(g, F0) if p.degree() > 0]
+    parts = [(p, e) for g, e in parts
+             for p in ((g,) if F0.is_zero() else (g.gcd(F0), g // g.gcd(F0))) if p.degree() > 0]
     product = fmpz_poly([content])
     for g, e in parts:
         product *= g ** e
@@ -277,13 +278,6 @@ def _squarefree_parts(R: fmpz_poly, F0: fmpz_poly) -> list:
             a.gcd(b).degree() > 0 for i, (a, _) in enumerate(parts) for b, _ in parts[i + 1:]):
         raise Refused("the factorisation of the resultant does not check")
     return parts
-
-
-def _split(g: fmpz_poly, F0: fmpz_poly) -> tuple:
-    if F0.is_zero():
-        return (g,)
-    common = g.gcd(F0)
-    return (common, g // common)
 
 
 def _circle_parts(R: fmpz_poly, F0: fmpz_poly) -> list:

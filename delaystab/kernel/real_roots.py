@@ -81,10 +81,6 @@ def isolate(P: fmpz_poly, lo: int, hi: int) -> list[tuple[Fraction, Fraction]]:
     return sorted(out)
 
 
-def _value(P: fmpz_poly, x: Fraction) -> fmpq:
-    return P(fmpq(x.numerator, x.denominator))
-
-
 def enclose(P: fmpz_poly, a: Fraction, b: Fraction) -> arb:
     """A ball of relative radius about 2^-p (p the working precision) of the only root of P
     in [a, b] (an interval of `isolate`), the values of P computed at p plus P's height and
@@ -92,8 +88,8 @@ def enclose(P: fmpz_poly, a: Fraction, b: Fraction) -> arb:
     that many bits)."""
     if a == b:
         return arb(fmpq(a.numerator, a.denominator))
-    left = _value(P, a) > 0
-    if left == (_value(P, b) > 0):
+    left = P(fmpq(a.numerator, a.denominator)) > 0
+    if left == (P(fmpq(b.numerator, b.denominator)) > 0):
         raise IsolationError("no sign change across an isolating interval")
     saved = ctx.prec
     try:
