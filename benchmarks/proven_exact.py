@@ -13,26 +13,36 @@ benchmarks/scale.py (2P states).
 
 Run:  python benchmarks/proven_exact.py [--lmi] [--ring 64] [--files F ...]
 
-Measured 2026-12-25 on the shared 2-core machine (`python benchmarks/proven_exact.py --lmi`;
-the ring with `--ring 64`, load about 10 then), find and verify in seconds:
+Measured 2026-12-25 on the shared 2-core machine (load 3-5 from other jobs), find and verify
+in seconds, `python benchmarks/proven_exact.py` and `--ring 64` (--lmi not re-run this
+time: the LMI rows are untouched by the crossing-set proof):
 
-  file                                    states  blocks  find  verify  rel width  LMI ratio
-  benchmarks/data/pinned_ring_mixed.yaml      12   whole  0.19    0.74    5.3e-12    0.99786
-  benchmarks/data/ring_three_delays.yaml       6   whole  0.08    0.02    1.0e-11    0.90188
-  examples/literature/gu_p192.yaml             2   whole  0.02    0.00    4.7e-12    0.99999
-  examples/literature/gu_p193.yaml             2   whole  0.02    0.00    2.4e-11    0.99996
-  examples/literature/peet_example_d.yaml      2   whole  0.02    0.00    2.4e-11    1.00000
-  examples/self_delayed_ring.yaml             10      10  0.05    0.01    5.3e-12    0.99998
-  tests/data/stability_switches.yaml           2   whole  0.02    0.01    6.4e-12    1.00000
-  tests/data/tangency.yaml                     2   whole  0.18    0.00    4.6e-12    0.99995
-  ring-64 (128 states, 126 disagreement)     126      22  5.17    2.57    5.3e-12          -
+  file                                    states  blocks  find  verify  rel width
+  benchmarks/data/pinned_ring_mixed.yaml      12   whole  0.43    0.44    5.3e-12
+  benchmarks/data/ring_three_delays.yaml       6   whole  0.11    0.03    1.0e-11
+  examples/literature/gu_p192.yaml             2   whole  0.03    0.00    4.7e-12
+  examples/literature/gu_p193.yaml             2   whole  0.03    0.01    2.4e-11
+  examples/literature/peet_example_d.yaml      2   whole  0.05    0.01    2.4e-11
+  examples/self_delayed_ring.yaml             10      10  0.10    0.02    5.3e-12
+  tests/data/dense_three_delays.yaml          12   whole  0.24    3.22    7.5e-12
+  tests/data/stability_switches.yaml           2   whole  0.04    0.01    6.4e-12
+  tests/data/tangency.yaml                     2   whole  0.36    0.01    4.6e-12
+  ring-64 (128 states, 126 disagreement)     126      22  1.78    1.13    5.3e-12
 
 (the other rows: every constant delay proven for the delay-independent benchmarks and the
 consensus networks; not applicable, in one line, for the switching files, the time-varying
-delays, the star (no invariant complement), the symbolic file and the 30-state pinned ring,
-which has no rational blocks and is beyond the kernel's 24 states.) A dense 12-state block
-with delays h, 2h, 3h (random decimal matrices) takes 15 s to check: its resultant has degree
-864 (with one delay, degree 288: 2 s in all, find and check).
+delays, the star (no invariant complement), the symbolic file, panda_pinned (a 21-state
+block with delay multiples up to 5: degree 105 in z, beyond 100) and the 30-state pinned
+ring: "30 states in one block, beyond the kernel's budget of 24 states per block: no exact
+split exists (only the multiples of I commute with A and every B_k, computed exactly)".)
+"find" is `prove` without its own kernel check, which takes about what "verify" does: so
+the dense 12-state block with delays h, 2h, 3h (resultant of degree 864, height 2200 bits)
+is found and checked in about 3.5 s. The same run of the previous kernel (all complex roots
+of the resultant's unit-circle part enclosed, then the real ones kept; a full factorisation)
+took 23.39 s to verify it (find 0.35), and 1.26 s for the ring (find 2.55). With the
+kernel's budget raised to 32 states (not shipped), the 30-state pinned ring is proven whole
+(margin [0, 0.24268583572...) s) in 91 s of checking (under cProfile, 53 s of CPU): its
+resultant has degree 1620.
 """
 
 from __future__ import annotations
@@ -102,7 +112,7 @@ def main(argv=None):
         find = time.perf_counter() - t0 - p.seconds.get("check", 0.0)
         if not p.proven:
             print(f"{name:42} {'-':>6} {'-':>8} {find:7.2f} {'-':>8} {'-':>9} {'-':>9}  "
-                  f"{p.reason[:110]}", flush=True)
+                  f"{p.reason}", flush=True)
             continue
         t0 = time.perf_counter()
         assert check(copy.deepcopy(p.certificate)).proven
