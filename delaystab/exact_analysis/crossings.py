@@ -38,7 +38,9 @@ The candidates come from `delaystab.exact_analysis.crossing_candidates`, the pol
 A zero root present for every delay (A + sum B_k singular, the consensus mode) does not
 cross; its branch near phi = 0 is ignored, and a change of its multiplicity (a real root
 passing through 0), which happens where Y^T (I + r sum_k c_k B_k) X is singular, is an
-event of its own.
+event of its own. Nor does s = 0 at a phase phi0 != 0 where M(phi0) is singular (reached by
+no finite delay): an axis point at a small omega on an eigenvalue branch that reaches 0 at
+such a phase is dropped (`crossing_candidates.zero_root_point`).
 
 Size: about 500 lines, the results and the analysis of one idea (the stability set along
 the ray); the candidates and the root tendency are their own modules.

@@ -164,7 +164,7 @@ def prove(dde, *, limit: Fraction | None = None, structure: bool = True,
         bases = rational_blocks(system.A, system.Bs)
     sizes = tuple(int(T.shape[1]) for T in bases) if bases else ()
     if not bases and system.n > MAX_STATES:
-        return ProvenSet(_unsplit(system), tau_scale=tau_scale,
+        return ProvenSet(_unsplit(system, structure), tau_scale=tau_scale,
                          seconds={"find": time.perf_counter() - t0})
     if analysis is None:
         analysis = _analysis(system, float(limit))
@@ -184,15 +184,16 @@ def prove(dde, *, limit: Fraction | None = None, structure: bool = True,
     return _agreeing(out, analysis)
 
 
-def _unsplit(system) -> str:
+def _unsplit(system, structure: bool) -> str:
     """Why a system of more states than one block may have is not proven: no exact split
-    exists (proven), or none was found."""
+    exists (proven), none was found, or none was sought (``structure`` False)."""
     from ..kernel import MAX_STATES
     from .rational_blocks import indecomposable
-    why = {True: "no exact split exists (only the multiples of I commute with A and every "
-                 "B_k, computed exactly)",
-           False: "no rational split into blocks was found",
-           None: "no rational split into blocks was found"}[indecomposable(system.A, system.Bs)]
+    why = "blocks not sought (structure off)" if not structure else {
+        True: "no exact split exists (only the multiples of I commute with A and every B_k, "
+              "computed exactly)",
+        False: "no rational split into blocks was found",
+        None: "no rational split into blocks was found"}[indecomposable(system.A, system.Bs)]
     return (f"not applicable: {system.n} states in one block, beyond the kernel's budget of "
             f"{MAX_STATES} states per block: {why}")
 
