@@ -42,7 +42,7 @@ event of its own. Nor does s = 0 at a phase phi0 != 0 where M(phi0) is singular 
 no finite delay): an axis point at a small omega on an eigenvalue branch that reaches 0 at
 such a phase is dropped (`crossing_candidates.zero_root_point`).
 
-Size: about 500 lines, the results and the analysis of one idea (the stability set along
+Size: about 520 lines, the results and the analysis of one idea (the stability set along
 the ray); the candidates and the root tendency are their own modules.
 """
 

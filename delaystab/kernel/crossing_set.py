@@ -56,7 +56,7 @@ system alone (and rational block bases, checked):
 
 Python-flint is trusted for exact arithmetic (products, gcds, resultants, determinants of
 rational matrices, Taylor shifts) and for the enclosures of arb/acb; its factorisations
-are checked, not trusted. Size: about 490 lines, 300 of them code: the five steps above are one proof
+are checked, not trusted. Size: about 480 lines, 300 of them code: the five steps above are one proof
 (each step's balls feed the next), its claims and theorem being `crossing_claim`'s.
 """
 
