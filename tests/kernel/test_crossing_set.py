@@ -507,12 +507,12 @@ def test_the_theorem_does_not_depend_on_the_callers_precision(certificates):
 def test_a_dense_twelve_state_block_with_three_delays_is_proven_in_seconds():
     """12 states, delays h, 2h, 3h, no structure to split: the resultant has degree 864 and
     height about 2200 bits. Found and checked inside the target of 5 s per block (it took
-    17 s when the kernel enclosed all complex roots of the resultant's unit-circle part; the
-    bound here leaves room for a loaded machine), and the theorem is true."""
+    17 s when the kernel enclosed all complex roots of the resultant's unit-circle part; CPU
+    time, so that other jobs on the machine do not count), and the theorem is true."""
     import time
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     p = prove(delaystab.derive(DATA / "dense_three_delays.yaml"))
-    took = time.perf_counter() - t0
+    took = time.process_time() - t0
     assert p.proven and not p.blocks, p.reason
     (lo, hi), = _stable(p.theorem)
     assert lo is None and (hi[1] - hi[0]) <= Fraction(1, 10 ** 10) * hi[0]
