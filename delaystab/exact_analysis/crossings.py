@@ -38,9 +38,11 @@ The candidates come from `delaystab.exact_analysis.crossing_candidates`, the pol
 A zero root present for every delay (A + sum B_k singular, the consensus mode) does not
 cross; its branch near phi = 0 is ignored, and a change of its multiplicity (a real root
 passing through 0), which happens where Y^T (I + r sum_k c_k B_k) X is singular, is an
-event of its own.
+event of its own. Nor does s = 0 at a phase phi0 != 0 where M(phi0) is singular (reached by
+no finite delay): an axis point at a small omega on an eigenvalue branch that reaches 0 at
+such a phase is dropped (`crossing_candidates.zero_root_point`).
 
-Size: about 500 lines, the results and the analysis of one idea (the stability set along
+Size: about 520 lines, the results and the analysis of one idea (the stability set along
 the ray); the candidates and the root tendency are their own modules.
 """
 
@@ -55,7 +57,8 @@ import numpy as np
 import scipy.linalg
 from threadpoolctl import threadpool_limits
 
-from .crossing_candidates import kronecker_candidates, kronecker_singular, sweep_candidates
+from .crossing_candidates import (kronecker_candidates, kronecker_singular, sweep_candidates,
+                                  zero_root_point)
 from ..model.dde import LinearDDE
 from ..errors import SpecError
 from ..jsonio import jsonable
@@ -346,6 +349,8 @@ def _crossings(dde: LinearDDE, scale_max: float, method: str):
         phi, omega, v, res = polish_crossing(dde, ray, phi0, lam0.imag, v0)
         if res > ROOT_RESIDUAL_TOL or abs(omega) <= omega_tol or not np.isfinite(phi):
             continue
+        if zero_root_point(dde, ray, phi, omega, rho):
+            continue                           # the root s = 0, tangent to the axis: no crossing
         if omega < 0:
             if not complete:
                 continue
