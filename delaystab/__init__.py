@@ -88,7 +88,8 @@ def exact(dde, *, tau=None, roots=10, tau_max=None, pade=False, gains=False, met
 
 def certify(source, *, methods=None, method=None, order=None, values=None, kinds=None,
             solver="auto", tau_max=None, rtol=1e-6, decay=None, rate="file", l2=False,
-            progress=None, exact=None, structure=True, thorough=False, sparsity=None):
+            progress=None, exact=None, structure=True, thorough=False, sparsity=None,
+            budget=None):
     """Lyapunov–Krasovskii certificates of the delay margin beside the exact margin: what
     ``delaystab certify`` prints (cvxpy is imported on first use).
 
@@ -131,12 +132,16 @@ def certify(source, *, methods=None, method=None, order=None, values=None, kinds
         one block per agent (``"neighbour"``: and the blocks of neighbouring agents), for a
         network file's full state and one criterion in ``methods``; sound, more
         conservative, scales with the graph (`delaystab.lmi.sparsity`).
+    budget: the default table's time budget [s] (default None: 90 s; 0: the cheap rows
+        only): heavier criteria and sparsity patterns are tried after the default rows
+        while their predicted cost fits, until 0.99 of the exact margin is certified
+        (`delaystab.lmi.anytime`).
     """
     from .lmi import certify as run
     return run(source, methods=methods, method=method, order=order, values=values,
                kinds=kinds, solver=solver, tau_max=tau_max,
                rtol=rtol, decay=decay, rate=rate, l2=l2, progress=progress, exact=exact,
-               structure=structure, thorough=thorough, sparsity=sparsity)
+               structure=structure, thorough=thorough, sparsity=sparsity, budget=budget)
 
 
 def verify(certificate, model=None, *, values=None, tau=None):

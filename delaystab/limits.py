@@ -23,7 +23,7 @@ magnitude at most `MAX_MAGNITUDE`, a nonzero value at least `MIN_MAGNITUDE` in m
 least `DELAY_RESOLUTION` seconds (a delay typed 1e-400 is not silently 0: it is refused;
 write 0 for no delay) and at most `MAX_DELAY`. The numeric options of the command line are
 bounded as well (`delaystab.cli.common.number`): finite, of the right sign, and within
-`MAX_TAU_MAX`, `MAX_DECAY`, `MAX_COUNT` where those apply.
+`MAX_TAU_MAX`, `MAX_DECAY`, `MAX_BUDGET`, `MAX_COUNT` where those apply.
 
 Every limit is a module constant; the ones a user may need to raise (the size limits) can
 be raised by the environment variable ``DELAYSTAB_LIMIT_<NAME>`` (e.g.
@@ -88,6 +88,8 @@ MAX_DELAY = 1e4
 MAX_TAU_MAX = 10 * MAX_DELAY
 #: largest decay rate asked for (--decay) [1/s]
 MAX_DECAY = 1e3
+#: largest time budget of certify's default table (--budget) [s]: a week
+MAX_BUDGET = 7 * 86400.0
 #: most rightmost roots asked for (--roots), points of a range (--gain-range, --sweep-tau)
 MAX_COUNT = 10_000
 #: longest simulated time (--t-end, and its steps) [s]

@@ -59,6 +59,15 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--no-structure", action="store_true",
                    help="solve the system whole (no block-by-block solve of a system that "
                         "decomposes; the certificates are of the whole system either way)")
+    p.add_argument("--budget", type=number(low=0, high=limits.MAX_BUDGET), metavar="SECONDS",
+                   help="the default table's time budget [s] (default 90): after the cheap "
+                        "rows, heavier criteria and sparsity patterns are tried while their "
+                        "predicted cost (from this run's own solve times) fits in what is "
+                        "left, until 0.99 of the exact margin is certified; the table names "
+                        "what was not run and its predicted cost. Ctrl-C returns the rows "
+                        "finished so far (and --out writes their certificates)")
+    p.add_argument("--quick", action="store_true",
+                   help="the cheap rows only (--budget 0)")
     p.add_argument("--thorough", action="store_true",
                    help="the whole hierarchy up to Bessel-Legendre N=3 (and higher orders for "
                         "a far stability window), whatever it costs (default: the criteria "
@@ -95,7 +104,7 @@ def run(args) -> int:
                          tau_max=args.tau_max, rate="file" if args.rate is None else args.rate,
                          decay=args.decay, l2=args.l2, progress=bar,
                          structure=not args.no_structure, thorough=args.thorough,
-                         sparsity=args.sparsity)
+                         sparsity=args.sparsity, budget=0.0 if args.quick else args.budget)
     except NotCertifiable as err:            # an answer: exit 1 with the reason
         result = not_certified(source, err, values(args.set) if switching else None)
     finally:

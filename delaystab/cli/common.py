@@ -196,7 +196,7 @@ class Progress:
         text = self.label + (f": {stage[0]}" if stage else "")
         width = 30
         done = int(round(width * min(max(fraction, 0.0), 1.0)))
-        sys.stderr.write(f"\r{text[:44]:<44} [{'#' * done}{'.' * (width - done)}] "
+        sys.stderr.write(f"\r{text[:72]:<72} [{'#' * done}{'.' * (width - done)}] "
                          f"{100 * fraction:5.1f}%")
         sys.stderr.flush()
         self.shown = True

@@ -64,7 +64,8 @@ MAX_OTHER_WINDOWS = 3
 def certify(source, *, methods=None, kinds=None, solver: str = "auto",
             tau_max: float | None = None, rtol: float = RTOL, decay: float | None = None,
             rate="file", l2: bool = False, progress=None, exact=None,
-            structure: bool = True, thorough: bool = False, sparsity=None) -> CertifyResult:
+            structure: bool = True, thorough: bool = False, sparsity=None,
+            budget: float | None = None) -> CertifyResult:
     """Certify a system (`ErrorDDE`, `LinearDDE` or a prepared `CertSystem`).
 
     Parameters
@@ -100,14 +101,25 @@ def certify(source, *, methods=None, kinds=None, solver: str = "auto",
     sparsity: ``"agent"``, ``"neighbour"`` (or a `delaystab.lmi.sparsity.AgentBlocks`):
         the range and point rows' decision matrices restricted to one block per agent (and
         neighbouring agents' blocks), `delaystab.lmi.sparsity.table_pattern`.
+    budget: the default table's time budget [s] from the start (default
+        `delaystab.lmi.anytime.DEFAULT_BUDGET`; 0: the cheap rows only): after the default
+        rows, heavier criteria and sparsity patterns are tried while their predicted cost fits
+        in what is left, until a range certificate reaches `delaystab.lmi.anytime.TARGET` of
+        the exact margin (`delaystab.lmi.anytime.escalate`). Not with ``methods``,
+        ``thorough`` (the whole hierarchy, whatever it costs), ``sparsity`` or ``decay``.
+
+    Ctrl-C (KeyboardInterrupt) while the rows are searched returns the table of the rows
+    finished so far, each certificate proven, with a note saying so.
     """
+    from .anytime import DEFAULT_BUDGET
     with structured(structure):
         return _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2,
-                        progress, exact, thorough, sparsity)
+                        progress, exact, thorough, sparsity,
+                        DEFAULT_BUDGET if budget is None else budget)
 
 
 def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, progress, exact,
-             thorough=False, sparsity=None):
+             thorough=False, sparsity=None, budget=0.0):
     t_start = time.perf_counter()
     from ..model.switching import refuse_certificate
     refuse_certificate(getattr(source, "spec", source), "certify's table of one system")
@@ -123,6 +135,7 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
                 f"({explicit.note})") from None
         return _lasalle_only(source, explicit, t_start)
     sparsity = table_pattern(sparsity, source, system, methods, kinds, l2, decay)
+    sparsity_asked = sparsity is not None
     c_max = float(system.tau_max)
     if tau_max is None:
         tau_max = max(10.0, 10.0 * c_max)
@@ -177,76 +190,95 @@ def _certify(source, methods, kinds, solver, tau_max, rtol, decay, rate, l2, pro
         if progress is not None and new_rows:
             progress(new_rows[-1].label, min(1.0, len(finished) / planned))
 
-    if "time-varying" in kinds:
-        tv_rows = time_varying_rows(system, rate, exact, cap, solver, rtol, file_tv)
-        if not rate_applies:
-            tv_rows = [replace(r, applies=False, note=f"assumed by --rate, not the file's bound "
-                                                      f"(see the note): {r.note}")
-                       for r in tv_rows]
-        add(tv_rows)
-        kinds = tuple(k for k in kinds if k != "time-varying")
     notes = []
-    explicit_all = explicit is not None and explicit.certificate is not None
-    for method, order in methods:
-        if method == "delay-independent":
-            if default and explicit_all:
-                # the explicit certificate already covers every constant delay (exactly, in
-                # no time); the LMI would repeat it at a cost growing like n^6
-                finished.append(1)
+    try:
+        if "time-varying" in kinds:
+            tv_rows = time_varying_rows(system, rate, exact, cap, solver, rtol, file_tv)
+            if not rate_applies:
+                tv_rows = [replace(r, applies=False, note=f"assumed by --rate, not the file's bound "
+                                                          f"(see the note): {r.note}")
+                           for r in tv_rows]
+            add(tv_rows)
+            kinds = tuple(k for k in kinds if k != "time-varying")
+        explicit_all = explicit is not None and explicit.certificate is not None
+        for method, order in methods:
+            if method == "delay-independent":
+                if default and explicit_all:
+                    # the explicit certificate already covers every constant delay (exactly, in
+                    # no time); the LMI would repeat it at a cost growing like n^6
+                    finished.append(1)
+                    skipped.append(row_label(method, order))
+                else:
+                    add([delay_independent_row(system, solver)])
+                continue
+            if default and kinds and any(r.claim is ClaimKind.DELAY_INDEPENDENT
+                                         and r.certificate is not None for r in rows):
+                # every constant delay is certified: a delay-dependent criterion could only add
+                # "certified up to the search cap", at a cost that grows fast with the delays
+                finished.extend([1] * len(kinds))
                 skipped.append(row_label(method, order))
-            else:
-                add([delay_independent_row(system, solver)])
-            continue
-        if default and kinds and any(r.claim is ClaimKind.DELAY_INDEPENDENT
-                                     and r.certificate is not None for r in rows):
-            # every constant delay is certified: a delay-dependent criterion could only add
-            # "certified up to the search cap", at a cost that grows fast with the delays
-            finished.extend([1] * len(kinds))
-            skipped.append(row_label(method, order))
-            continue
-        asked = [k for k in kinds if not (default and _tight_already(rows, k, exact, c_max))]
-        for kind in kinds:
-            if kind not in asked:
+                continue
+            asked = [k for k in kinds if not (default and _tight_already(rows, k, exact, c_max))]
+            for kind in kinds:
+                if kind not in asked:
+                    finished.append(1)
+                    tight.append(f"{row_label(method, order)} ({kind})")
+            done = window_rows(system, method, order, asked, exact, cap, solver, rtol,
+                               start=lower_point(rows, method, order), sparsity=sparsity)
+            monotone(done, rows, method, order)
+            for kind in asked:
+                add([done[kind]] + ([done["lowest"]] if kind == "point" and "lowest" in done else []))
+            _merge_lowest(done, rows)
+        if default and file_tv is None and kinds and _covering(rows, file_tv, full=False) is None:
+            escalated = _escalate(system, exact, cap, solver, rtol, kinds, thorough, too_large)
+            for row in escalated:
+                add([row])
+            if escalated:
+                notes.append("the nominal delay lies in a stability window the default orders do "
+                             "not certify: Bessel-Legendre orders raised to "
+                             f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while "
+                             f"n (1 + K N) <= {ESCALATION_SIZE} for n states and K delays)")
+        if default and not thorough and budget > 0 and file_tv is None and decay is None \
+                and not sparsity_asked and "range" in kinds:
+            from .anytime import LADDER, escalate
+
+            def step(label, _):
+                if progress is not None:
+                    progress(label, min(1.0, (time.perf_counter() - t_start) / budget))
+            more, more_notes = escalate(source, system, rows, exact, cap, solver,
+                                        t_start + budget, step, proven=crossing)
+            for row in more:
+                add([row])
+            if more or more_notes:          # the anytime note names what is left, and its cost
+                notes.extend(more_notes)
+                too_large = [mo for mo in too_large if mo not in LADDER]
+        add(_other_windows(system, rows, exact, cap, solver, rtol, kinds, sparsity))
+        # the L2 and decay rows are those of the criteria the kernel checks such claims of (the
+        # Bessel-Legendre family; the coupled criterion has no L2 variant): `_decay_criterion`
+        with_l2 = [(m, o) for m, o in delay_dependent if m in CRITERIA and CRITERIA[m].l2]
+        if l2:
+            method, order = with_l2[-1] if with_l2 else ("bessel-legendre", 2)
+            if default and not thorough and not affordable(system, method, order, l2=True):
                 finished.append(1)
-                tight.append(f"{row_label(method, order)} ({kind})")
-        done = window_rows(system, method, order, asked, exact, cap, solver, rtol,
-                           start=lower_point(rows, method, order), sparsity=sparsity)
-        monotone(done, rows, method, order)
-        for kind in asked:
-            add([done[kind]] + ([done["lowest"]] if kind == "point" and "lowest" in done else []))
-        _merge_lowest(done, rows)
-    if default and file_tv is None and kinds and _covering(rows, file_tv, full=False) is None:
-        escalated = _escalate(system, exact, cap, solver, rtol, kinds, thorough, too_large)
-        for row in escalated:
-            add([row])
-        if escalated:
-            notes.append("the nominal delay lies in a stability window the default orders do "
-                         "not certify: Bessel-Legendre orders raised to "
-                         f"N={escalated[-1].order} (at most N={max(ESCALATION)}, while "
-                         f"n (1 + K N) <= {ESCALATION_SIZE} for n states and K delays)")
-    add(_other_windows(system, rows, exact, cap, solver, rtol, kinds, sparsity))
-    # the L2 and decay rows are those of the criteria the kernel checks such claims of (the
-    # Bessel-Legendre family; the coupled criterion has no L2 variant): `_decay_criterion`
-    with_l2 = [(m, o) for m, o in delay_dependent if m in CRITERIA and CRITERIA[m].l2]
-    if l2:
-        method, order = with_l2[-1] if with_l2 else ("bessel-legendre", 2)
-        if default and not thorough and not affordable(system, method, order, l2=True):
-            finished.append(1)
-            notes.append(f"L2-gain row not computed by default ({row_label(method, order)}: "
-                         f"matrix inequalities over {QUICK_ROWS} rows); ask with --thorough")
-        elif l2 == "reference":
-            add(_tracking_rows(source, method, order, solver))
-        else:
-            add([l2_gain(system, method, order, solver, stability=exact)])
-    if with_decay:
-        method, order = _decay_criterion(delay_dependent)
-        best = best_decay(system, method, order, solver, rtol)
-        add([best])
-        alpha = decay
-        if alpha is None and best.decay:
-            alpha = float(rational(0.5 * exact_rate(system, Fraction(1)), digits=3))
-        if alpha:
-            add([decay_delay(system, method, order, alpha, cap, solver, rtol)])
+                notes.append(f"L2-gain row not computed by default ({row_label(method, order)}: "
+                             f"matrix inequalities over {QUICK_ROWS} rows); ask with --thorough")
+            elif l2 == "reference":
+                add(_tracking_rows(source, method, order, solver))
+            else:
+                add([l2_gain(system, method, order, solver, stability=exact)])
+        if with_decay:
+            method, order = _decay_criterion(delay_dependent)
+            best = best_decay(system, method, order, solver, rtol)
+            add([best])
+            alpha = decay
+            if alpha is None and best.decay:
+                alpha = float(rational(0.5 * exact_rate(system, Fraction(1)), digits=3))
+            if alpha:
+                add([decay_delay(system, method, order, alpha, cap, solver, rtol)])
+    except KeyboardInterrupt:
+        # Ctrl-C: the rows finished so far (each proven) make the table
+        notes.append(f"interrupted (Ctrl-C) after {time.perf_counter() - t_start:.0f} s: the "
+                     "table holds the rows finished before it, each certificate proven")
     rows[:0] = crossing
     consensus = _consensus_mode(source, system, file_tv, explicit, cap)
     nominal_by = _covering(rows, file_tv, full=False)
