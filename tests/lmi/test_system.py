@@ -22,9 +22,14 @@ def test_exact_data_from_the_derivation():
 
 
 def test_floats_are_taken_exactly():
+    """By the package's one convention: a float's shortest round-trip decimal, exactly (the
+    same model as a file typing those decimals), which reads back as the very float."""
     dde = delaystab.LinearDDE.from_matrices([[-0.1]], [([[0.05]], 0.3)])
     s = cert_system(dde)
-    assert s.A[0, 0] == Fraction(-0.1) and s.delays[0] == Fraction(0.3)
+    assert s.A[0, 0] == Fraction(-1, 10) and s.delays[0] == Fraction(3, 10)
+    assert float(s.A[0, 0]) == -0.1 and float(s.delays[0]) == 0.3
+    odd = cert_system(delaystab.LinearDDE.from_matrices([[-(0.1 + 0.2)]], [([[0.05]], 0.3)]))
+    assert odd.A[0, 0] == Fraction("-0.30000000000000004") and float(odd.A[0, 0]) == -(0.1 + 0.2)
 
 
 def test_nullspace():
