@@ -51,11 +51,12 @@ class JointLimit:
 
 @dataclass(frozen=True)
 class RigidBody:
-    """An arm described by a URDF file, its dynamics computed by Pinocchio
+    """An arm described by a URDF (or MJCF) file, its dynamics computed by Pinocchio
     (`delaystab.robots.pinocchio_model`).
 
-    ``urdf``: the file's absolute path ('' when it is an example-robot-data ``model`` whose
-    data is not installed: resolved when the run needs it); ``model``: that name, or None;
+    ``urdf``: the description file's absolute path ('' when it is an example-robot-data
+    ``model`` whose data is not installed: resolved when the run needs it); ``format``:
+    what that file is, ``urdf`` or ``mjcf`` (MuJoCo's XML, ``robot: {mjcf: FILE}``); ``model``: that name, or None;
     ``joints``: the actuated joints in the URDF's order (one per network joint); ``locked``:
     (joint, position [rad or m]) of the other movable joints held fixed (those not named are
     held at the URDF's neutral position); ``payload``: a point mass on the last link;
@@ -69,6 +70,7 @@ class RigidBody:
     payload: Payload | None = None
     saturate: bool = True
     limits: tuple[JointLimit, ...] = ()
+    format: str = "urdf"
 
     @property
     def label(self) -> str:

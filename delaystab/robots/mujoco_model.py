@@ -1,5 +1,10 @@
-"""A URDF arm (`delaystab.model.rigid_body.RigidBody`) as a MuJoCo model: the second,
-independent physics engine of `delaystab simulate --engine mujoco`.
+"""A URDF or MJCF arm (`delaystab.model.rigid_body.RigidBody`) as a MuJoCo model: the
+second, independent physics engine of `delaystab simulate --engine mujoco`.
+
+An MJCF arm (``robot: {mjcf: FILE}``) is MuJoCo's own format: MuJoCo reads the file itself
+(``MjSpec.from_file``, so its assets resolve), with its geoms' collisions turned off and its
+keyframes dropped; its joints' damping, armature, friction loss and range stay (``ideal``
+removes them). A URDF arm is prepared as follows.
 
 MuJoCo (E. Todorov, T. Erez and Y. Tassa, "MuJoCo: A physics engine for model-based
 control", IROS 2012; PyPI ``mujoco``) compiles the URDF itself. Before that, the URDF is
@@ -154,6 +159,25 @@ def _add_point_mass(mj, model, body_id: int, mass: float, com) -> None:
     model.body_iquat[body_id] = quat
 
 
+def _spec(mj, body: RigidBody, file):
+    """An ``MjSpec`` of ``body``: its prepared URDF (`prepared_urdf`), or its MJCF read by
+    MuJoCo from its file (so its assets resolve) with every geom's collisions off and its
+    keyframes removed (they size the state of one arm, not of the team)."""
+    kind = body.format.upper()
+    try:
+        if body.format != "mjcf":
+            return mj.MjSpec.from_string(_text(body, file))
+        spec = mj.MjSpec.from_file(body.urdf)
+        for geom in spec.geoms:
+            geom.contype = geom.conaffinity = 0
+        for key in list(spec.keys):
+            spec.delete(key)
+        return spec
+    except ValueError as err:
+        raise SpecError(f"{kind} {body.urdf}: MuJoCo cannot build it ({_first(err)})",
+                        file=file, key="robot") from None
+
+
 def _text(body: RigidBody, file) -> str:
     """The prepared URDF of ``body`` (`prepared_urdf`), or the one-line `SpecError`."""
     if not body.urdf:
@@ -199,12 +223,12 @@ def build(body: RigidBody, gravity: float, dt: float, *, ideal: bool = False,
     """The `MujocoArm` of ``body`` (gravity [m/s^2] along -z, RK4 at the step ``dt`` [s]);
     ``ideal``: without the joints' damping, friction, armature, stiffness and stops."""
     mj = mujoco(file=file)
-    text = _text(body, file)
+    spec = _spec(mj, body, file)
     try:
-        model = mj.MjModel.from_xml_string(text)
+        model = spec.compile()
     except ValueError as err:
-        raise SpecError(f"URDF {body.urdf}: MuJoCo cannot build it ({_first(err)})", file=file,
-                        key="robot") from None
+        raise SpecError(f"{body.format.upper()} {body.urdf}: MuJoCo cannot build it "
+                        f"({_first(err)})", file=file, key="robot") from None
     names = [model.joint(k).name for k in range(model.njnt)]
     ids = _joint_ids(model, body, names, "", file)
     _settle(mj, model, gravity, dt, ideal)
@@ -244,18 +268,14 @@ def team(bodies, gravity: float, dt: float, *, ideal: bool = False,
     world.compiler.boundinertia = 1e-12
     movable = []
     for i, body in enumerate(bodies):
-        try:
-            child = mj.MjSpec.from_string(_text(body, file))
-        except ValueError as err:
-            raise SpecError(f"URDF {body.urdf}: MuJoCo cannot build it ({_first(err)})",
-                            file=file, key="robot") from None
+        child = _spec(mj, body, file)
         movable.append([j.name for j in child.joints])
         world.attach(child, prefix=f"agent{i}/", frame=world.worldbody.add_frame())
     try:
         model = world.compile()
     except ValueError as err:
         urdfs = ", ".join(dict.fromkeys(b.urdf for b in bodies))
-        raise SpecError(f"URDF {urdfs}: MuJoCo cannot build the arms' model ({_first(err)})",
+        raise SpecError(f"{urdfs}: MuJoCo cannot build the arms' model ({_first(err)})",
                         file=file, key="robot") from None
     ids = [_joint_ids(model, body, names, f"agent{i}/", file)
            for i, (body, names) in enumerate(zip(bodies, movable))]

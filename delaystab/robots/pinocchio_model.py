@@ -1,7 +1,10 @@
-"""A URDF arm (`delaystab.model.setup.RigidBody`) as a Pinocchio model, and its dynamics.
+"""A URDF or MJCF arm (`delaystab.model.setup.RigidBody`) as a Pinocchio model, and its
+dynamics.
 
 Pinocchio (J. Carpentier et al., "The Pinocchio C++ library", IEEE/SICE SII 2019) builds the
-kinematic tree from the URDF; the joints that are not actuated are locked at their given
+kinematic tree from the URDF (or the MJCF: ``buildModelFromMJCF``, its armature set to 0 and
+its limits those `delaystab.spec.mjcf_file` read, its M(q) checked against MuJoCo's by
+`delaystab.robots.mjcf_check`); the joints that are not actuated are locked at their given
 positions or the URDF's neutral one (``buildReducedModel``: their bodies merge into their
 parents), a payload is a point mass added to the last actuated joint's body, gravity is
 g along -z. The terms of the manipulator equation M(q) q'' + C(q, q') q' + G(q) = u
@@ -23,6 +26,7 @@ import numpy as np
 
 from ..errors import SpecError
 from ..model.rigid_body import RigidBody
+from . import mjcf_check
 
 #: what to install for URDF arms
 EXTRA = "pip install 'delaystab[robots]'"
@@ -104,11 +108,16 @@ def build(body: RigidBody, gravity: float = 9.81, *, file: str | None = None) ->
     if not body.urdf:
         raise SpecError(f"robot model {body.model} needs the robots extra (example-robot-data "
                         f"ships it): {EXTRA}", file=file, key="robot.model")
+    kind = body.format.upper()
     try:
-        full = pin.buildModelFromUrdf(body.urdf)
+        if body.format == "mjcf":
+            full = pin.buildModelFromMJCF(body.urdf)
+            full.armature[:] = 0.0        # MuJoCo's armature is the engine's (see mjcf_check)
+        else:
+            full = pin.buildModelFromUrdf(body.urdf)
     except (RuntimeError, ValueError, OSError) as err:
         first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
-        raise SpecError(f"URDF {body.urdf}: Pinocchio cannot build it ({first})", file=file,
+        raise SpecError(f"{kind} {body.urdf}: Pinocchio cannot build it ({first})", file=file,
                         key="robot") from None
     names = [full.names[k] for k in range(1, full.njoints)]
     missing = [j for j in body.joints if j not in names]
@@ -149,6 +158,11 @@ def build(body: RigidBody, gravity: float = 9.81, *, file: str | None = None) ->
     def bound(values, default):
         a = np.array(values, dtype=float)
         return np.where(np.isfinite(a) & (np.abs(a) < 1e300), a, default)
+    if body.format == "mjcf":        # the limits as delaystab.spec.mjcf_file read them
+        return mjcf_check.checked(body, RigidModel(
+            model, model.createData(), tuple(joints),
+            *(np.array([getattr(lim, f) for lim in body.limits], dtype=float)
+              for f in ("lower", "upper", "velocity", "effort"))), gravity, file=file)
     return RigidModel(model, model.createData(), tuple(joints),
                       bound(model.lowerPositionLimit, -np.inf),
                       bound(model.upperPositionLimit, np.inf),

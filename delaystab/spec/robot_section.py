@@ -18,6 +18,11 @@ Two kinds of arm, one kind per file (an override may change the arm's values, no
       gravity: 9.81                         # [m/s^2], along -z
       overrides: {R4: {payload: {mass: 2.0}}}
 
+    robot:                                  # an MJCF arm (MuJoCo's XML), dynamics by Pinocchio
+      mjcf: arm.xml                         # relative to the network file; every joint has
+                                            #   a <motor> (no joints/locked keys)
+      payload: ..., saturate: ..., gravity: ..., overrides: ...   # as for a URDF arm
+
 ``model`` names a toy arm (`delaystab.model.setup.MODELS`) or a robot that example-robot-data
 ships (`delaystab.model.rigid_body.ROBOT_MODELS`: ur3, ur5, ur10, panda, xarm7, z1,
 double_pendulum). The URDF is read here with the standard library (`delaystab.spec.urdf_file`:
@@ -35,12 +40,14 @@ from pathlib import Path
 
 from ..model.rigid_body import ROBOT_MODELS, Payload, RigidBody
 from ..model.setup import MODELS, Arm, Link, Robot
-from . import urdf_file
+from . import mjcf_file, urdf_file
 from .reader import show
 
 #: the keys of a link-table arm and of a URDF arm (besides ``overrides``)
 TOY_KEYS = ("model", "gravity", "links")
-URDF_KEYS = ("urdf", "model", "gravity", "joints", "locked", "payload", "saturate")
+URDF_KEYS = ("urdf", "mjcf", "model", "gravity", "joints", "locked", "payload", "saturate")
+#: the description files a rigid arm may be given by
+FILES = ("urdf", "mjcf")
 #: where example-robot-data's wheel puts its robots, under its distribution's files
 ROBOTS_FOLDER = "cmeel.prefix/share/example-robot-data/robots"
 
@@ -67,7 +74,7 @@ def read(v, section) -> Robot:
     section = r.mapping(section, "robot", v.line("robot"))
     if "model" in section:
         _model(v, section, "robot")             # an unknown model first, with the names
-    rigid = "urdf" in section or section.get("model") in ROBOT_MODELS
+    rigid = any(k in section for k in FILES) or section.get("model") in ROBOT_MODELS
     r.keys(section, "robot", (URDF_KEYS if rigid else TOY_KEYS) + ("overrides",),
            required=() if rigid else ("links",))
     common = _rigid(v, section, "robot", None) if rigid else _toy(v, section, "robot", None)
@@ -128,9 +135,11 @@ def _model(v, section, key) -> str:
 def _rigid(v, section, key, base: Arm | None) -> Arm:
     """A URDF arm; an override without ``urdf`` or ``model`` keeps ``base``'s robot."""
     r = v.r
-    if "urdf" in section and "model" in section:
-        r.fail(f"{key}.model", "give urdf (a file) or model (a robot example-robot-data "
-               "ships), not both", section.line_of("model"))
+    given = [k for k in FILES + ("model",) if k in section]
+    if len(given) > 1:
+        r.fail(f"{key}.{given[1]}", "give one of urdf (a URDF file), mjcf (an MJCF file) or "
+               "model (a robot example-robot-data ships), not "
+               + ("both" if len(given) == 2 else "several"), section.line_of(given[1]))
     body = None if base is None else base.body
     gravity = 9.81 if base is None else base.gravity
     if "model" in section:
@@ -149,9 +158,20 @@ def _rigid(v, section, key, base: Arm | None) -> Arm:
                    section.line_of("urdf"))
         body = RigidBody(str(_beside(r.file, value)))
         where = (f"{key}.urdf", section.line_of("urdf"))
+    elif "mjcf" in section:
+        value = section["mjcf"]
+        if not isinstance(value, str) or not value.strip():
+            r.fail(f"{key}.mjcf", f"expected the path of an MJCF file, got {show(value)}",
+                   section.line_of("mjcf"))
+        body = RigidBody(str(_beside(r.file, value)), format="mjcf")
+        where = (f"{key}.mjcf", section.line_of("mjcf"))
     else:
         where = (f"{key}", getattr(section, "line", None))
     values = {}
+    for k in ("joints", "locked"):
+        if body.format == "mjcf" and k in section:
+            r.fail(f"{key}.{k}", f"an MJCF arm has no {k} key: every joint of the file is "
+                   "actuated (each by its <motor>)", section.line_of(k))
     if "joints" in section:
         joints = r.sequence(section["joints"], f"{key}.joints", section.line_of("joints"))
         for k, j in enumerate(joints):
@@ -209,7 +229,8 @@ def _checked(v, body: RigidBody, values: dict, key: str, line) -> RigidBody:
     r = v.r
     if not body.urdf:
         return body
-    urdf = urdf_file.read(body.urdf, file=r.file, key=key, line=line)
+    reader = mjcf_file if body.format == "mjcf" else urdf_file
+    urdf = reader.read(body.urdf, file=r.file, key=key, line=line)
     if urdf.other:
         r.fail(key, f"URDF {body.urdf}: joint {urdf.other[0]!r} has several degrees of "
                "freedom (floating or planar): only revolute and prismatic joints are "
@@ -226,8 +247,9 @@ def _checked(v, body: RigidBody, values: dict, key: str, line) -> RigidBody:
                + ", ".join(j for j in names if j in joints), line)
     if len(joints) != v.n:
         r.fail(key, f"{body.label} has {len(joints)} actuated joints ({', '.join(joints)}) "
-               f"but dof is {v.n}: set dof: {len(joints)} or choose {v.n} of them with "
-               "joints: [...]", line)
+               f"but dof is {v.n}: set dof: {len(joints)} or "
+               + (f"give an MJCF arm of {v.n} motors" if body.format == "mjcf" else
+                  f"choose {v.n} of them with joints: [...]"), line)
     for j, _ in body.locked:
         if j not in names or j in joints:
             r.fail(f"{key}.locked.{j}", f"not a locked joint of {body.label} (its movable "
@@ -240,7 +262,7 @@ def _checked(v, body: RigidBody, values: dict, key: str, line) -> RigidBody:
                    "actuated here (Pinocchio gives it two coordinates); lock it or choose "
                    "other joints", line)
         if body.saturate and lim.effort == 0:
-            r.fail(key, f"joint {lim.name!r} of {body.label} has effort limit 0 in its URDF: "
-                   "every torque would be clipped to 0 (fix the URDF or set saturate: false)",
-                   line)
+            r.fail(key, f"joint {lim.name!r} of {body.label} has effort limit 0 in its "
+                   f"{body.format.upper()}: every torque would be clipped to 0 (fix the file "
+                   "or set saturate: false)", line)
     return dataclasses.replace(body, joints=tuple(joints), limits=limits)

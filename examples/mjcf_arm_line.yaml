@@ -1,0 +1,26 @@
+# Three 3-joint arms described in MJCF (MuJoCo's format, examples/three_link_arm.xml; dynamics
+# by Pinocchio, which reads the same file: pip install 'delaystab[robots,mujoco]') on a line
+# with delays 0.2 and 0.3 s, R1 pinned to the reference; R3 carries a 0.5 kg payload.
+# HEADER-RESULTS
+name: Three MJCF arms on a line, R1 pinned, R3 carrying 0.5 kg
+dof: 3
+agents: [R1, R2, R3]
+coupling:
+  scheme: cross-coupled
+  edges:
+    - {between: [R1, R2], weight: 2.0, tau: 0.2}     # [s]
+    - {between: [R2, R3], weight: 2.0, tau: 0.3}
+  pinning: {R1: 2.0}
+
+# Read by the simulator: every joint of the MJCF has a <motor>; its ctrlrange (60, 60, 30 N m)
+# is the effort limit, its joint ranges the position limits.
+robot:
+  mjcf: three_link_arm.xml
+  overrides:
+    R3: {payload: {mass: 0.5, com: [0.3, 0.0, 0.0]}}   # [kg], [m] in the elbow's body frame
+controller: {lambda: 5.0, K: 20.0, boundary_layer: 0.05}
+reference:
+  q_d: ["0.4*sin(0.5*t)", "-0.3 + 0.2*sin(0.5*t)", "0.8 - 0.2*sin(0.5*t)"]
+initial:
+  offset: {R1: 0.05, R2: -0.05, R3: 0.03}
+simulation: {t_end: 5.0, dt: 0.001}
