@@ -16,6 +16,7 @@ coupling:
 # is the effort limit, its joint ranges the position limits.
 robot:
   mjcf: three_link_arm.xml
+  reaching: {mass_error: 0.1, measurement: 0.02}   # the reaching estimate's model error
   overrides:
     R3: {payload: {mass: 0.5, com: [0.3, 0.0, 0.0]}}   # [kg], [m] in the elbow's body frame
 controller: {lambda: 5.0, K: 20.0, boundary_layer: 0.05}

@@ -50,18 +50,40 @@ class JointLimit:
 
 
 @dataclass(frozen=True)
+class ReachingBox:
+    """What the reaching-condition estimate (`delaystab.robots.reaching`) assumes of an arm,
+    the ``robot.reaching`` section: ``mass_error``, the fraction (0 <= e < 1) by which each
+    body's mass and inertia in the controller's model may differ from the arm's;
+    ``measurement``, the relative error of the measured positions and velocities (None: the
+    largest |gain| of the file's measurement disturbances); ``velocity`` [rad/s or m/s], the
+    speed box (None: the URDF's velocity limits, pi where it gives none); ``acceleration``
+    [rad/s^2], the box of the commanded acceleration (None: max |q_d''| + lambda x the speed
+    bound, per joint); ``eta`` [rad/s^2] >= 0, the reaching margin of s_j s_j' <= -eta |s_j|;
+    ``samples``, the Sobol sample's size (a power of two)."""
+
+    mass_error: float = 0.0
+    measurement: float | None = None
+    velocity: float | None = None
+    acceleration: float | None = None
+    eta: float = 0.0
+    samples: int = 4096
+
+
+@dataclass(frozen=True)
 class RigidBody:
     """An arm described by a URDF (or MJCF) file, its dynamics computed by Pinocchio
     (`delaystab.robots.pinocchio_model`).
 
     ``urdf``: the description file's absolute path ('' when it is an example-robot-data
     ``model`` whose data is not installed: resolved when the run needs it); ``format``:
-    what that file is, ``urdf`` or ``mjcf`` (MuJoCo's XML, ``robot: {mjcf: FILE}``); ``model``: that name, or None;
+    what that file is, ``urdf`` or ``mjcf`` (MuJoCo's XML, ``robot: {mjcf: FILE}``);
+    ``model``: that name, or None;
     ``joints``: the actuated joints in the URDF's order (one per network joint); ``locked``:
     (joint, position [rad or m]) of the other movable joints held fixed (those not named are
     held at the URDF's neutral position); ``payload``: a point mass on the last link;
     ``saturate``: the simulator clips each joint's torque at its URDF effort limit;
-    ``limits``: the actuated joints' URDF limits (empty when the file was not read yet)."""
+    ``limits``: the actuated joints' URDF limits (empty when the file was not read yet);
+    ``reaching``: the model error and state box of the reaching estimate."""
 
     urdf: str
     model: str | None = None
@@ -71,6 +93,7 @@ class RigidBody:
     saturate: bool = True
     limits: tuple[JointLimit, ...] = ()
     format: str = "urdf"
+    reaching: ReachingBox = ReachingBox()
 
     @property
     def label(self) -> str:

@@ -16,6 +16,8 @@ Two kinds of arm, one kind per file (an override may change the arm's values, no
       payload: {mass: 2.0, com: [0, 0, 0.05]}     # [kg], [m] in the last joint's frame
       saturate: true                        # clip torques at the URDF's effort limits
       gravity: 9.81                         # [m/s^2], along -z
+      reaching: {mass_error: 0.2, measurement: 0.2}   # the reaching estimate's model
+                                            #   error (delaystab.robots.reaching)
       overrides: {R4: {payload: {mass: 2.0}}}
 
     robot:                                  # an MJCF arm (MuJoCo's XML), dynamics by Pinocchio
@@ -38,14 +40,19 @@ import dataclasses
 from importlib import metadata
 from pathlib import Path
 
-from ..model.rigid_body import ROBOT_MODELS, Payload, RigidBody
+from ..model.rigid_body import ROBOT_MODELS, Payload, ReachingBox, RigidBody
 from ..model.setup import MODELS, Arm, Link, Robot
 from . import mjcf_file, urdf_file
 from .reader import show
 
 #: the keys of a link-table arm and of a URDF arm (besides ``overrides``)
 TOY_KEYS = ("model", "gravity", "links")
-URDF_KEYS = ("urdf", "mjcf", "model", "gravity", "joints", "locked", "payload", "saturate")
+URDF_KEYS = ("urdf", "mjcf", "model", "gravity", "joints", "locked", "payload", "saturate",
+             "reaching")
+#: the keys of ``robot.reaching`` (`delaystab.model.rigid_body.ReachingBox`)
+REACHING_KEYS = ("mass_error", "measurement", "velocity", "acceleration", "eta", "samples")
+#: the largest Sobol sample of the reaching estimate
+MAX_SAMPLES = 2 ** 20
 #: the description files a rigid arm may be given by
 FILES = ("urdf", "mjcf")
 #: where example-robot-data's wheel puts its robots, under its distribution's files
@@ -195,6 +202,9 @@ def _rigid(v, section, key, base: Arm | None) -> Arm:
         values["saturate"] = section["saturate"]
     if "gravity" in section:
         gravity = v.number(section["gravity"], f"{key}.gravity", section.line_of("gravity"))
+    if section.get("reaching") is not None:
+        values["reaching"] = _reaching(v, section["reaching"], f"{key}.reaching",
+                                       section.line_of("reaching"), body.reaching)
     body = dataclasses.replace(body, **values)
     return Arm((), "urdf", gravity, _checked(v, body, values, *where))
 
@@ -213,6 +223,35 @@ def _payload(v, value, key, line) -> Payload:
         com = tuple(v.number(x, f"{key}.com[{k}]", value.line_of("com"))
                     for k, x in enumerate(c))
     return Payload(mass, com)
+
+
+def _reaching(v, value, key, line, base: ReachingBox) -> ReachingBox:
+    """``robot.reaching``: what the reaching estimate assumes (`ReachingBox`)."""
+    r = v.r
+    value = r.mapping(value, key, line)
+    r.keys(value, key, REACHING_KEYS)
+    out = {}
+    for name in ("mass_error", "measurement"):
+        if name in value:
+            x = v.number(value[name], f"{key}.{name}", value.line_of(name), nonnegative=True)
+            if not x < 1:
+                r.fail(f"{key}.{name}", "a relative error must be below 1, got "
+                       f"{show(value[name])}", value.line_of(name))
+            out[name] = x
+    for name in ("velocity", "acceleration"):
+        if name in value:
+            out[name] = v.number(value[name], f"{key}.{name}", value.line_of(name),
+                                 positive=True)
+    if "eta" in value:
+        out["eta"] = v.number(value["eta"], f"{key}.eta", value.line_of("eta"), nonnegative=True)
+    if "samples" in value:
+        n = value["samples"]
+        if (isinstance(n, bool) or not isinstance(n, int) or n < 2 or n > MAX_SAMPLES
+                or n & (n - 1)):
+            r.fail(f"{key}.samples", f"expected a power of two from 2 to {MAX_SAMPLES} (a "
+                   f"Sobol sample), got {show(n)}", value.line_of("samples"))
+        out["samples"] = n
+    return dataclasses.replace(base, **out)
 
 
 def _beside(file: str | None, value: str) -> Path:
