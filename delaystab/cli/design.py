@@ -27,11 +27,12 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                "  delaystab design examples/mixed_weights_pinned.yaml --target decay=0.2 "
                "--tune pinning",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--target", required=True, metavar="margin=H|decay=ALPHA|tracking=E",
+    p.add_argument("--target", metavar="margin=H|decay=ALPHA|tracking=E",
                    help="a delay margin H [s] (every constant delay in [0, H]), a decay rate "
                         "ALPHA [1/s] at the delay --tau, a tracking gain E (the L2 gain from "
                         "q_d to zeta at --tau at most E), or several, comma-separated, each "
-                        "with an optional weight W* (decay=0.5,2*tracking=1.1)")
+                        "with an optional weight W* (decay=0.5,2*tracking=1.1); required "
+                        "unless --reaching")
     p.add_argument("--tau", type=number(above=0, delay=True), help="the delay [s] of a decay or tracking target "
                                              "(default: the file's largest delay)")
     p.add_argument("--tune", default="weights", choices=("weights", "pinning", "lambda", "all"),
@@ -42,6 +43,16 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                         "alternated; one margin or decay target)")
     p.add_argument("--max-gain", type=number(above=0), default=10.0,
                    help="the bound on every gain's largest eigenvalue (default 10)")
+    p.add_argument("--reaching", action="store_true",
+                   help="instead of a target: raise the sliding gain K of URDF/MJCF arms to "
+                        "the reaching condition's estimate (seed eq. 15, over the joint box "
+                        "for robot.reaching's model error; an ESTIMATE, not a proof) times "
+                        "--safety; exit 1 when no K meets it")
+    p.add_argument("--safety", type=number(above=1), default=1.5,
+                   help="with --reaching: the factor on the estimated K (default 1.5)")
+    p.add_argument("--samples", type=number(low=2, high=2 ** 20, integer=True), metavar="N",
+                   help="with --reaching: the Sobol sample's size, a power of two (default: "
+                        "robot.reaching.samples, 4096)")
     p.add_argument("--out", metavar="DESIGNED.yaml",
                    help="write the designed network file: the input with the changed values "
                         "written in (comments and layout kept), and print the unified diff")
@@ -54,8 +65,16 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
+    from ..errors import SpecError
     from ..gain_design import design
 
+    if args.reaching == bool(args.target):
+        raise SpecError("give --target (a margin, decay or tracking target) or --reaching, "
+                        "one of them", key="--target" if not args.reaching else "--reaching")
+    if args.reaching:
+        from ..gain_design.reaching_gain import design_reaching
+        result = design_reaching(args.file, safety=args.safety, samples=args.samples)
+        return _written(result, args)
     bar = progress(args, "design")
     try:
         result = design(args.file, args.target, tau=args.tau, tune=args.tune,
@@ -63,12 +82,17 @@ def run(args) -> int:
                         method=args.method)
     finally:
         closing(bar)
+    return _written(result, args)
+
+
+def _written(result, args) -> int:
+    """Write the designed file, its diff and certificates as asked; print; the exit code."""
     if args.out:
         Path(args.out).write_text(result.text, encoding="utf-8")
     changes = result.diff(tofile=args.out)
     if args.diff:
         Path(args.diff).write_text(changes, encoding="utf-8")
-    if args.certificate and result.certify_results:
+    if args.certificate and getattr(result, "certify_results", None):
         from ..certificates.bundle import write_bundle
         write_bundle(result.certify_results, args.certificate)
     emit(result, args)

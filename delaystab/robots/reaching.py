@@ -50,6 +50,7 @@ import numpy as np
 import sympy as sp
 
 from ..errors import SpecError
+from ..model.rigid_body import ReachingBox
 from ..status import Status
 from . import pinocchio_model
 
@@ -283,6 +284,29 @@ def _agent(net, agent, rigid, body, samples, bounds):
                          tuple((factor * K).tolist()), tuple(xs[:n].tolist()),
                          tuple(xs[n:].tolist()), rigid.joints[j], masses, g, box.mass_error,
                          tuple(acc.tolist()), tuple(vel.tolist()))
+
+
+#: the estimates `of_file` computed, by what they depend on (a validate runs simulate often)
+_DONE: dict = {}
+
+
+def of_file(net, setup=None) -> ReachingEstimate | None:
+    """`estimate` of ``net`` run with ``setup`` (default its own) when its file asks for it
+    (a ``robot.reaching`` section on some arm), else None; computed once per process for the
+    same arms, controller, reference, disturbances and t_end."""
+    setup = net.setup if setup is None else setup
+    arms = setup.robot.arms(net.agents)
+    if setup.controller.law != "corrected" or all(
+            arm.body.reaching == ReachingBox() for arm in arms):
+        return None
+    key = (net.name, tuple(net.agents), arms, setup.controller, setup.reference,
+           setup.disturbances, setup.simulation.t_end)
+    if key not in _DONE:
+        if len(_DONE) > 16:
+            _DONE.clear()
+        _DONE[key] = estimate(dataclasses.replace(net, setup=setup) if setup is not net.setup
+                              else net)
+    return _DONE[key]
 
 
 def estimate(net, *, samples: int | None = None) -> ReachingEstimate:

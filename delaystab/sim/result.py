@@ -51,6 +51,9 @@ class SimulationResult:
         violations (JSON ``limits``); None for the link-table arms and linear runs.
     dynamics: URDF arms: what moved them, ``pinocchio``, ``mujoco`` or ``mujoco (ideal)``
         (JSON ``dynamics``); None otherwise.
+    reaching: URDF/MJCF arms whose file has a ``robot.reaching`` section: the reaching
+        condition's estimate (`delaystab.robots.reaching.ReachingEstimate`, JSON
+        ``reaching``; an estimate, never a proof); else None.
     """
 
     name: str
@@ -74,6 +77,7 @@ class SimulationResult:
     link_delays: np.ndarray | None = None
     limits: tuple | None = None
     dynamics: str | None = None
+    reaching: object | None = None
 
     def __repr__(self) -> str:
         runs = count(self.n_scenarios, "run")
@@ -200,6 +204,7 @@ class SimulationResult:
             **({} if self.switching is None else {"switching": self.switching}),
             **({} if self.limits is None else
                {"dynamics": self.dynamics, "limits": [r.to_json() for r in self.limits]}),
+            **({} if self.reaching is None else {"reaching": self.reaching.to_json()}),
         })
 
     def to_text(self) -> str:
@@ -260,6 +265,8 @@ class SimulationResult:
                        for b, r in enumerate(result.limits) if r.saturated]
                 lines.append("  limits: torques saturate in " + ", ".join(hit)
                              if hit else "  limits: no run's torques saturate")
+        if result.reaching is not None:
+            lines += result.reaching.lines()
         sec = result.seconds
         simulated = (result.t[-1] - result.t[0]) * result.n_scenarios
         rtf = simulated / sec["integrate"] if sec.get("integrate") else float("inf")

@@ -142,7 +142,7 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
     start = time.perf_counter()
     edge_taus = None if batch is None else batch.of(
         [float(e.delay.nominal) for g in graphs(source) for e in g.edges])
-    limits = dynamics = None
+    limits = dynamics = reaching = None
     if setup.robot.rigid:               # URDF arms: Pinocchio's dynamics (`rigid_body`)
         from . import rigid_body
         arms = rigid_body.models(source, setup)                # the models, timed apart
@@ -160,6 +160,9 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
         run = closed_loop.integrate(source, setup, taus=edge_taus, seeds=seeds,
                                     progress=progress)
     done = time.perf_counter()
+    if setup.robot.rigid:               # the reaching estimate, when the file asks for it
+        from ..robots import reaching as reaching_estimate
+        reaching = reaching_estimate.of_file(source, setup)
     p, n = len(source.agents), source.dof
     S, R = run.x.shape[:2]
     x = run.x.reshape(S, R, 3, p, n)
@@ -171,7 +174,7 @@ def simulate(source, setup: Setup | None = None, *, tau: float | None = None, sw
         tau=taus, blowup_step=run.status, dt=setup.simulation.dt, law=setup.controller.law,
         seconds={"compile": built - start, "integrate": done - built, "compiled": not cached},
         switching=_switching_record(source, setup.simulation), limits=limits, dynamics=dynamics,
-        **_tau_record(batch))
+        reaching=reaching, **_tau_record(batch))
 
 
 def _for_run(net: Network, setup: Setup, t_end, dt, record_dt, constant_tau: bool) -> Setup:
