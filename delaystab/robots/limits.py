@@ -146,11 +146,11 @@ class LimitRecord:
         """What ``delaystab simulate`` prints of the limits."""
         clipped = [a for a, c in zip(self.agents, self.clipped) if c]
         if len(clipped) == len(self.agents):
-            how = "torques clipped at the URDF effort limits"
+            how = "torques clipped at the effort limits of the URDF or MJCF"
         elif not clipped:
             how = "torques not clipped (saturate: false)"
         else:
-            how = "torques clipped at the URDF effort limits for " + ", ".join(clipped)
+            how = "torques clipped at the effort limits of the URDF or MJCF for " + ", ".join(clipped)
         if not self.events:
             return [f"  limits: {how}; no saturation, every joint within its position and "
                     "velocity limits"]

@@ -216,7 +216,7 @@ class SimulationResult:
                 "linear-error-dde": "linear error DDE (sliding phase)",
                 "linear-dde": "raw linear DDE, history x = 1"}[result.kind]
         if result.dynamics:
-            what += f", URDF arms moved by {result.dynamics}"
+            what += f", rigid arms (URDF or MJCF) moved by {result.dynamics}"
         lines.append(f"{result.name}: {what}")
         lines.append(f"  {count(len(result.agents), 'agent')} x {count(result.dof, 'joint')}, t = {result.t[0]:g} .. "
                      f"{result.t[-1]:g} s, dt = {result.dt:g} s, {len(result.t)} records")
