@@ -83,8 +83,8 @@ def _up(x: float) -> float:
 
 def design_reaching(source, *, safety: float = SAFETY, samples: int | None = None):
     """The `ReachingDesign` of the network file ``source`` (a path)."""
-    from .. import load
     from ..robots import reaching
+    from ..spec.network_file import load
     from ..spec.yaml_edit import edit, plain
     from ..spec.yaml_source import parse_yaml
     net = load(source)
