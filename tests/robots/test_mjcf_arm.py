@@ -176,8 +176,8 @@ def test_a_file_the_two_read_differently_is_refused_naming_the_difference(tmp_pa
     path = write(tmp_path, "net.yaml", network("{mjcf: arm.xml}", dof=3))
     assert main(["simulate", str(path), "--quiet"]) == 2
     lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1 and "Pinocchio and MuJoCo read different mass matrices" in lines[0]
-    assert "M[" in lines[0] and "at q = [" in lines[0], lines
+    assert len(lines) == 1 and "Pinocchio and MuJoCo read different" in lines[0]
+    assert "differs by" in lines[0] and "at q = [" in lines[0], lines
 
 
 def test_the_mujoco_engine_runs_the_mjcf_itself_and_matches_pinocchio(tmp_path):
@@ -189,3 +189,12 @@ def test_the_mujoco_engine_runs_the_mjcf_itself_and_matches_pinocchio(tmp_path):
     ideal = simulate(net, t_end=0.3, engine="mujoco", ideal=True)
     assert ideal.dynamics == "mujoco (ideal)"
     assert np.abs(ideal.q - ref.q).max() < 1e-4
+
+
+def test_without_mujoco_an_mjcf_arm_is_refused_in_one_line(monkeypatch, capsys):
+    pytest.importorskip("pinocchio")
+    import sys
+    monkeypatch.setitem(sys.modules, "mujoco", None)
+    assert main(["simulate", str(EXAMPLES / "mjcf_arm_line.yaml"), "--quiet"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "robot.mjcf: an MJCF arm needs the mujoco extra too" in lines[0]
