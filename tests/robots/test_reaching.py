@@ -3,7 +3,6 @@ design --reaching (delaystab.gain_design.reaching_gain): the formula against its
 form and a brute-force model error, the vertex argument, the Lipschitz margin, the keys."""
 
 import json
-import math
 import textwrap
 
 import numpy as np

@@ -18,12 +18,13 @@ from conftest import EXAMPLES  # noqa: E402
 
 #: every example whose arms are URDF arms (found, not listed: a new one is checked too)
 REAL = sorted(p.name for p in EXAMPLES.glob("*.yaml")
-              if re.search(r"^robot:\n  (urdf:|model: (%s)\b)" % "|".join(ROBOT_MODELS),
+              if re.search(r"^robot:\n  (urdf:|mjcf:|model: (%s)\b)" % "|".join(ROBOT_MODELS),
                            p.read_text(), flags=re.M))
 
 
 def test_the_real_robot_examples_are_found():
-    assert {"ur5_ring.yaml", "panda_pinned.yaml", "ur5_payload_team.yaml"} <= set(REAL)
+    assert {"ur5_ring.yaml", "panda_pinned.yaml", "ur5_payload_team.yaml",
+            "mjcf_arm_line.yaml"} <= set(REAL)
 
 
 @pytest.mark.skipif(not os.environ.get("DELAYSTAB_SLOW_TESTS"),
