@@ -96,6 +96,9 @@ MAX_T_END = 1e6
 MAX_SAMPLES = 10_000_000
 #: points of one sweep (a grid's product of counts, times the draws)
 MAX_POINTS = 1_000_000
+#: uncertain parameters of one file (delay ranges, weight intervals, measurement errors):
+#: its box has 2^m vertices, each one analysed (and, certified, one LMI block each)
+MAX_UNCERTAIN_PARAMETERS = _configurable("MAX_UNCERTAIN_PARAMETERS", 12)
 
 
 def over(name: str, what: str) -> str:

@@ -30,6 +30,7 @@ class RawSystem:
     delays: tuple[tuple[sp.ImmutableMatrix, Delay], ...]
     file: str | None = None
     warnings: tuple[str, ...] = ()
+    uncertainty: "Uncertainty | None" = None   # the box of the file's uncertain values
 
     @property
     def n_states(self) -> int:

@@ -26,7 +26,7 @@ import sympy as sp
 from ..model import expression
 from ..model.switching import SwitchingNetwork, graphs as graphs_of
 from .. import limits
-from . import plausibility, simulation as spec_simulation, switching
+from . import plausibility, simulation as spec_simulation, switching, uncertainty
 from ..model.delay import Delay, format_value
 from ..errors import SpecError
 from ..model.network import SCHEMES, Edge, Network, spanning_tree_roots
@@ -79,7 +79,15 @@ def loads(text: str, *, file: str = "<string>") -> Network | SwitchingNetwork | 
         r.fail(None, "neither a network (dof, agents, coupling, delay) nor a raw DDE (system)",
                getattr(data, "line", None))
     r.declared = _declared(r, data)
+    found, section = uncertainty.extract(r, data)
     spec = _raw_system(r, data) if "system" in data else _network(r, data)
+    if found or section is not None:
+        if section is not None and isinstance(spec, RawSystem):
+            r.fail("uncertainty", "measurement errors apply to a network's agents, not to a "
+                   "raw system (give its entries intervals instead)", section[1])
+        agents = list(getattr(spec, "agents", ()))
+        spec = dataclasses.replace(spec, uncertainty=uncertainty.measurement(
+            r, section, agents, found))
     unused = [name for name in r.declared if name not in parameters(spec)]
     if unused:
         warning = (f"{file}: parameters: declared but used nowhere: " + ", ".join(unused))
