@@ -4,7 +4,7 @@ It depends on nothing of the solving side (no cvxpy, no solver, no search): only
 certificate format (`check`), the exact model and its hash (`model`), exact rationals and
 python-flint balls (`system`, `ops`), and the definitions of the criteria's inequalities
 (`program`, `bessel_legendre`, `time_varying`, `delay_independent`, `multiple_delay`,
-`consensus`, registered in `criteria`), which `delaystab certify` builds its SDPs from too;
+`consensus`, `robust`, registered in `criteria`), which `delaystab certify` builds its SDPs from too;
 and the frequency-domain proof of the exact stability set along the ray of commensurate
 delays (`crossing_set`, its claims and theorem `crossing_claim`: about 500 of the kernel's
 code lines, exact polynomial algebra and root isolation, the finder's search left
@@ -16,7 +16,8 @@ imports these names from `delaystab.kernel` and nothing from its modules
 
 - `CHECKING`, what ``delaystab verify`` trusts: `check` (read, derive, prove), `read`,
   `theorem`, `certificates` (the certificates of a loaded file), `Result`, `Model` (the
-  exact model and its hash, `first_difference`), `FormatError`, `FORMAT`;
+  exact model and its hash, `first_difference`), `FormatError`, `FORMAT`; the robust claim's
+  `robust_check` and its `robust_format`;
 - `DEFINITIONS`, which the solving side (`delaystab.lmi`) builds from, so that what it
   solves is what the checker proves: the criteria registry (`CRITERIA` of `Criterion`,
   `criteria_for`, `EXPLICIT`, `CROSSING_SET`) and the criteria's own programmes
@@ -28,7 +29,8 @@ imports these names from `delaystab.kernel` and nothing from its modules
   `rational_nullspace`, `fmpq_of`, `fractions_from_fmpq`); a switched model's modes
   (`mode_systems`, `switched_program`); the coupled criterion's pieces
   (`commensurate_pieces`); the explicit consensus certificate (`check_consensus`); the
-  frequency cover of an L2 gain (`Transfer`, `tail_bound`, `interval_bounded`); the
+  frequency cover of an L2 gain (`Transfer`, `tail_bound`, `interval_bounded`); the robust
+  claim's model and programme (`RobustSystem`, `robust_program`); the
   crossing set (`ray`, `derive_crossings`, `MAX_MULTIPLE`, `ball_bounds`,
   `decimal_outward`).
 
@@ -53,6 +55,8 @@ from .multiple_delay import pieces as commensurate_pieces
 from .ops import PRECISION, BallOps, ball
 from .program import (Block, Program, Term, Var, check_blocks, evaluate_blocks, proof_ops,
                       role_points)
+from .robust import FORMAT as robust_format, RobustSystem, check as robust_check
+from .robust import program as robust_program
 from .switching import program as switched_program, systems as mode_systems
 from .system import (CertSystem, consensus_basis, fmpq_of, fractions_from_fmpq, full, in_span,
                      rational_nullspace, reduce)
@@ -60,7 +64,7 @@ from .time_varying import program as time_varying_program
 
 #: the checking side: a certificate read, its theorem derived and proven
 CHECKING = ("FORMAT", "FormatError", "Model", "Result", "certificates", "check",
-            "first_difference", "read", "theorem")
+            "first_difference", "read", "theorem", "robust_check", "robust_format")
 #: the definitions side: what the solving side builds its programmes and searches from
 DEFINITIONS = (
     "CRITERIA", "CROSSING_SET", "Criterion", "EXPLICIT", "criteria_for", "bessel_legendre_program",
@@ -69,5 +73,6 @@ DEFINITIONS = (
     "CertSystem", "consensus_basis", "fmpq_of", "fractions_from_fmpq", "full", "in_span",
     "rational_nullspace", "reduce", "mode_systems", "switched_program", "commensurate_pieces",
     "check_consensus", "Transfer", "interval_bounded", "tail_bound", "MAX_MULTIPLE",
-    "ball_bounds", "decimal_outward", "derive_crossings", "ray")
+    "ball_bounds", "decimal_outward", "derive_crossings", "ray", "RobustSystem",
+    "robust_program")
 __all__ = list(CHECKING + DEFINITIONS)

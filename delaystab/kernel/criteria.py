@@ -10,8 +10,9 @@ theorem's wording of the rate), the solving side `delaystab.lmi` (the programmes
 the rows' labels, the default table, switching) and the command line's ``--method``
 choices. A new criterion is one module of the kernel (its programme) and one entry here.
 
-The explicit consensus certificate (`consensus`) and the crossing set (`crossing_set`) are
-criteria without a programme (``build`` None): their proofs are their own.
+The explicit consensus certificate (`consensus`), the crossing set (`crossing_set`) and the
+robust claim (`robust`: one functional over a box's vertices) are criteria without a
+programme here (``build`` None): their proofs are their own.
 """
 
 from __future__ import annotations
@@ -26,11 +27,12 @@ from .multiple_delay import program as coupled_bessel_legendre
 from .time_varying import program as time_varying
 
 #: The kinds of claim a certificate states (the shapes of the checker's theorems).
-KINDS = ("point", "range", "time-varying", "delay-independent", "crossing-set")
+KINDS = ("point", "range", "time-varying", "delay-independent", "crossing-set", "robust")
 #: The largest order the kernel proves of a criterion with orders.
 MAX_ORDER = 10
-#: The criteria proven without a programme (by the checker's own branches).
-EXPLICIT, CROSSING_SET = "consensus-explicit", "crossing-set"
+#: The criteria proven without a programme (by the checker's own branches; the robust claim by
+#: `delaystab.kernel.robust.check`, its programme built on its own model).
+EXPLICIT, CROSSING_SET, ROBUST = "consensus-explicit", "crossing-set", "robust-jensen"
 
 
 @dataclass(frozen=True)
@@ -115,6 +117,7 @@ CRITERIA = {c.name: c for c in (
               rate="two-sided", rate_required=True),
     Criterion(EXPLICIT, "explicit (LaSalle)", ("delay-independent",)),
     Criterion(CROSSING_SET, "crossing-set", ("crossing-set",)),
+    Criterion(ROBUST, "robust Jensen (vertices)", ("robust",)),
 )}
 
 

@@ -270,8 +270,12 @@ def derive(source, values: dict | None = None) -> ErrorDDE:
     return dataclasses.replace(dde, values=dict(values or {}), parameters=parameters)
 
 
-def _derive_network(net: Network) -> ErrorDDE:
+def _derive_network(net: Network, gains: dict | None = None) -> ErrorDDE:
+    """``gains``: agent -> its measured gain 1 + delta_i (sympy), the factor on every
+    position of agent i that the synchronisation error reads (the coupling and pinning
+    terms; absent agents read their positions exactly)."""
     n, p, N = net.dof, len(net.agents), net.n_states
+    gains = gains or {}
     delays = sorted({e.delay for e in net.edges if not e.delay.is_zero}, key=Delay.sort_key)
     C = len(delays) + 1                                   # sample class 0: undelayed
     klass = {d: c + 1 for c, d in enumerate(delays)}
@@ -283,8 +287,8 @@ def _derive_network(net: Network) -> ErrorDDE:
     zeta = [[[sp.Dummy(f"z{c}_{j}_{k}") for k in range(n)] for j in range(p)] for c in range(C)]
     qd = [[sp.Dummy(f"qd{c}_{k}") for k in range(n)] for c in range(C)]
 
-    def q(j, k, c):                                       # eq. 7: q = zeta1 + q_d
-        return zeta[c][j][k] + qd[c][k]
+    def q(j, k, c):                                       # eq. 7: q = zeta1 + q_d, measured
+        return gains.get(net.agents[j], 1) * (zeta[c][j][k] + qd[c][k])
 
     rhs = []
     for i, agent in enumerate(net.agents):

@@ -1,0 +1,298 @@
+"""The robust claim: one Lyapunov–Krasovskii functional for every point of a box of
+parameters and every combination of independent constant delays, proven at the box's
+vertices.
+
+The system. x' = A(theta) x + sum_k B_k(theta) x(t - tau_k), theta in the box
+prod_i [lo_i, hi_i], the tau_k constant and independent, each in [0, r c_k] (r > 0 the
+factor, c_k >= 0 the delay bounds). The certificate states A and the B_k as sums of
+monomials, M(theta) = sum_m M_m prod_{i in m} theta_i, each monomial a set of distinct
+parameters: so every entry is affine in each theta_i when the others are fixed
+(multi-affine). The kernel reads this model, enumerates the 2^m vertices of the box itself
+(so they are the box's) and evaluates the model there exactly.
+
+The functional (Jensen, one integral block per delay; Fridman, Introduction to Time-Delay
+Systems, 2014, section 3.6, in the form with independent delays):
+
+    V = x^T P x + sum_k int_{t - tau_k}^t x^T S_k x ds
+        + sum_k h_k int_{-h_k}^0 int_{t + s}^t x'^T R_k x' du ds,      h_k = r c_k.
+
+With xi = [x; x(t - tau_1); ...; x(t - tau_K)], x' = F xi, F = [A, B_1, ..., B_K], and
+Jensen's inequality h_k int_{t-h_k}^t x'^T R_k x' >= (h_k / tau_k) |x - x(t - tau_k)|^2_{R_k}
+>= |x - x(t - tau_k)|^2_{R_k} for 0 < tau_k <= h_k (for tau_k = 0 both sides vanish):
+
+    V' <= xi^T [He(E_0^T P F) + sum_k (E_0^T S_k E_0 - E_k^T S_k E_k)
+                - sum_k (E_0 - E_k)^T R_k (E_0 - E_k) + F^T H F] xi,     H = sum_k h_k^2 R_k.
+
+By a Schur complement (H > 0) the bracket is < 0 iff, with z = [xi; w], G_F z = F xi,
+G_W z = w,
+
+    Phi = He(G_0^T P G_F) + sum_k (G_0^T S_k G_0 - G_k^T S_k G_k)
+          - sum_k (G_0 - G_k)^T R_k (G_0 - G_k) + sum_k h_k^2 (He(G_W^T R_k G_F) - G_W^T R_k G_W)
+        < 0,
+
+which is affine in F for fixed decision matrices. With P, S_k, R_k > 0, V >= x^T P x and
+V' <= -eps |x|^2, so the system is asymptotically stable (the Lyapunov–Krasovskii theorem,
+Gu, Kharitonov & Chen 2003) for every such choice of delays. Phi(theta) is multi-affine in
+theta, so lambda_max(Phi(theta)) is convex in each theta_i alone and its maximum over the
+box is at a vertex: Phi < 0 at the 2^m vertices gives Phi < 0 on the whole box.
+
+`program` builds these blocks (one "vertex j" block per vertex, and P, S_k, R_k > 0) in an
+arithmetic backend, for the solver (floats) and the proof (balls); `check` reads a robust
+certificate strictly, proves every block and states the theorem.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+from .model import FormatError, matrix, rational
+from .program import Block, Program, Term, Var, check_blocks, evaluate_blocks, proof_ops
+
+#: the format a robust certificate states
+FORMAT = "delaystab-robust-certificate/1"
+#: most uncertain parameters of a claim (2^m vertices, one block each)
+MAX_PARAMETERS = 16
+#: most states, delays and monomials a claim may state
+MAX_STATES, MAX_DELAYS, MAX_MONOMIALS = 400, 64, 4096
+_NAME = re.compile(r"[^\x00-\x1f]{1,200}")
+
+
+@dataclass(frozen=True)
+class RobustSystem:
+    """The exact model of a robust claim.
+
+    names, lo, hi: the box's parameters and their intervals (lo < hi, exact).
+    A, B: the monomial forms, lists of (monomial: tuple of names, matrix: Fraction array);
+        B one list per delayed term.
+    c: per delayed term its bound c_k >= 0 (the delays tau_k in [0, r c_k]).
+    labels: per delayed term its printed name.
+    """
+
+    n: int
+    names: tuple[str, ...]
+    lo: tuple[Fraction, ...]
+    hi: tuple[Fraction, ...]
+    A: tuple
+    B: tuple
+    c: tuple[Fraction, ...]
+    labels: tuple[str, ...]
+
+    def at(self, point: dict):
+        """(A, [B_k]) at ``point`` (name -> Fraction), exactly."""
+        def value(monomials):
+            M = np.full((self.n, self.n), Fraction(0), dtype=object)
+            for mono, C in monomials:
+                factor = Fraction(1)
+                for name in mono:
+                    factor *= point[name]
+                if factor:
+                    M = M + C * factor
+            return M
+        return value(self.A), [value(b) for b in self.B]
+
+    def vertices(self):
+        """The 2^m corners of the box, name -> Fraction, lexicographic (lo before hi)."""
+        for corner in itertools.product(*zip(self.lo, self.hi)):
+            yield dict(zip(self.names, corner))
+
+
+def program(system: RobustSystem, ops) -> Program:
+    """The blocks of the robust claim in the backend ``ops`` at the factor r (the Schur
+    terms carry r^2: h_k^2 = r^2 c_k^2); module docstring."""
+    n, K = system.n, len(system.c)
+    m = K + 2
+    G = [ops.selector(i, m, n) for i in range(m)]
+    G0, GW = G[0], G[K + 1]
+    variables = [Var("P", n)] + [Var(f"S{k}", n) for k in range(K)] + \
+        [Var(f"R{k}", n) for k in range(K)]
+    blocks = []
+    for j, point in enumerate(system.vertices()):
+        A, Bs = system.at(point)
+        zero = ops.zeros(n, n)
+        GF = ops.blocks([[ops.mat(A)] + [ops.mat(B) for B in Bs] + [zero]])
+        terms = [Term(0, G0, "P", GF, sym=True)]
+        for k in range(K):
+            Gk = G[k + 1]
+            diff = ops.add(G0, ops.scale(-1, Gk))
+            c2 = system.c[k] * system.c[k]
+            terms += [Term(0, G0, f"S{k}", G0), Term(0, ops.scale(-1, Gk), f"S{k}", Gk),
+                      Term(0, ops.scale(-1, diff), f"R{k}", diff),
+                      Term(2, ops.scale(c2, GW), f"R{k}", GF, sym=True),
+                      Term(2, ops.scale(-c2, GW), f"R{k}", GW)]
+        blocks.append(Block(f"vertex {j}", m * n, tuple(terms), "neg", role="delay"))
+    eye = ops.eye(n)
+    for v in variables:
+        blocks.append(Block(v.name, n, (Term(0, eye, v.name, eye),), "pos", role="static"))
+    return Program("robust-jensen", tuple(variables), tuple(blocks))
+
+
+@dataclass(frozen=True)
+class RobustResult:
+    """A robust certificate checked: ``verified`` when every block is proven; ``failed``
+    the blocks that are not; ``theorem`` what it proves (``statement``, ``box``,
+    ``delays``)."""
+
+    verified: bool
+    theorem: dict
+    failed: tuple[str, ...]
+    blocks: int
+
+    @property
+    def ok(self) -> bool:
+        return self.verified
+
+
+def read(data) -> tuple[RobustSystem, Fraction, dict]:
+    """(the system, the factor r, the decision matrices) of a robust certificate, read
+    strictly (`FormatError` naming the JSON path on anything malformed)."""
+    if not isinstance(data, dict):
+        raise FormatError("robust certificate: expected an object")
+    allowed = {"format", "box", "delays", "model", "factor", "decision", "name"}
+    for key in data:
+        if key not in allowed:
+            raise FormatError(f"robust certificate: unknown key {str(key)[:60]!r}")
+    if data.get("format") != FORMAT:
+        raise FormatError(f"format: expected {FORMAT!r}")
+    box = _list(data.get("box"), "box", MAX_PARAMETERS)
+    names, lo, hi = [], [], []
+    for i, item in enumerate(box):
+        where = f"box[{i}]"
+        _keys(item, where, ("name", "lo", "hi"))
+        name = item["name"]
+        if not isinstance(name, str) or not _NAME.fullmatch(name) or name in names:
+            raise FormatError(f"{where}.name: expected a new name (a non-empty string)")
+        a, b = rational(item["lo"], where + ".lo"), rational(item["hi"], where + ".hi")
+        if not a < b:
+            raise FormatError(f"{where}: lo must be below hi")
+        names.append(name)
+        lo.append(a)
+        hi.append(b)
+    model = data.get("model")
+    _keys(model, "model", ("n", "A", "B"))
+    n = model["n"]
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_STATES:
+        raise FormatError(f"model.n: expected a number of states in 1..{MAX_STATES}")
+    A = _monomials(model["A"], "model.A", n, names)
+    Bs = _list(model["B"], "model.B", MAX_DELAYS)
+    B = tuple(_monomials(b, f"model.B[{k}]", n, names) for k, b in enumerate(Bs))
+    delays = _list(data.get("delays"), "delays", MAX_DELAYS)
+    if len(delays) != len(B) or not B:
+        raise FormatError("delays: expected one entry per delayed term of model.B (at least "
+                          "one)")
+    c, labels = [], []
+    for k, item in enumerate(delays):
+        _keys(item, f"delays[{k}]", ("label", "bound"))
+        label = item["label"]
+        if not isinstance(label, str) or not _NAME.fullmatch(label):
+            raise FormatError(f"delays[{k}].label: expected a non-empty string")
+        bound = rational(item["bound"], f"delays[{k}].bound")
+        if bound < 0:
+            raise FormatError(f"delays[{k}].bound: must be >= 0")
+        c.append(bound)
+        labels.append(label)
+    r = rational(data.get("factor"), "factor")
+    if r <= 0:
+        raise FormatError("factor: must be positive")
+    system = RobustSystem(n, tuple(names), tuple(lo), tuple(hi), A, B, tuple(c), tuple(labels))
+    decision = data.get("decision")
+    expected = ["P"] + [f"S{k}" for k in range(len(B))] + [f"R{k}" for k in range(len(B))]
+    _keys(decision, "decision", tuple(expected))
+    values = {}
+    for name in expected:
+        M = decision[name]
+        if not isinstance(M, list) or len(M) != n or not all(
+                isinstance(row, list) and len(row) == n and all(
+                    isinstance(v, float) and np.isfinite(v) for v in row) for row in M):
+            raise FormatError(f"decision.{name}: expected a {n}x{n} matrix of finite floats")
+        values[name] = np.array(M, dtype=float)
+    return system, r, values
+
+
+def check(data) -> RobustResult:
+    """Prove a robust certificate: every vertex block and P, S_k, R_k > 0, in balls (or
+    rigorous float intervals for large blocks), and state the theorem."""
+    system, r, values = read(data)
+    prog, ops = proof_ops(program, system)
+    try:
+        results = check_blocks(evaluate_blocks(prog, values, [r], ops), ops)
+    except (ArithmeticError, ValueError) as err:
+        results = [(f"the proof could not be evaluated ({err})", False)]
+    failed = tuple(name for name, ok in results if not ok)
+    return RobustResult(not failed, theorem(system, r), failed, len(results))
+
+
+def theorem(system: RobustSystem, r: Fraction) -> dict:
+    """What a proven robust certificate states."""
+    delays = [(label, r * c) for label, c in zip(system.labels, system.c)]
+    box = [(name, lo, hi) for name, lo, hi in zip(system.names, system.lo, system.hi)]
+    text = ("asymptotically stable for every constant " + ", ".join(
+        f"{label} in [0, {_num(h)}] s" for label, h in delays) + " (independently)")
+    if box:
+        text += " and every " + ", ".join(f"{name} in [{_num(a)}, {_num(b)}]"
+                                          for name, a, b in box)
+    text += (f": one Lyapunov-Krasovskii functional (Jensen, one integral block per delay) "
+             f"proven at the {2 ** len(box)} vertices of the box, A and B_k multi-affine in "
+             "the parameters")
+    return {"statement": text, "delays": [{"label": lab, "max": str(h)} for lab, h in delays],
+            "box": [{"name": n, "lo": str(a), "hi": str(b)} for n, a, b in box],
+            "vertices": 2 ** len(box)}
+
+
+def _num(q: Fraction) -> str:
+    return str(q.numerator) if q.denominator == 1 else f"{float(q):.10g}" if \
+        _decimal(q) else str(q)
+
+
+def _decimal(q: Fraction) -> bool:
+    d = q.denominator
+    for p in (2, 5):
+        while d % p == 0:
+            d //= p
+    return d == 1
+
+
+def _keys(item, where, keys) -> None:
+    if not isinstance(item, dict):
+        raise FormatError(f"{where}: expected an object")
+    for k in item:
+        if k not in keys:
+            raise FormatError(f"{where}: unknown key {str(k)[:60]!r}")
+    for k in keys:
+        if k not in item:
+            raise FormatError(f"{where}.{k}: missing")
+
+
+def _list(value, where, most) -> list:
+    if not isinstance(value, list):
+        raise FormatError(f"{where}: expected a list")
+    if len(value) > most:
+        raise FormatError(f"{where}: more than {most} entries")
+    return value
+
+
+def _monomials(value, where, n, names) -> tuple:
+    """[(monomial, matrix)]: each monomial a list of distinct box names (multi-affine)."""
+    items = _list(value, where, MAX_MONOMIALS)
+    out, seen = [], set()
+    for j, item in enumerate(items):
+        at = f"{where}[{j}]"
+        _keys(item, at, ("monomial", "matrix"))
+        mono = item["monomial"]
+        if not isinstance(mono, list) or not all(isinstance(x, str) and x in names
+                                                 for x in mono):
+            raise FormatError(f"{at}.monomial: expected a list of the box's names")
+        if len(set(mono)) != len(mono):
+            raise FormatError(f"{at}.monomial: a parameter repeated (the model must be "
+                              "affine in each parameter)")
+        key = frozenset(mono)
+        if key in seen:
+            raise FormatError(f"{at}.monomial: stated twice")
+        seen.add(key)
+        M = matrix(item["matrix"], at + ".matrix", (n, n))
+        out.append((tuple(mono), M))
+    return tuple(out)

@@ -1,0 +1,230 @@
+"""Robust certificates: one Lyapunov–Krasovskii functional for the whole uncertainty box of
+a file, found by an SDP over the box's vertices and proven by the kernel
+(`delaystab.kernel.robust`, whose docstring is the theorem and its proof).
+
+`robust_system` turns an `delaystab.symbolic.uncertain.UncertainDDE` into the kernel's exact
+model: A(theta) and B_k(theta) as monomials of the matrix parameters (refused when a
+parameter enters non-affinely, i.e. a monomial has a parameter squared, or a coefficient is
+irrational), one delayed term per distinct delay, each delay tau_k in [0, r c_k] with c_k the
+upper end of its interval. `certify_robust` finds the largest factor r at which the
+vertex LMIs are feasible and proven (bisection, `delaystab.lmi.search.largest`): r >= 1
+certifies the file's box, and r c_k is the certified robust bound of each delay. Beside it
+the worst case found by the exact analysis (`delaystab.exact_analysis.worst_case`).
+
+The vertex count is 2^m for the m uncertain matrix parameters (the uncertain delays add no
+vertex: the functional's delay bounds cover each whole interval [0, h_k]); each vertex is
+one block of (K + 2) n rows, K the delayed terms and n the states. A system with a zero
+root for every delay (a network's consensus mode, no agent pinned) is not certified: the
+functional proves asymptotic stability of every point.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+import sympy as sp
+
+from ..errors import NotCertifiable
+from ..kernel import robust_check, robust_format, robust_program, RobustSystem
+from .search import Certifier, largest
+
+#: relative tolerance of the certified factor's bisection
+RTOL = 1e-3
+#: the factor searched up to when the worst case found has no finite margin
+R_MAX = 100.0
+
+
+@dataclass(frozen=True)
+class RobustReport:
+    """A robust certification.
+
+    factor: the largest r certified (None: none), delays tau_k in [0, r c_k].
+    box_certified: r >= 1, the file's whole box.
+    bounds: per delayed term (label, certified upper bound [s]).
+    certificate: the JSON certificate at the largest r (None without one).
+    theorem: the kernel's theorem of it.
+    worst: the worst case found (`WorstCase`, a margin), or None.
+    vertices: 2^m; seconds: the certification's wall time (the worst case's its own).
+    refused: the reason nothing could be certified (one line), or None.
+    """
+
+    name: str
+    factor: Fraction | None
+    box_certified: bool
+    bounds: tuple
+    certificate: dict | None
+    theorem: dict | None
+    worst: object
+    vertices: int
+    seconds: float
+    refused: str | None = None
+    solves: int = 0
+
+    @property
+    def ok(self) -> bool:
+        return self.box_certified
+
+    @property
+    def certified_margin(self) -> float | None:
+        """The certified robust bound of the largest delay [s]."""
+        return max((h for _, h in self.bounds), default=None) if self.factor else None
+
+    @property
+    def gap(self) -> float | None:
+        """certified / worst found (1 is the best: no gap), None when either is missing."""
+        w = None if self.worst is None else self.worst.value
+        c = self.certified_margin
+        if c is None or w is None or not math.isfinite(w):
+            return None                 # no finite worst case: certified up to the factor searched
+        return c / w
+
+    def to_text(self) -> str:
+        lines = [f"Robust certificate: {self.name}"]
+        if self.refused:
+            lines.append(f"  not certified: {self.refused}")
+        elif self.theorem:
+            lines.append("  theorem: " + self.theorem["statement"])
+        worst = "-" if self.worst is None else (
+            "inf" if math.isinf(self.worst.value) else f"{self.worst.value:.6g} s")
+        cert = "-" if self.certified_margin is None else f"{self.certified_margin:.6g} s"
+        ratio = "-" if self.gap is None else f"{self.gap:.3f}"
+        lines.append(f"  {'certified tau_max':>18} {'worst found':>12} {'ratio':>6} "
+                     f"{'vertices':>8} {'time':>7}")
+        lines.append(f"  {cert:>18} {worst:>12} {ratio:>6} {self.vertices:>8} "
+                     f"{self.seconds:>6.1f}s")
+        lines.append("  the file's box: " + ("certified" if self.box_certified
+                                             else "NOT certified"))
+        return "\n".join(lines)
+
+    def to_json(self) -> dict:
+        return {"name": self.name, "box_certified": self.box_certified,
+                "status": "certified" if self.box_certified else "not certified",
+                "factor": None if self.factor is None else str(self.factor),
+                "bounds": [{"label": lab, "max": h} for lab, h in self.bounds],
+                "certified_margin": self.certified_margin, "gap": self.gap,
+                "worst": None if self.worst is None else self.worst.to_json(),
+                "vertices": self.vertices, "seconds": self.seconds, "solves": self.solves,
+                "refused": self.refused,
+                "theorem": None if self.theorem is None else self.theorem["statement"]}
+
+
+def robust_system(u) -> RobustSystem:
+    """The kernel's exact model of ``u`` (`NotCertifiable` when a parameter enters
+    non-affinely or a coefficient is irrational)."""
+    params = u.uncertainty.matrix_parameters
+    dep = u.dependence
+    if not dep.multi_affine:
+        raise NotCertifiable("A or B_k is not affine in " + ", ".join(
+            n for n, ok in dep.affine.items() if not ok) + " (a parameter enters squared or "
+            "worse): the vertices would not prove the box")
+    symbols = [p.symbol for p in params]
+    n = u.n_states
+    mats = [_monomials(M, symbols, n) for M in u.matrices]
+    c = tuple(Fraction(int(hi.p), int(hi.q)) for _, hi in u.delay_bounds)
+    labels = tuple(_label(u, k) for k in range(len(c)))
+    return RobustSystem(n, tuple(p.name for p in params),
+                        tuple(Fraction(int(p.lo.p), int(p.lo.q)) for p in params),
+                        tuple(Fraction(int(p.hi.p), int(p.hi.q)) for p in params),
+                        mats[0], tuple(mats[1:]), c, labels)
+
+
+def _label(u, k: int) -> str:
+    name = u.delay_names[k]
+    if name is not None:
+        return u.uncertainty.by_name(name).label
+    return f"tau_{k + 1} (known, {u.symbolic.terms[k].delay.label()} s)"
+
+
+def _monomials(M, symbols, n) -> tuple:
+    """[(names, Fraction matrix)] of a sympy matrix multi-affine in ``symbols``."""
+    out: dict[tuple, np.ndarray] = {}
+    for i in range(n):
+        for j in range(n):
+            v = sp.expand(M[i, j])
+            if v == 0:
+                continue
+            poly = sp.Poly(v, *symbols) if symbols else None
+            terms = poly.terms() if poly is not None else [((), v)]
+            for powers, coeff in terms:
+                if any(p > 1 for p in powers):
+                    raise NotCertifiable(f"entry [{i}][{j}] is not affine in each parameter")
+                if not coeff.is_Rational:
+                    raise NotCertifiable(f"entry [{i}][{j}] has an irrational coefficient "
+                                         f"({coeff}): the kernel proves rational models")
+                key = tuple(s.name for s, p in zip(symbols, powers) if p)
+                if key not in out:
+                    out[key] = np.full((n, n), Fraction(0), dtype=object)
+                out[key][i, j] += Fraction(int(coeff.p), int(coeff.q))
+    return tuple(out.items())
+
+
+def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str) -> dict:
+    def rows(M):
+        return [[str(v) for v in row] for row in M]
+    return {
+        "format": robust_format, "name": name,
+        "box": [{"name": nm, "lo": str(a), "hi": str(b)}
+                for nm, a, b in zip(system.names, system.lo, system.hi)],
+        "delays": [{"label": lab, "bound": str(c)} for lab, c in zip(system.labels, system.c)],
+        "model": {"n": system.n,
+                  "A": [{"monomial": list(m), "matrix": rows(C)} for m, C in system.A],
+                  "B": [[{"monomial": list(m), "matrix": rows(C)} for m, C in b]
+                        for b in system.B]},
+        "factor": str(r),
+        "decision": {k: np.asarray(v, dtype=float).tolist() for k, v in values.items()}}
+
+
+def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
+                   ) -> RobustReport:
+    """The largest certified factor r of the file's delay bounds over its whole box, the
+    certificate there (proven by the kernel before it is returned) and the comparison with
+    ``worst`` (a `WorstCase` margin, or None)."""
+    t0 = time.perf_counter()
+    vertices = 2 ** len(u.uncertainty.matrix_parameters)
+    if not u.symbolic.terms:
+        return _refused(u, "the system has no delayed term", worst, vertices, t0)
+    try:
+        system = robust_system(u)
+    except NotCertifiable as err:
+        return _refused(u, str(err), worst, vertices, t0)
+    nominal = u.at({})
+    S = nominal.A + sum(t.B for t in nominal.terms)
+    sv = np.linalg.svd(S, compute_uv=False)
+    if sv.min() <= 1e-9 * max(1.0, sv.max()):
+        return _refused(u, "a zero characteristic root for every delay (a consensus mode: "
+                        "no agent pinned, or A + sum B_k singular); the robust functional "
+                        "proves asymptotic stability of every point, which such a system "
+                        "lacks", worst, vertices, t0)
+    certifier = Certifier(system, robust_program, npoints=1, solver=solver)
+    c_max = max(system.c)
+    if c_max == 0:
+        return _refused(u, "every delay bound is 0", worst, vertices, t0)
+    hi = R_MAX
+    if worst is not None and math.isfinite(worst.value):
+        hi = min(R_MAX, worst.value / float(c_max))     # nothing is certified beyond it
+    best = largest(lambda r: certifier.attempt([Fraction(r)]), max(hi, 1e-6), rtol=rtol,
+                   open_top=worst is not None and math.isfinite(worst.value))
+    if best is None or not best.verified:
+        return RobustReport(u.name, None, False, (), None, None, worst, vertices,
+                            time.perf_counter() - t0, "the vertex LMIs are infeasible or "
+                            "not proven at every factor tried", certifier.solves)
+    r = best.points[0]
+    cert = _certificate(system, r, best.values, u.name)
+    checked = robust_check(cert)                     # the kernel's own reading and proof
+    if not checked.verified:
+        return RobustReport(u.name, None, False, (), None, None, worst, vertices,
+                            time.perf_counter() - t0, "the kernel did not prove the "
+                            "certificate (" + ", ".join(checked.failed[:3]) + ")",
+                            certifier.solves)
+    bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
+    return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst, vertices,
+                        time.perf_counter() - t0, None, certifier.solves)
+
+
+def _refused(u, reason, worst, vertices, t0) -> RobustReport:
+    return RobustReport(u.name, None, False, (), None, None, worst, vertices,
+                        time.perf_counter() - t0, reason)
