@@ -56,6 +56,10 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--tau-max", type=number(above=0, high=limits.MAX_TAU_MAX), metavar="T",
                    help="largest delay searched when the margin is infinite [s]")
     p.add_argument("--out", metavar="CERT.json", help="write the certificates")
+    p.add_argument("--robust", action="store_true",
+                   help="one functional for the file's whole uncertainty box (delay ranges, "
+                        "weight intervals, measurement errors; the default for a file that "
+                        "states them), proven at its vertices, beside the worst case found")
     p.add_argument("--no-structure", action="store_true",
                    help="solve the system whole (no block-by-block solve of a system that "
                         "decomposes; the certificates are of the whole system either way)")
@@ -112,6 +116,24 @@ def run(args) -> int:
         from ..spec.network_file import largest_delay, with_values
         return _certify_switching(spec, args,
                                   largest_delay(with_values(spec, values(args.set))))
+    if args.robust or getattr(spec, "uncertainty", None):
+        from ..errors import SpecError
+        from ..lmi.robust import certify_file, write_certificate
+        for flag in ("method", "order", "kind", "rate", "decay", "l2", "sparsity"):
+            if getattr(args, flag) is not None:
+                raise SpecError("a robust certificate is one functional over the box "
+                                "(Jensen, one block per delay): no other claim or criterion",
+                                key="--" + flag)
+        from ..spec.network_file import with_values
+        result = certify_file(with_values(spec, values(args.set)), solver=args.solver)
+        emit(result, args)
+        if args.out and is_text(args):
+            print(f"Certificate written to {args.out} (re-check: delaystab verify {args.out})."
+                  if write_certificate(result, args.out) else
+                  f"Nothing is certified: no certificate written to {args.out}.")
+        elif args.out:
+            write_certificate(result, args.out)
+        return EXIT_OK if result.ok else EXIT_NEGATIVE
     spec, symbolic, dde = load_numeric(args, spec)
     methods = None if args.method is None else [_method(args)]
     kinds = None if args.kind is None else (args.kind,)

@@ -52,6 +52,11 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--prove", action="store_true",
                    help="also prove the stability set (a crossing-set certificate checked by "
                         "the kernel: every window's ends enclosed, the digits proven)")
+    p.add_argument("--worst", action="store_true",
+                   help="search the file's uncertainty box (delay ranges, weight intervals, "
+                        "measurement errors) for its least stable point: the largest "
+                        "spectral abscissa and the smallest delay margin found, each point "
+                        "computed exactly (exit 1 when a point is unstable)")
     p.add_argument("--table", choices=("crossings", "windows", "roots"),
                    help="the table of --format csv, latex or markdown: the imaginary-axis "
                         "crossings (default), the stability windows of the delay, or the "
@@ -71,6 +76,13 @@ def run(args) -> int:
     if args.sparse:
         refuse_table(args, "exact --sparse has none")
     spec = load(args)
+    if args.worst:                  # the uncertainty box's least stable point
+        from ..exact_analysis.worst_case import worst_case
+        from ..spec.network_file import with_values
+        refuse_table(args, "exact --worst has none")
+        result = worst_case(with_values(spec, values(args.set)), tau_max=args.tau_max)
+        emit(result, args)
+        return EXIT_OK if result.ok else EXIT_NEGATIVE
     if isinstance(spec, SwitchingNetwork):
         refuse_table(args, "a switching file's analysis (each mode alone) has none")
         return _switching(args, spec)

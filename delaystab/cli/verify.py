@@ -41,7 +41,12 @@ def run(args) -> int:
     malformed. The verdict printed is the theorem the trusted kernel derives, never a stored
     text."""
     from ..certificates.bundle import verify
+    from ..lmi.robust import is_robust_file, verify_robust
 
+    if is_robust_file(args.file):               # one functional over a box (certify --robust)
+        result = verify_robust(args.file, args.model, values=values(args.set))
+        emit(result, args, verbose=args.verbose)
+        return EXIT_OK if result.ok else EXIT_NEGATIVE
     result = verify(args.file, args.model, values=values(args.set) if args.model else None,
                     tau=args.tau)
     emit(result, args, verbose=args.verbose)

@@ -31,6 +31,7 @@ import numpy as np
 
 from ..model.dde import DelayTerm, LinearDDE
 from ..model.delay import Delay
+from ..symbolic.uncertain import derive_uncertain
 from .analysis import stability_set
 from .spectrum import spectral_abscissa
 
@@ -205,3 +206,40 @@ def _compass(f, x: np.ndarray, step: float = 0.25) -> np.ndarray:
         if not moved:
             step /= 2
     return x
+
+
+@dataclass(frozen=True)
+class WorstCases:
+    """What ``delaystab exact FILE --worst`` prints: the largest abscissa over the file's
+    box (at its delays) and the smallest delay margin over its parameters and delay rays."""
+
+    name: str
+    box: str
+    abscissa: WorstCase
+    margin: WorstCase
+
+    @property
+    def ok(self) -> bool:
+        """No point of the box found unstable (a search, not a proof)."""
+        return not self.abscissa.unstable
+
+    @property
+    def status(self) -> str:
+        return "unstable point found" if self.abscissa.unstable else "no unstable point found"
+
+    def to_text(self) -> str:
+        verdict = ("UNSTABLE at a point of the box" if self.abscissa.unstable else
+                   "no unstable point found (a search, not a proof: see certify --robust)")
+        return "\n".join([f"Worst case over the box: {self.name}", f"  box: {self.box}",
+                          self.abscissa.to_text(), self.margin.to_text(), f"  {verdict}"])
+
+    def to_json(self) -> dict:
+        return {"name": self.name, "box": self.box, "ok": self.ok, "status": self.status,
+                "abscissa": self.abscissa.to_json(), "margin": self.margin.to_json()}
+
+
+def worst_case(spec, *, seed: int = 0, tau_max: float | None = None) -> WorstCases:
+    """Both searches on a spec whose file states uncertainty (`SpecError` when it does not)."""
+    u = derive_uncertain(spec)
+    return WorstCases(u.name, u.uncertainty.statement(), worst_abscissa(u, seed=seed),
+                      worst_margin(u, seed=seed, tau_max=tau_max))

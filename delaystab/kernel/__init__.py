@@ -56,6 +56,7 @@ from .ops import PRECISION, BallOps, ball
 from .program import (Block, Program, Term, Var, check_blocks, evaluate_blocks, proof_ops,
                       role_points)
 from .robust import FORMAT as robust_format, RobustSystem, check as robust_check
+from .robust import read as robust_read
 from .robust import program as robust_program
 from .switching import program as switched_program, systems as mode_systems
 from .system import (CertSystem, consensus_basis, fmpq_of, fractions_from_fmpq, full, in_span,
@@ -64,7 +65,8 @@ from .time_varying import program as time_varying_program
 
 #: the checking side: a certificate read, its theorem derived and proven
 CHECKING = ("FORMAT", "FormatError", "Model", "Result", "certificates", "check",
-            "first_difference", "read", "theorem", "robust_check", "robust_format")
+            "first_difference", "read", "theorem", "robust_check", "robust_format",
+            "robust_read")
 #: the definitions side: what the solving side builds its programmes and searches from
 DEFINITIONS = (
     "CRITERIA", "CROSSING_SET", "Criterion", "EXPLICIT", "criteria_for", "bessel_legendre_program",

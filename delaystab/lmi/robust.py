@@ -228,3 +228,117 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
 def _refused(u, reason, worst, vertices, t0) -> RobustReport:
     return RobustReport(u.name, None, False, (), None, None, worst, vertices,
                         time.perf_counter() - t0, reason)
+
+
+def certify_file(spec, *, solver: str = "auto") -> RobustReport:
+    """``delaystab certify --robust``: the uncertain error DDE of ``spec`` (a file stating
+    uncertainty; `SpecError` otherwise), the worst case found (its delay margin) and the
+    robust certificate beside it."""
+    from ..exact_analysis.worst_case import worst_margin
+    from ..symbolic.uncertain import derive_uncertain
+    u = derive_uncertain(spec)
+    return certify_robust(u, worst=worst_margin(u), solver=solver)
+
+
+def write_certificate(report: RobustReport, path) -> bool:
+    """Write the report's certificate (JSON) to ``path``; False, writing nothing, when there
+    is none (no file claims what was not proven)."""
+    from ..jsonio import dumps
+    if report.certificate is None:
+        return False
+    with open(path, "w", encoding="utf-8") as out:
+        out.write(dumps(report.certificate) + "\n")
+    return True
+
+
+def is_robust_file(path) -> bool:
+    """Whether ``path`` holds a robust certificate (its ``format``), read strictly; False for
+    anything else (the bundle reader then says what is wrong with it)."""
+    from ..jsonio import load
+    from ..errors import SpecError
+    try:
+        data = load(path, what="a JSON certificate file")
+    except SpecError:
+        return False
+    return isinstance(data, dict) and data.get("format") == robust_format
+
+
+@dataclass(frozen=True)
+class RobustVerification:
+    """``delaystab verify`` of a robust certificate: the kernel's `RobustResult` and, with a
+    model file, whether the certificate is about it (its box, every matrix, delay bounds
+    covering the file's intervals)."""
+
+    file: str
+    result: object
+    about: bool | None
+    mismatch: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.result.verified and self.about is not False
+
+    def to_text(self, verbose: bool = False) -> str:
+        lines = [f"{self.file}: robust certificate " + (
+            "PROVEN" if self.result.verified else "NOT proven (" + ", ".join(
+                self.result.failed[:3]) + ")")]
+        if self.result.verified:
+            lines.append("  theorem: " + self.result.theorem["statement"])
+        if self.about is False:
+            lines.append(f"  NOT about the model file: {self.mismatch}")
+        elif self.about:
+            lines.append("  about the model file: its box, every matrix exactly, its delays")
+        lines.append(f"{int(self.ok)}/1 certificates proven")
+        return "\n".join(lines)
+
+    def to_json(self) -> dict:
+        return {"file": self.file, "ok": self.ok, "verified": self.result.verified,
+                "failed": list(self.result.failed), "about_model": self.about,
+                "mismatch": self.mismatch, "theorem": self.result.theorem}
+
+
+def verify_robust(path, model=None, *, values: dict | None = None) -> RobustVerification:
+    """Re-check a robust certificate with the kernel alone; with ``model`` (a file) require
+    it to be that file's: the same box, the same monomial model exactly, and each delay bound
+    r c_k at least the upper end of the file's interval."""
+    from ..errors import SpecError
+    from ..jsonio import load
+    from ..kernel import FormatError
+    data = load(path, what="a JSON certificate file")
+    try:
+        result = robust_check(data)
+    except FormatError as err:
+        raise SpecError(str(err), file=str(path)) from None
+    if model is None:
+        return RobustVerification(str(path), result, None)
+    from ..spec.network_file import load as load_spec, with_values
+    from ..symbolic.uncertain import derive_uncertain
+    try:
+        system = robust_system(derive_uncertain(with_values(load_spec(model), values or {})))
+    except NotCertifiable as err:
+        return RobustVerification(str(path), result, False, str(err))
+    from ..kernel import robust_read
+    stated, r, _ = robust_read(data)
+    mismatch = _difference(system, stated, r)
+    return RobustVerification(str(path), result, mismatch is None, mismatch)
+
+
+def _difference(file: RobustSystem, cert: RobustSystem, r: Fraction) -> str | None:
+    """Where the certificate's model differs from the file's (None: it is the file's)."""
+    if (file.names, file.lo, file.hi) != (cert.names, cert.lo, cert.hi):
+        return "the box differs"
+    if file.n != cert.n or len(file.B) != len(cert.B):
+        return "the system's size or delayed terms differ"
+
+    def same(a, b):
+        da = {frozenset(m): C for m, C in a}
+        db = {frozenset(m): C for m, C in b}
+        keys = set(da) | set(db)
+        zero = np.full((file.n, file.n), Fraction(0), dtype=object)
+        return all(np.array_equal(da.get(k, zero), db.get(k, zero)) for k in keys)
+    if not same(file.A, cert.A) or not all(same(a, b) for a, b in zip(file.B, cert.B)):
+        return "a matrix of the model differs from the file's"
+    for label, c_file, c_cert in zip(file.labels, file.c, cert.c):
+        if r * c_cert < c_file:
+            return f"{label}: the certificate covers [0, {r * c_cert}] s, the file up to {c_file} s"
+    return None
