@@ -129,7 +129,7 @@ def _has_ranges(coupling) -> bool:
 
 
 def _is_interval(value) -> bool:
-    return isinstance(value, dict) and "range" in value
+    return isinstance(value, dict) and ("range" in value or "nominal" in value)
 
 
 def _edges(r: Reader, coupling, found: list[Parameter]) -> None:
