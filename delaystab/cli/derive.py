@@ -35,7 +35,8 @@ def run(args) -> int:
         from ..symbolic.switching import derive_modes
         dde = derive_modes(spec, values(args.set))
     else:
-        dde = derive(spec, values(args.set))
+        from ..symbolic.uncertain import with_uncertainty
+        dde = with_uncertainty(derive(spec, values(args.set)))   # a box: its section too
     if args.format == "latex":
         print(dde.to_latex())
     else:

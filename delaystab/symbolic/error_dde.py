@@ -231,16 +231,10 @@ class ErrorDDE:
         structure = self.structure(num)
         out["decomposition"] = None if structure is None else structure.to_json()
         out["notes"] = self.notes()
-        if getattr(self.spec, "uncertainty", None):       # the file states a box
-            from .uncertain import derive_uncertain
-            out["uncertainty"] = derive_uncertain(self.spec).to_json()
         return jsonable(out)
 
     def to_text(self) -> str:
         from .display import text
-        if getattr(self.spec, "uncertainty", None):       # the file states a box
-            from .uncertain import derive_uncertain
-            return text(self) + "\n\n" + derive_uncertain(self.spec).to_text()
         return text(self)
 
     def to_latex(self) -> str:

@@ -197,6 +197,33 @@ class UncertainDDE:
         }
 
 
+@dataclass(frozen=True, eq=False)
+class WithUncertainty:
+    """What ``delaystab derive`` prints for a file stating uncertainty: the nominal
+    derivation (`ErrorDDE`) and, after it, the uncertain error DDE's section (text), or its
+    JSON under the key ``uncertainty``."""
+
+    dde: error_dde.ErrorDDE
+    uncertain: UncertainDDE
+
+    def to_text(self) -> str:
+        return self.dde.to_text() + "\n\n" + self.uncertain.to_text()
+
+    def to_json(self) -> dict:
+        return {**self.dde.to_json(), "uncertainty": self.uncertain.to_json()}
+
+    def to_latex(self) -> str:
+        return self.dde.to_latex()
+
+
+def with_uncertainty(dde):
+    """``dde`` with its file's uncertain error DDE beside it (`WithUncertainty`), or ``dde``
+    itself when the file states no uncertainty."""
+    if not getattr(dde.spec, "uncertainty", None):
+        return dde
+    return WithUncertainty(dde, derive_uncertain(dde.spec))
+
+
 def derive_uncertain(spec: Network | RawSystem) -> UncertainDDE:
     """The uncertain error DDE of a spec whose file states uncertainty (`SpecError` when it
     has none, or has parameters without values)."""

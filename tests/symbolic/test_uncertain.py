@@ -11,7 +11,7 @@ import sympy as sp
 from delaystab.errors import SpecError
 from delaystab.spec.network_file import load, loads
 from delaystab.symbolic.error_dde import derive
-from delaystab.symbolic.uncertain import UncertainDDE, derive_uncertain
+from delaystab.symbolic.uncertain import UncertainDDE, derive_uncertain, with_uncertainty
 
 from conftest import DATA
 
@@ -83,14 +83,14 @@ def test_a_squared_parameter_is_found_not_affine():
 
 def test_derive_shows_the_section_in_text_and_json():
     spec = load(DATA / "robust" / "pinned_weights.yaml")
-    dde = derive(spec)
+    dde = with_uncertainty(derive(spec))
     assert "Uncertain error DDE" in dde.to_text() and "multi-affine" in dde.to_text()
     section = dde.to_json()["uncertainty"]
     assert {p["name"] for p in section["parameters"]} == {
         "tau[a-b]", "w[a-b]", "tau[b-c]", "k[a]", "delta[b]"}
     assert section["dependence"]["multi_affine"] is True
-    assert "uncertainty" not in derive(load(DATA.parent.parent / "examples" /
-                                            "paper_three_arms.yaml")).to_json()
+    plain = derive(load(DATA.parent.parent / "examples" / "paper_three_arms.yaml"))
+    assert with_uncertainty(plain) is plain
 
 
 def test_no_uncertainty_is_a_located_error():
