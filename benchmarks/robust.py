@@ -1,0 +1,67 @@
+"""Robust margins: per system, the certified robust bound of the largest delay (one Jensen
+functional over the box's vertices, `delaystab.lmi.robust`), the worst case found (the
+smallest exact delay margin over the box, `delaystab.exact_analysis.worst_case`), their
+ratio, the vertex count and the times.
+
+    python benchmarks/robust.py [--quick]
+
+Systems: the scalar closed forms x' = -a x + b x(t - tau), b in an interval (exact robust
+margin arccos(-a/c)/sqrt(c^2 - a^2) at the largest |b| = c), the files of tests/data/robust/,
+and the seed's three arms with independent link delays in [0, 0.4] s and +-20 % measurement
+gain on every agent (tests/data/robust/seed_measurement.yaml).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from delaystab.exact_analysis.worst_case import worst_margin  # noqa: E402
+from delaystab.lmi.robust import certify_robust  # noqa: E402
+from delaystab.spec.network_file import load, loads  # noqa: E402
+from delaystab.symbolic.uncertain import derive_uncertain  # noqa: E402
+
+SCALAR = "system:\n  A: [[{a}]]\n  delays:\n    - {{B: [[{{range: [{lo}, {hi}]}}]], tau: [0, 1]}}\n"
+CASES = [("scalar a=1, b in [-3, -1.2]", SCALAR.format(a=-1, lo=-3, hi=-1.2), 1, 3),
+         ("scalar a=0, b in [-1.5, -0.5]", SCALAR.format(a=0, lo=-1.5, hi=-0.5), 0, 1.5),
+         ("scalar a=2, b in [-1, 1.5]", SCALAR.format(a=-2, lo=-1, hi=1.5), None, None)]
+FILES = ["pinned_self_delayed", "pinned_weights", "seed_measurement"]
+
+
+def row(name, u, exact=None, starts=16):
+    t0 = time.perf_counter()
+    worst = worst_margin(u, starts=starts)
+    t_worst = time.perf_counter() - t0
+    report = certify_robust(u, worst=worst)
+    cert = report.certified_margin
+    fmt = (lambda x: "-" if x is None else "inf" if math.isinf(x) else f"{x:.6g}")
+    ratio = "-" if report.gap is None else f"{report.gap:.3f}"
+    note = report.refused or ("box certified" if report.box_certified else "box not certified")
+    print(f"| {name} | {fmt(cert)} | {fmt(worst.value)} | {fmt(exact)} | {ratio} | "
+          f"{report.vertices} | {t_worst:.1f} | {report.seconds:.1f} | {note[:60]} |")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="4 random starts instead of 16")
+    args = ap.parse_args()
+    starts = 4 if args.quick else 16
+    print("| system | certified tau_max [s] | worst found [s] | exact [s] | ratio | vertices "
+          "| worst-case time [s] | certify time [s] | |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
+    for name, text, a, c in CASES:
+        exact = None if a is None else math.acos(-a / c) / math.sqrt(c * c - a * a)
+        row(name, derive_uncertain(loads(text, file=name)), exact, starts)
+    for name in FILES:
+        row(name, derive_uncertain(load(ROOT / "tests" / "data" / "robust" / f"{name}.yaml")),
+            None, starts)
+
+
+if __name__ == "__main__":
+    main()
