@@ -39,6 +39,21 @@ box is at a vertex: Phi < 0 at the 2^m vertices gives Phi < 0 on the whole box.
 `program` builds these blocks (one "vertex j" block per vertex, and P, S_k, R_k > 0) in an
 arithmetic backend, for the solver (floats) and the proof (balls); `check` reads a robust
 certificate strictly, proves every block and states the theorem.
+
+The second functional (``"functional": "measurement-lasalle"``): measurement gain errors on
+a network with a consensus mode. When every matrix is M(theta) = M_0 Delta(theta),
+Delta = I + sum_i theta_i E_i with E_i disjoint diagonal 0/1 masks (agent i's states: its
+positions read as (1 + delta_i) q_i) and every lo_i > -1 (Delta > 0), the kernel checks that
+form exactly on the stated monomials (the constant one M_0, one monomial theta_i with
+coefficient M_0 E_i, no other) and proves the nominal explicit certificate of
+`delaystab.kernel.consensus` for (A_0, B_k0, D_k). Then for each theta in the box, y =
+Delta x gives y' = Delta (A_0 y + sum_k B_k0 y(t - tau_k)) (Delta constant), and the
+parameter-dependent functional V = y^T Delta^-1 y + sum_k int_{t-tau_k}^t y^T D_k y has
+V' = xi^T M_0 xi <= 0 with M_0 the nominal matrix of `consensus` (y^T Delta^-1 Delta = y^T):
+the checks (a)-(c) there, read in y, give by the Krasovskii–LaSalle principle that every
+solution converges to ker(A_0 + sum B_k0) in y, i.e. to the consensus subspace
+ker(A(theta) + sum B_k(theta)) in x, for every set of constant delays tau_k >= 0 and every
+theta in the box (asymptotically stable when that subspace is {0}).
 """
 
 from __future__ import annotations
@@ -50,6 +65,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from .consensus import check as consensus_checks
 from .model import FormatError, matrix, rational
 from .program import Block, Program, Term, Var, check_blocks, evaluate_blocks, proof_ops
 
@@ -147,15 +163,75 @@ class RobustResult:
         return self.verified
 
 
+#: the functionals a robust certificate may state
+FUNCTIONALS = ("jensen-vertices", "measurement-lasalle")
+
+
 def read(data) -> tuple[RobustSystem, Fraction, dict]:
     """(the system, the factor r, the decision matrices) of a robust certificate, read
-    strictly (`FormatError` naming the JSON path on anything malformed)."""
+    strictly (`FormatError` naming the JSON path on anything malformed). For the
+    ``measurement-lasalle`` functional r is None and the decision holds ``masks`` (one list
+    of state indices per parameter) and ``D`` (the exact matrices D_k)."""
     if not isinstance(data, dict):
         raise FormatError("robust certificate: expected an object")
-    allowed = {"format", "box", "delays", "model", "factor", "decision", "name"}
+    if data.get("functional", "jensen-vertices") not in FUNCTIONALS:
+        raise FormatError("functional: expected one of " + ", ".join(FUNCTIONALS))
+    if data.get("functional") == "measurement-lasalle":
+        return _read_lasalle(data)
+    allowed = {"format", "box", "delays", "model", "factor", "decision", "name", "functional"}
     for key in data:
         if key not in allowed:
             raise FormatError(f"robust certificate: unknown key {str(key)[:60]!r}")
+    system = _system(data)
+    r = rational(data.get("factor"), "factor")
+    if r <= 0:
+        raise FormatError("factor: must be positive")
+    n, B = system.n, system.B
+    decision = data.get("decision")
+    expected = ["P"] + [f"S{k}" for k in range(len(B))] + [f"R{k}" for k in range(len(B))]
+    _keys(decision, "decision", tuple(expected))
+    values = {}
+    for name in expected:
+        M = decision[name]
+        if not isinstance(M, list) or len(M) != n or not all(
+                isinstance(row, list) and len(row) == n and all(
+                    isinstance(v, float) and np.isfinite(v) for v in row) for row in M):
+            raise FormatError(f"decision.{name}: expected a {n}x{n} matrix of finite floats")
+        values[name] = np.array(M, dtype=float)
+    return system, r, values
+
+
+def _read_lasalle(data):
+    allowed = {"format", "box", "delays", "model", "decision", "name", "functional"}
+    for key in data:
+        if key not in allowed:
+            raise FormatError(f"robust certificate: unknown key {str(key)[:60]!r}")
+    system = _system(data)
+    n = system.n
+    decision = data.get("decision")
+    _keys(decision, "decision", ("masks", "D"))
+    masks = _list(decision["masks"], "decision.masks", MAX_PARAMETERS)
+    if len(masks) != len(system.names):
+        raise FormatError("decision.masks: expected one list of states per box parameter")
+    used: set = set()
+    out = []
+    for i, mask in enumerate(masks):
+        where = f"decision.masks[{i}]"
+        if not isinstance(mask, list) or not mask or not all(
+                isinstance(j, int) and not isinstance(j, bool) and 0 <= j < n for j in mask):
+            raise FormatError(f"{where}: expected a non-empty list of state indices")
+        if len(set(mask)) != len(mask) or used & set(mask):
+            raise FormatError(f"{where}: the masks must be disjoint")
+        used |= set(mask)
+        out.append(tuple(mask))
+    Ds = _list(decision["D"], "decision.D", MAX_DELAYS)
+    if len(Ds) != len(system.B):
+        raise FormatError("decision.D: expected one matrix per delayed term")
+    D = [matrix(M, f"decision.D[{k}]", (n, n)) for k, M in enumerate(Ds)]
+    return system, None, {"masks": tuple(out), "D": D}
+
+
+def _system(data) -> RobustSystem:
     if data.get("format") != FORMAT:
         raise FormatError(f"format: expected {FORMAT!r}")
     box = _list(data.get("box"), "box", MAX_PARAMETERS)
@@ -195,28 +271,19 @@ def read(data) -> tuple[RobustSystem, Fraction, dict]:
             raise FormatError(f"delays[{k}].bound: must be >= 0")
         c.append(bound)
         labels.append(label)
-    r = rational(data.get("factor"), "factor")
-    if r <= 0:
-        raise FormatError("factor: must be positive")
-    system = RobustSystem(n, tuple(names), tuple(lo), tuple(hi), A, B, tuple(c), tuple(labels))
-    decision = data.get("decision")
-    expected = ["P"] + [f"S{k}" for k in range(len(B))] + [f"R{k}" for k in range(len(B))]
-    _keys(decision, "decision", tuple(expected))
-    values = {}
-    for name in expected:
-        M = decision[name]
-        if not isinstance(M, list) or len(M) != n or not all(
-                isinstance(row, list) and len(row) == n and all(
-                    isinstance(v, float) and np.isfinite(v) for v in row) for row in M):
-            raise FormatError(f"decision.{name}: expected a {n}x{n} matrix of finite floats")
-        values[name] = np.array(M, dtype=float)
-    return system, r, values
+    return RobustSystem(n, tuple(names), tuple(lo), tuple(hi), A, B, tuple(c), tuple(labels))
 
 
 def check(data) -> RobustResult:
     """Prove a robust certificate: every vertex block and P, S_k, R_k > 0, in balls (or
-    rigorous float intervals for large blocks), and state the theorem."""
+    rigorous float intervals for large blocks), and state the theorem; or, for the
+    ``measurement-lasalle`` functional, the form M_0 Delta(theta) and the nominal explicit
+    certificate, exactly (module docstring)."""
     system, r, values = read(data)
+    if r is None:
+        results = lasalle_checks(system, values["masks"], values["D"])
+        failed = tuple(name for name, ok in results if not ok)
+        return RobustResult(not failed, lasalle_theorem(system), failed, len(results))
     prog, ops = proof_ops(program, system)
     try:
         results = check_blocks(evaluate_blocks(prog, values, [r], ops), ops)
@@ -296,3 +363,46 @@ def _monomials(value, where, n, names) -> tuple:
         M = matrix(item["matrix"], at + ".matrix", (n, n))
         out.append((tuple(mono), M))
     return tuple(out)
+
+
+def lasalle_checks(system: RobustSystem, masks, Ds) -> list[tuple[str, bool]]:
+    """The exact checks of the ``measurement-lasalle`` functional: every lo_i > -1, every
+    matrix exactly M_0 (I + sum_i theta_i E_i) on its monomials, and the nominal explicit
+    certificate (`delaystab.kernel.consensus.check`) of (A_0, B_k0, D_k)."""
+    n = system.n
+    out = [("every 1 + theta_i > 0 on the box", all(lo > -1 for lo in system.lo))]
+
+    def form(monomials) -> tuple[bool, np.ndarray]:
+        terms = {m: C for m, C in monomials}
+        zero = np.full((n, n), Fraction(0), dtype=object)
+        M0 = terms.get((), zero)
+        if any(len(m) > 1 for m in terms) or set(terms) - {()} - {(x,) for x in system.names}:
+            return False, M0
+        for name, mask in zip(system.names, masks):
+            E = np.full((n, n), Fraction(0), dtype=object)
+            for j in mask:
+                E[j, j] = Fraction(1)
+            if not np.array_equal(terms.get((name,), zero), M0.dot(E)):
+                return False, M0
+        return True, M0
+    okA, A0 = form(system.A)
+    forms = [form(b) for b in system.B]
+    out.append(("A(theta) = A_0 Delta(theta) and B_k(theta) = B_k0 Delta(theta) exactly",
+                okA and all(ok for ok, _ in forms)))
+    out += consensus_checks(A0, [B0 for _, B0 in forms], Ds)
+    return out
+
+
+def lasalle_theorem(system: RobustSystem) -> dict:
+    """What a proven ``measurement-lasalle`` certificate states."""
+    box = [(name, lo, hi) for name, lo, hi in zip(system.names, system.lo, system.hi)]
+    text = ("every solution converges to the consensus subspace ker(A + sum B_k) (asymptotic "
+            "stability when it is {0}) for every set of constant delays " + ", ".join(
+                system.labels) + " >= 0 (independently) and every " + ", ".join(
+                f"{name} in [{_num(a)}, {_num(b)}]" for name, a, b in box)
+            + ": the explicit Lyapunov-Krasovskii certificate of the nominal system in the "
+            "coordinates y = Delta(theta) x, V = y^T Delta^-1 y + sum_k int y^T D_k y, and "
+            "the Krasovskii-LaSalle invariance principle")
+    return {"statement": text, "delays": [{"label": lab, "max": None} for lab in system.labels],
+            "box": [{"name": n, "lo": str(a), "hi": str(b)} for n, a, b in box],
+            "vertices": None}

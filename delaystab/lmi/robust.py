@@ -71,14 +71,18 @@ class RobustReport:
     @property
     def certified_margin(self) -> float | None:
         """The certified robust bound of the largest delay [s]."""
-        return max((h for _, h in self.bounds), default=None) if self.factor else None
+        return max((h for _, h in self.bounds), default=None)
 
     @property
     def gap(self) -> float | None:
         """certified / worst found (1 is the best: no gap), None when either is missing."""
         w = None if self.worst is None else self.worst.value
         c = self.certified_margin
-        if c is None or w is None or not math.isfinite(w):
+        if c is None or w is None:
+            return None
+        if math.isinf(c):
+            return 1.0                  # every delay certified: nothing above it to find
+        if not math.isfinite(w):
             return None                 # no finite worst case: certified up to the factor searched
         return c / w
 
@@ -90,7 +94,8 @@ class RobustReport:
             lines.append("  theorem: " + self.theorem["statement"])
         worst = "-" if self.worst is None else (
             "inf" if math.isinf(self.worst.value) else f"{self.worst.value:.6g} s")
-        cert = "-" if self.certified_margin is None else f"{self.certified_margin:.6g} s"
+        cert = "-" if self.certified_margin is None else "every delay" if math.isinf(
+            self.certified_margin) else f"{self.certified_margin:.6g} s"
         ratio = "-" if self.gap is None else f"{self.gap:.3f}"
         lines.append(f"  {'certified tau_max':>18} {'worst found':>12} {'ratio':>6} "
                      f"{'vertices':>8} {'time':>7}")
@@ -104,8 +109,10 @@ class RobustReport:
         return {"name": self.name, "box_certified": self.box_certified,
                 "status": "certified" if self.box_certified else "not certified",
                 "factor": None if self.factor is None else str(self.factor),
-                "bounds": [{"label": lab, "max": h} for lab, h in self.bounds],
-                "certified_margin": self.certified_margin, "gap": self.gap,
+                "bounds": [{"label": lab, "max": None if math.isinf(h) else h}
+                           for lab, h in self.bounds],
+                "certified_margin": None if self.certified_margin is None or math.isinf(
+                    self.certified_margin) else self.certified_margin, "gap": self.gap,
                 "worst": None if self.worst is None else self.worst.to_json(),
                 "vertices": self.vertices, "seconds": self.seconds, "solves": self.solves,
                 "refused": self.refused,
@@ -174,7 +181,7 @@ def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str) -> 
                   "A": [{"monomial": list(m), "matrix": rows(C)} for m, C in system.A],
                   "B": [[{"monomial": list(m), "matrix": rows(C)} for m, C in b]
                         for b in system.B]},
-        "factor": str(r),
+        "factor": None if r is None else str(r),
         "decision": {k: np.asarray(v, dtype=float).tolist() for k, v in values.items()}}
 
 
@@ -195,10 +202,19 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
     S = nominal.A + sum(t.B for t in nominal.terms)
     sv = np.linalg.svd(S, compute_uv=False)
     if sv.min() <= 1e-9 * max(1.0, sv.max()):
-        return _refused(u, "a zero characteristic root for every delay (a consensus mode: "
-                        "no agent pinned, or A + sum B_k singular); the robust functional "
-                        "proves asymptotic stability of every point, which such a system "
-                        "lacks", worst, vertices, t0)
+        cert, reason = _lasalle(u, system)
+        if cert is None:
+            return _refused(u, "a zero characteristic root for every delay (a consensus mode: "
+                            "no agent pinned, or A + sum B_k singular) and " + reason,
+                            worst, vertices, t0)
+        checked = robust_check(cert)                 # the kernel's own reading and proof
+        if not checked.verified:
+            return _refused(u, "a consensus mode, and the kernel did not prove the explicit "
+                            "certificate (" + ", ".join(checked.failed[:3]) + ")", worst,
+                            vertices, t0)
+        bounds = tuple((lab, math.inf) for lab in system.labels)
+        return RobustReport(u.name, None, True, bounds, cert, checked.theorem, worst,
+                            vertices, time.perf_counter() - t0, None, 0)
     certifier = Certifier(system, robust_program, npoints=1, solver=solver)
     c_max = max(system.c)
     if c_max == 0:
@@ -223,6 +239,36 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
     bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
     return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst, vertices,
                         time.perf_counter() - t0, None, certifier.solves)
+
+
+def _lasalle(u, system: RobustSystem):
+    """(the ``measurement-lasalle`` certificate, None) for a cross-coupled network whose
+    only matrix parameters are measurement gain errors, or (None, why not): the explicit
+    certificate of the nominal system, D_k the block row sums of B_k0 (each agent's degree
+    in the links of delay k), in the coordinates y = Delta x (`delaystab.kernel.robust`)."""
+    spec = u.symbolic.spec
+    params = u.uncertainty.matrix_parameters
+    if getattr(spec, "scheme", None) != "cross-coupled" or \
+            any(p.kind != "measurement" for p in params):
+        return None, ("the robust consensus certificate covers measurement gain errors on a "
+                      "cross-coupled network only (pin an agent for the vertex functional)")
+    n = spec.dof
+    masks = [[spec.index(p.name[len("delta["):-1]) * n + k for k in range(n)] for p in params]
+    Ds = []
+    for b in system.B:
+        B0 = dict(b).get((), np.full((system.n, system.n), Fraction(0), dtype=object))
+        D = np.full(B0.shape, Fraction(0), dtype=object)
+        for i in range(system.n // n):
+            rows = slice(i * n, (i + 1) * n)
+            D[rows, rows] = sum((B0[rows, j * n:(j + 1) * n] for j in range(system.n // n)),
+                                np.full((n, n), Fraction(0), dtype=object))
+        Ds.append(D)
+    cert = _certificate(system, None, {}, u.name)
+    del cert["factor"]
+    cert["functional"] = "measurement-lasalle"
+    cert["decision"] = {"masks": masks, "D": [[[str(v) for v in row] for row in D]
+                                              for D in Ds]}
+    return cert, None
 
 
 def _refused(u, reason, worst, vertices, t0) -> RobustReport:
@@ -339,6 +385,6 @@ def _difference(file: RobustSystem, cert: RobustSystem, r: Fraction) -> str | No
     if not same(file.A, cert.A) or not all(same(a, b) for a, b in zip(file.B, cert.B)):
         return "a matrix of the model differs from the file's"
     for label, c_file, c_cert in zip(file.labels, file.c, cert.c):
-        if r * c_cert < c_file:
+        if r is not None and r * c_cert < c_file:     # r None: every constant delay
             return f"{label}: the certificate covers [0, {r * c_cert}] s, the file up to {c_file} s"
     return None

@@ -26,18 +26,30 @@ from conftest import DATA
 def honest():
     """The certificates of a 1-state and a 3-state box (2 and 16 vertices)."""
     out = {}
-    for name in ("scalar_interval", "pinned_self_delayed"):
+    for name in ("scalar_interval", "pinned_self_delayed", "seed_measurement"):
         report = certify_robust(derive_uncertain(load(DATA / "robust" / f"{name}.yaml")))
         assert report.certificate is not None
         out[name] = report.certificate
     return out
 
 
+_TRUTH: dict = {}
+
+
 def true_theorem(data) -> bool:
-    """The theorem of ``data`` checked independently of the kernel's proof (samples)."""
+    """The theorem of ``data`` checked independently of the kernel's proof (samples; one
+    check per distinct model, box and delays)."""
     system, r, _ = robust_read(data)
+    key = json.dumps([data["box"], data["model"], data["delays"], str(r)], sort_keys=True)
+    if key not in _TRUTH:
+        _TRUTH[key] = _sampled_truth(system, r)
+    return _TRUTH[key]
+
+
+def _sampled_truth(system, r) -> bool:
     rng = np.random.default_rng(0)
-    bounds = [float(r * c) for c in system.c]
+    # the consensus functional (r None) claims every delay: sampled up to twice the bounds
+    bounds = [float(r * c) if r is not None else 2 * float(c) for c in system.c]
     for point in system.vertices():
         A, Bs = system.at(point)
         A = np.array(A, dtype=float)
@@ -137,6 +149,31 @@ def test_every_field_of_the_scalar_certificate_mutated(honest):
     for path, mutant in mutants(honest["scalar_interval"]):
         seen[judge(mutant)] += 1
     assert seen["refused"] > 0 and seen["not proven"] > 0
+
+
+def test_every_field_of_the_consensus_certificate_mutated(honest):
+    """The seed's measurement errors (the y = Delta x functional): mutants refused, not
+    proven, or true."""
+    seen = {"refused": 0, "not proven": 0, "proven true": 0}
+    for path, mutant in mutants(honest["seed_measurement"], every=41):
+        seen[judge(mutant)] += 1
+    assert seen["refused"] > 0 and seen["not proven"] > 0
+
+
+def test_a_consensus_certificate_whose_model_is_not_of_the_measured_form(honest):
+    """A B_k whose delta monomial is not B_k0 E_i (the error on the wrong columns), or a
+    box reaching -1: not proven."""
+    cert = honest["seed_measurement"]
+    wrong = copy.deepcopy(cert)
+    mono = next(m for m in wrong["model"]["B"][0] if m["monomial"])
+    mono["matrix"] = [list(reversed(row)) for row in mono["matrix"]]
+    assert not robust_check(wrong).verified
+    reach = replaced(cert, ("box", 0, "lo"), "-1")
+    assert not robust_check(reach).verified
+    masks = copy.deepcopy(cert)
+    masks["decision"]["masks"][0], masks["decision"]["masks"][1] = \
+        masks["decision"]["masks"][1], masks["decision"]["masks"][0]
+    assert not robust_check(masks).verified
 
 
 def test_the_fields_of_a_sixteen_vertex_certificate_mutated(honest):

@@ -10,7 +10,7 @@ import pytest
 from delaystab.exact_analysis.spectrum import spectral_abscissa
 from delaystab.exact_analysis.worst_case import worst_margin
 from delaystab.lmi.robust import certify_robust, verify_robust, write_certificate
-from delaystab.spec.network_file import load
+from delaystab.spec.network_file import load, loads
 from delaystab.symbolic.uncertain import derive_uncertain
 
 from conftest import DATA
@@ -33,10 +33,29 @@ def test_a_delay_independent_scalar_box_is_certified():
     assert report.box_certified and report.theorem["vertices"] == 2
 
 
-def test_a_consensus_mode_is_refused_in_one_line():
+def test_the_seed_with_measurement_errors_is_certified_for_every_delay():
+    """The seed's arms, independent link delays, +-20 % measurement gain on every agent:
+    the consensus functional in y = Delta x proves every constant delay; the worst case
+    found has no finite margin either (ratio 1)."""
     u = derive_uncertain(load(DATA / "robust" / "seed_measurement.yaml"))
+    report = certify_robust(u, worst=worst_margin(u, starts=0))
+    assert report.box_certified and math.isinf(report.certified_margin)
+    assert math.isinf(report.worst.value) and report.gap == 1.0
+    assert "consensus subspace" in report.theorem["statement"]
+
+
+@pytest.mark.parametrize("change, words", [
+    ("scheme: self-delayed", "cross-coupled network only"),
+    ("weight: {range: [1.8, 2.2]}", "measurement gain errors"),
+])
+def test_a_consensus_mode_beyond_measurement_errors_is_refused_in_one_line(change, words):
+    text = (DATA / "robust" / "seed_measurement.yaml").read_text()
+    text = text.replace("scheme: cross-coupled", change) if "scheme" in change else \
+        text.replace("weight: 2.0", change, 1)
+    u = derive_uncertain(loads(text, file="x.yaml"))
     report = certify_robust(u)
-    assert not report.ok and "consensus" in report.refused and "\n" not in report.refused
+    assert not report.ok and "consensus" in report.refused and words in report.refused
+    assert "\n" not in report.refused
 
 
 def test_every_sample_of_a_certified_box_is_stable():
