@@ -36,6 +36,9 @@ Gu, Kharitonov & Chen 2003) for every such choice of delays. Phi(theta) is multi
 theta, so lambda_max(Phi(theta)) is convex in each theta_i alone and its maximum over the
 box is at a vertex: Phi < 0 at the 2^m vertices gives Phi < 0 on the whole box.
 
+Size: about 410 lines, a third of them this docstring: two functionals of one claim, the
+strict reader of its certificate (box, monomial model, delays, decision) and the theorem.
+
 `program` builds these blocks (one "vertex j" block per vertex, and P, S_k, R_k > 0) in an
 arithmetic backend, for the solver (floats) and the proof (balls); `check` reads a robust
 certificate strictly, proves every block and states the theorem.
