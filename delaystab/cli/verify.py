@@ -41,7 +41,7 @@ def run(args) -> int:
     malformed. The verdict printed is the theorem the trusted kernel derives, never a stored
     text."""
     from ..certificates.bundle import verify
-    from ..lmi.robust import is_robust_file, verify_robust
+    from ..certificates.robust import is_robust_file, verify_robust
 
     if is_robust_file(args.file):               # one functional over a box (certify --robust)
         result = verify_robust(args.file, args.model, values=values(args.set))

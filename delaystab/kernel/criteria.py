@@ -27,7 +27,7 @@ from .multiple_delay import program as coupled_bessel_legendre
 from .time_varying import program as time_varying
 
 #: The kinds of claim a certificate states (the shapes of the checker's theorems).
-KINDS = ("point", "range", "time-varying", "delay-independent", "crossing-set", "robust")
+KINDS = ("point", "range", "time-varying", "delay-independent", "crossing-set")
 #: The largest order the kernel proves of a criterion with orders.
 MAX_ORDER = 10
 #: The criteria proven without a programme (by the checker's own branches; the robust claim by
@@ -117,7 +117,7 @@ CRITERIA = {c.name: c for c in (
               rate="two-sided", rate_required=True),
     Criterion(EXPLICIT, "explicit (LaSalle)", ("delay-independent",)),
     Criterion(CROSSING_SET, "crossing-set", ("crossing-set",)),
-    Criterion(ROBUST, "robust Jensen (vertices)", ("robust",)),
+    Criterion(ROBUST, "robust Jensen (vertices)", ()),    # its own format: `robust`
 )}
 
 

@@ -6,7 +6,8 @@ a file, found by an SDP over the box's vertices and proven by the kernel
 model: A(theta) and B_k(theta) as monomials of the matrix parameters (refused when a
 parameter enters non-affinely, i.e. a monomial has a parameter squared, or a coefficient is
 irrational), one delayed term per distinct delay, each delay tau_k in [0, r c_k] with c_k the
-upper end of its interval. `certify_robust` finds the largest factor r at which the
+upper end of its interval (`delaystab.certificates.robust.robust_system`, shared with
+``verify``). `certify_robust` finds the largest factor r at which the
 vertex LMIs are feasible and proven (bisection, `delaystab.lmi.search.largest`): r >= 1
 certifies the file's box, and r c_k is the certified robust bound of each delay. Beside it
 the worst case found by the exact analysis (`delaystab.exact_analysis.worst_case`).
@@ -26,8 +27,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-import sympy as sp
 
+from ..certificates.robust import robust_system
 from ..errors import NotCertifiable
 from ..kernel import robust_check, robust_format, robust_program, RobustSystem
 from .search import Certifier, largest
@@ -117,56 +118,6 @@ class RobustReport:
                 "vertices": self.vertices, "seconds": self.seconds, "solves": self.solves,
                 "refused": self.refused,
                 "theorem": None if self.theorem is None else self.theorem["statement"]}
-
-
-def robust_system(u) -> RobustSystem:
-    """The kernel's exact model of ``u`` (`NotCertifiable` when a parameter enters
-    non-affinely or a coefficient is irrational)."""
-    params = u.uncertainty.matrix_parameters
-    dep = u.dependence
-    if not dep.multi_affine:
-        raise NotCertifiable("A or B_k is not affine in " + ", ".join(
-            n for n, ok in dep.affine.items() if not ok) + " (a parameter enters squared or "
-            "worse): the vertices would not prove the box")
-    symbols = [p.symbol for p in params]
-    n = u.n_states
-    mats = [_monomials(M, symbols, n) for M in u.matrices]
-    c = tuple(Fraction(int(hi.p), int(hi.q)) for _, hi in u.delay_bounds)
-    labels = tuple(_label(u, k) for k in range(len(c)))
-    return RobustSystem(n, tuple(p.name for p in params),
-                        tuple(Fraction(int(p.lo.p), int(p.lo.q)) for p in params),
-                        tuple(Fraction(int(p.hi.p), int(p.hi.q)) for p in params),
-                        mats[0], tuple(mats[1:]), c, labels)
-
-
-def _label(u, k: int) -> str:
-    name = u.delay_names[k]
-    if name is not None:
-        return u.uncertainty.by_name(name).label
-    return f"tau_{k + 1} (known, {u.symbolic.terms[k].delay.label()} s)"
-
-
-def _monomials(M, symbols, n) -> tuple:
-    """[(names, Fraction matrix)] of a sympy matrix multi-affine in ``symbols``."""
-    out: dict[tuple, np.ndarray] = {}
-    for i in range(n):
-        for j in range(n):
-            v = sp.expand(M[i, j])
-            if v == 0:
-                continue
-            poly = sp.Poly(v, *symbols) if symbols else None
-            terms = poly.terms() if poly is not None else [((), v)]
-            for powers, coeff in terms:
-                if any(p > 1 for p in powers):
-                    raise NotCertifiable(f"entry [{i}][{j}] is not affine in each parameter")
-                if not coeff.is_Rational:
-                    raise NotCertifiable(f"entry [{i}][{j}] has an irrational coefficient "
-                                         f"({coeff}): the kernel proves rational models")
-                key = tuple(s.name for s, p in zip(symbols, powers) if p)
-                if key not in out:
-                    out[key] = np.full((n, n), Fraction(0), dtype=object)
-                out[key][i, j] += Fraction(int(coeff.p), int(coeff.q))
-    return tuple(out.items())
 
 
 def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str) -> dict:
@@ -295,96 +246,3 @@ def write_certificate(report: RobustReport, path) -> bool:
     with open(path, "w", encoding="utf-8") as out:
         out.write(dumps(report.certificate) + "\n")
     return True
-
-
-def is_robust_file(path) -> bool:
-    """Whether ``path`` holds a robust certificate (its ``format``), read strictly; False for
-    anything else (the bundle reader then says what is wrong with it)."""
-    from ..jsonio import load
-    from ..errors import SpecError
-    try:
-        data = load(path, what="a JSON certificate file")
-    except SpecError:
-        return False
-    return isinstance(data, dict) and data.get("format") == robust_format
-
-
-@dataclass(frozen=True)
-class RobustVerification:
-    """``delaystab verify`` of a robust certificate: the kernel's `RobustResult` and, with a
-    model file, whether the certificate is about it (its box, every matrix, delay bounds
-    covering the file's intervals)."""
-
-    file: str
-    result: object
-    about: bool | None
-    mismatch: str | None = None
-
-    @property
-    def ok(self) -> bool:
-        return self.result.verified and self.about is not False
-
-    def to_text(self, verbose: bool = False) -> str:
-        lines = [f"{self.file}: robust certificate " + (
-            "PROVEN" if self.result.verified else "NOT proven (" + ", ".join(
-                self.result.failed[:3]) + ")")]
-        if self.result.verified:
-            lines.append("  theorem: " + self.result.theorem["statement"])
-        if self.about is False:
-            lines.append(f"  NOT about the model file: {self.mismatch}")
-        elif self.about:
-            lines.append("  about the model file: its box, every matrix exactly, its delays")
-        lines.append(f"{int(self.ok)}/1 certificates proven")
-        return "\n".join(lines)
-
-    def to_json(self) -> dict:
-        return {"file": self.file, "ok": self.ok, "verified": self.result.verified,
-                "failed": list(self.result.failed), "about_model": self.about,
-                "mismatch": self.mismatch, "theorem": self.result.theorem}
-
-
-def verify_robust(path, model=None, *, values: dict | None = None) -> RobustVerification:
-    """Re-check a robust certificate with the kernel alone; with ``model`` (a file) require
-    it to be that file's: the same box, the same monomial model exactly, and each delay bound
-    r c_k at least the upper end of the file's interval."""
-    from ..errors import SpecError
-    from ..jsonio import load
-    from ..kernel import FormatError
-    data = load(path, what="a JSON certificate file")
-    try:
-        result = robust_check(data)
-    except FormatError as err:
-        raise SpecError(str(err), file=str(path)) from None
-    if model is None:
-        return RobustVerification(str(path), result, None)
-    from ..spec.network_file import load as load_spec, with_values
-    from ..symbolic.uncertain import derive_uncertain
-    try:
-        system = robust_system(derive_uncertain(with_values(load_spec(model), values or {})))
-    except NotCertifiable as err:
-        return RobustVerification(str(path), result, False, str(err))
-    from ..kernel import robust_read
-    stated, r, _ = robust_read(data)
-    mismatch = _difference(system, stated, r)
-    return RobustVerification(str(path), result, mismatch is None, mismatch)
-
-
-def _difference(file: RobustSystem, cert: RobustSystem, r: Fraction) -> str | None:
-    """Where the certificate's model differs from the file's (None: it is the file's)."""
-    if (file.names, file.lo, file.hi) != (cert.names, cert.lo, cert.hi):
-        return "the box differs"
-    if file.n != cert.n or len(file.B) != len(cert.B):
-        return "the system's size or delayed terms differ"
-
-    def same(a, b):
-        da = {frozenset(m): C for m, C in a}
-        db = {frozenset(m): C for m, C in b}
-        keys = set(da) | set(db)
-        zero = np.full((file.n, file.n), Fraction(0), dtype=object)
-        return all(np.array_equal(da.get(k, zero), db.get(k, zero)) for k in keys)
-    if not same(file.A, cert.A) or not all(same(a, b) for a, b in zip(file.B, cert.B)):
-        return "a matrix of the model differs from the file's"
-    for label, c_file, c_cert in zip(file.labels, file.c, cert.c):
-        if r is not None and r * c_cert < c_file:     # r None: every constant delay
-            return f"{label}: the certificate covers [0, {r * c_cert}] s, the file up to {c_file} s"
-    return None

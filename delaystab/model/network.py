@@ -89,7 +89,7 @@ class Network:
     setup: Setup = field(default_factory=Setup)
     file: str | None = None
     warnings: tuple[str, ...] = ()
-    uncertainty: "Uncertainty | None" = None   # the box of the file's uncertain values
+    uncertainty: object = None   # the box of the file's uncertain values (model.uncertainty)
 
     def __repr__(self) -> str:
         pinned = f", {len(self.pinning)} pinned" if self.pinning else ""

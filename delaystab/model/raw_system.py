@@ -30,7 +30,7 @@ class RawSystem:
     delays: tuple[tuple[sp.ImmutableMatrix, Delay], ...]
     file: str | None = None
     warnings: tuple[str, ...] = ()
-    uncertainty: "Uncertainty | None" = None   # the box of the file's uncertain values
+    uncertainty: object = None   # the box of the file's uncertain values (model.uncertainty)
 
     @property
     def n_states(self) -> int:

@@ -9,7 +9,8 @@ import pytest
 
 from delaystab.exact_analysis.spectrum import spectral_abscissa
 from delaystab.exact_analysis.worst_case import worst_margin
-from delaystab.lmi.robust import certify_robust, verify_robust, write_certificate
+from delaystab.certificates.robust import verify_robust
+from delaystab.lmi.robust import certify_robust, write_certificate
 from delaystab.spec.network_file import load, loads
 from delaystab.symbolic.uncertain import derive_uncertain
 
