@@ -36,7 +36,7 @@ Gu, Kharitonov & Chen 2003) for every such choice of delays. Phi(theta) is multi
 theta, so lambda_max(Phi(theta)) is convex in each theta_i alone and its maximum over the
 box is at a vertex: Phi < 0 at the 2^m vertices gives Phi < 0 on the whole box.
 
-Size: about 410 lines, a third of them this docstring: two functionals of one claim, the
+Size: about 420 lines, a third of them this docstring: two functionals of one claim, the
 strict reader of its certificate (box, monomial model, delays, decision) and the theorem.
 
 `program` builds these blocks (one "vertex j" block per vertex, and P, S_k, R_k > 0) in an
@@ -78,6 +78,9 @@ FORMAT = "delaystab-robust-certificate/1"
 MAX_PARAMETERS = 16
 #: most states, delays and monomials a claim may state
 MAX_STATES, MAX_DELAYS, MAX_MONOMIALS = 400, 64, 4096
+#: most rows of one block ((K + 2) n) and of vertices x rows^3 (the proof's work, bounded
+#: before any is done: a stranger's certificate is proven in seconds or refused)
+MAX_ROWS, MAX_WORK = 1200, 2 * 10 ** 9
 _NAME = re.compile(r"[^\x00-\x1f]{1,200}")
 
 
@@ -256,8 +259,12 @@ def _system(data) -> RobustSystem:
     n = model["n"]
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_STATES:
         raise FormatError(f"model.n: expected a number of states in 1..{MAX_STATES}")
-    A = _monomials(model["A"], "model.A", n, names)
     Bs = _list(model["B"], "model.B", MAX_DELAYS)
+    rows = (len(Bs) + 2) * n
+    if rows > MAX_ROWS or 2 ** len(names) * rows ** 3 > MAX_WORK:
+        raise FormatError(f"model: {2 ** len(names)} vertices of {rows} rows is more than the "
+                          f"kernel proves (MAX_ROWS {MAX_ROWS}, MAX_WORK {MAX_WORK:.0e})")
+    A = _monomials(model["A"], "model.A", n, names)
     B = tuple(_monomials(b, f"model.B[{k}]", n, names) for k, b in enumerate(Bs))
     delays = _list(data.get("delays"), "delays", MAX_DELAYS)
     if len(delays) != len(B) or not B:

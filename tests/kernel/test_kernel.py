@@ -296,8 +296,8 @@ def test_the_kernel_is_small():
     # about 500 lines: the exact polynomial algebra and root isolation of its proof,
     # kernel/crossing_set.py, its claims and theorem, kernel/crossing_claim.py, and the
     # checker's dispatch; 2,167 with the criteria registry, kernel/criteria.py, and the
-    # kernel's declared face, kernel/__init__.py; 2,448 with the robust claim over a box of
-    # parameters, kernel/robust.py, 275: its strict reader, the vertex programme and the
+    # kernel's declared face, kernel/__init__.py; 2,453 with the robust claim over a box of
+    # parameters, kernel/robust.py, 280: its strict reader, the vertex programme and the
     # measured-position consensus form)
     assert code < 2500, code
 

@@ -203,3 +203,15 @@ def test_a_monomial_dropped_or_its_parameter_repeated(honest):
     mono["monomial"] = mono["monomial"] * 2
     with pytest.raises(FormatError, match="repeated"):
         robust_check(repeated)
+
+
+def test_a_certificate_too_large_to_prove_is_refused_before_any_work(honest):
+    """16 parameters and 400 states: refused at reading, in well under a second."""
+    import time
+    cert = copy.deepcopy(honest["scalar_interval"])
+    cert["box"] = [{"name": f"p{i}", "lo": "0", "hi": "1"} for i in range(16)]
+    cert["model"]["n"] = 400
+    t0 = time.perf_counter()
+    with pytest.raises(FormatError, match="MAX_"):
+        robust_check(cert)
+    assert time.perf_counter() - t0 < 1
