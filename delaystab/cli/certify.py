@@ -56,6 +56,10 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
     p.add_argument("--tau-max", type=number(above=0, high=limits.MAX_TAU_MAX), metavar="T",
                    help="largest delay searched when the margin is infinite [s]")
     p.add_argument("--out", metavar="CERT.json", help="write the certificates")
+    p.add_argument("--robust", action="store_true",
+                   help="one functional for the file's whole uncertainty box (delay ranges, "
+                        "weight intervals, measurement errors; the default for a file that "
+                        "states them), proven at its vertices, beside the worst case found")
     p.add_argument("--no-structure", action="store_true",
                    help="solve the system whole (no block-by-block solve of a system that "
                         "decomposes; the certificates are of the whole system either way)")
@@ -94,6 +98,8 @@ def run(args) -> int:
 
     resolve_methods(args.method, args.order)          # a bad criterion: before any work
     spec = load(args)
+    if args.robust or getattr(spec, "uncertainty", None):
+        return _robust(spec, args)
     switching = isinstance(spec, SwitchingNetwork)
     source = spec if switching else load_numeric(args, spec)[1]
     bar = None if switching else progress(args, "certify")
@@ -110,6 +116,21 @@ def run(args) -> int:
     finally:
         closing(bar)
     return _finish(result, args)
+
+
+def _robust(spec, args) -> int:
+    """certify on a file stating uncertainty (`delaystab.lmi.robust.certify_file`)."""
+    from ..lmi.robust import certify_file, write_certificate
+    result = certify_file(spec, solver=args.solver, values=values(args.set), method=args.method,
+                          order=args.order, kinds=args.kind, rate=args.rate, decay=args.decay,
+                          l2=args.l2, sparsity=args.sparsity)
+    emit(result, args)
+    if args.out:
+        written = write_certificate(result, args.out)
+        if is_text(args):
+            print(f"Certificate written to {args.out} (re-check: delaystab verify {args.out})."
+                  if written else f"Nothing is certified: no certificate written to {args.out}.")
+    return EXIT_OK if result.ok else EXIT_NEGATIVE
 
 
 def _finish(result, args) -> int:

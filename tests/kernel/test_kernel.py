@@ -298,8 +298,10 @@ def test_the_kernel_is_small():
     # checker's dispatch; 2,167 with the criteria registry, kernel/criteria.py, and the
     # kernel's declared face, kernel/__init__.py; 2,254 with the exact isolation of the
     # real roots of the resultant's unit-circle part, kernel/real_roots.py, which replaced
-    # enclosing all its complex roots: 7x faster on a dense 12-state block)
-    assert code < 2280, code
+    # enclosing all its complex roots: 7x faster on a dense 12-state block; about 2,540
+    # with the robust claim over a box of parameters, kernel/robust.py, 280 lines: its
+    # strict reader, the vertex programme and the measured-position consensus form)
+    assert code < 2560, code
 
 
 def test_canonical_form_and_hash():
