@@ -16,6 +16,7 @@ why in one line; the LMI rows still apply.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -71,6 +72,10 @@ def crossing_row(source, system, exact, proven=None) -> Row:
     if p is None or p.certificate is None or \
             p.certificate["model"]["sha256"] != system.model.sha256() or \
             Fraction(p.certificate["crossing_set"]["limit"]) != limit:
+        t0 = time.perf_counter()
+        beyond = _beyond_the_kernel(system)
+        if beyond:
+            return Row(METHOD, None, ClaimKind.RANGE, None, time.perf_counter() - t0, 0, beyond)
         p = prove(source, limit=limit, analysis=exact, system=system)
     seconds = sum(p.seconds.values())
     if not p.proven:
@@ -97,6 +102,26 @@ def crossing_row(source, system, exact, proven=None) -> Row:
     return Row(METHOD, None, ClaimKind.RANGE,
                CrossingCertificate(system, (r1, r2), p.certificate), seconds, 0, note,
                window=window, capped=hi is None)
+
+
+def _beyond_the_kernel(system) -> str | None:
+    """Why no crossing-set proof can apply to ``system`` (a `CertSystem`) because every split
+    into rational blocks has a block of more states than the kernel proves
+    (`delaystab.lmi.rational_blocks.largest_block_at_least`, seconds), or None when that is
+    not known (the exact search of `delaystab.lmi.crossing_set.prove`, minutes at 1,000
+    states, then decides)."""
+    from ..kernel import MAX_STATES
+    from .rational_blocks import largest_block_at_least
+    if system.n <= MAX_STATES or not system.Bs or \
+            any(v is not None for v in system.time_varying):
+        return None
+    d = largest_block_at_least(system.A, system.Bs, beyond=MAX_STATES)
+    if d <= MAX_STATES:
+        return None
+    return (f"not applicable: every split of the {system.n} states into rational blocks has a "
+            f"block of at least {d} states (an irreducible factor of degree {d} of the "
+            "characteristic polynomial of A + sum (k+1) B_k modulo a prime), beyond the "
+            f"kernel's budget of {MAX_STATES} states per block")
 
 
 def _set(p) -> str:

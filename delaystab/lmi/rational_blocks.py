@@ -23,6 +23,8 @@ miss splittings (then the blocks are only coarser).
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 from flint import fmpq_mat
 
@@ -115,6 +117,45 @@ def rational_blocks(A, Bs) -> list | None:
     if len(parts) < 2:
         return None
     return [fractions_from_fmpq(U) for U in parts]
+
+
+#: the primes `largest_block_at_least` reduces modulo (word-sized, so flint's nmod arithmetic)
+PRIMES = (1_000_003, 2_147_483_647, 998_244_353)
+
+
+def largest_block_at_least(A, Bs, primes=PRIMES, beyond: int | None = None) -> int:
+    """A lower bound on the largest block of *every* split of R^n into rational subspaces
+    invariant under A and every B_k (numpy arrays of Fractions): the largest degree of an
+    irreducible factor over F_p of the characteristic polynomial of X = A + sum_k (k+1) B_k
+    modulo p (weights k+1 for B_1, B_2, ...: any rational combination would do), over the ``primes`` not dividing a denominator of X (1 when none is usable).
+
+    Why it bounds: a rational subspace V invariant under A and the B_k is invariant under
+    X, and in rational bases of the blocks V_i of a split, charpoly(X) = prod_i
+    charpoly(X|V_i), each factor monic with p-integral coefficients (Gauss's lemma over
+    Z_(p)), so reducing modulo p every irreducible factor over F_p of charpoly(X mod p)
+    divides some charpoly(X|V_i) mod p, of degree dim V_i. Cheap (a word-sized dense
+    characteristic polynomial: seconds at 1,000 states) where the exact search of
+    `rational_blocks` costs minutes, and nothing has to be trusted: it only says when the
+    search cannot give blocks small enough for the kernel."""
+    from flint import nmod_mat
+    n = np.shape(A)[0]
+    entries = {}
+    for w, M in enumerate([A, *Bs], start=0):
+        M = np.asarray(M, dtype=object)
+        for i, j in zip(*np.nonzero(M != 0)):
+            entries[(i, j)] = entries.get((i, j), 0) + (w + 1) * Fraction(M[i, j])
+    best = 1
+    for p in primes:
+        if any(getattr(v, "denominator", 1) % p == 0 for v in entries.values()):
+            continue
+        X = nmod_mat(n, n, p)
+        for (i, j), v in entries.items():
+            v = Fraction(v)
+            X[int(i), int(j)] = v.numerator * pow(v.denominator, -1, p) % p
+        best = max([best] + [f.degree() for f, _ in X.charpoly().factor()[1]])
+        if beyond is not None and best > beyond:
+            break
+    return best
 
 
 #: the commutant is computed exactly up to this many states (n^2 unknowns: about 1.5 s at 30)
