@@ -104,3 +104,33 @@ def test_ctrl_c_returns_the_rows_finished_and_writes_their_certificates(tmp_path
         verified = subprocess.run([sys.executable, "-m", "delaystab", "verify", str(out), str(f)],
                                   capture_output=True, text=True, env=env)
         assert verified.returncode == 0, verified.stdout + verified.stderr
+
+
+def test_the_progress_line_names_the_step_the_best_ratio_and_the_time_left(monkeypatch):
+    """Each escalation step reports, before it starts, its label, the best range ratio so
+    far and the seconds left of the budget (the searches themselves replaced by instant
+    uncertified rows, so the test costs no solve)."""
+    import re
+    import delaystab
+    from delaystab.exact_analysis.analysis import stability_set
+    from delaystab.lmi import claims
+    from delaystab.lmi.blocks import analysed
+    from delaystab.lmi.result import ClaimKind, Row
+    from delaystab.lmi.system import cert_system
+    dde = delaystab.derive(os.path.join(ROOT, "examples", "literature", "gu_p192.yaml"))
+    system = cert_system(dde)
+    exact = stability_set(analysed(system), check=False)
+    ran = []
+
+    def instant(system, method, order, kind, exact, cap, solver, rtol, sparsity=None):
+        ran.append((method, order))
+        return Row(method, order, ClaimKind.RANGE, None, 0.01, 1, "stub")
+    monkeypatch.setattr(claims, "search_window", instant)
+    calls = []
+    new, notes = anytime.escalate(dde, system, [], exact, 10.0, "auto",
+                                  time.perf_counter() + 500, lambda label, f: calls.append(label))
+    assert len(calls) == len(ran) == len(new) > 0
+    for label in calls:
+        m = re.fullmatch(r"(.+): best (\d\.\d\d) of exact, (\d+) s left", label)
+        assert m and m.group(2) == "0.00" and 480 <= int(m.group(3)) <= 500
+    assert calls[0].startswith("Bessel-Legendre N=3")     # the strongest step first
