@@ -171,11 +171,13 @@ def escalate(source, system, rows, exact, cap, solver, deadline: float, progress
     """(new rows, notes): the escalation steps run after ``rows`` (the module docstring),
     until `TARGET`, or ``deadline`` (a `time.perf_counter` value) leaves no step affordable.
     Only for a nominal window from 0 with a finite exact end (a finite delay margin), and
-    not when ``proven`` (the crossing-set rows) holds the exact set proven already."""
+    not when ``proven`` (the crossing-set rows) or ``rows`` reach `TARGET` already (then
+    nothing is escalated and the table's own notes name what it left out)."""
     from .claims import search_window
     from .result import home_window
     home = home_window(exact)
-    if home is None or home[0] != 0 or home[1] is None or ratio(proven, home) >= TARGET:
+    if home is None or home[0] != 0 or home[1] is None or \
+            max(ratio(proven, home), ratio(rows, home)) >= TARGET:
         return [], []
     model = CostModel()
     ran = set()

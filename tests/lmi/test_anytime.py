@@ -134,3 +134,24 @@ def test_the_progress_line_names_the_step_the_best_ratio_and_the_time_left(monke
         m = re.fullmatch(r"(.+): best (\d\.\d\d) of exact, (\d+) s left", label)
         assert m and m.group(2) == "0.00" and 480 <= int(m.group(3)) <= 500
     assert calls[0].startswith("Bessel-Legendre N=3")     # the strongest step first
+
+
+def test_rows_at_the_target_already_escalate_nothing_and_add_no_note():
+    """A self-delayed ring of four two-DOF arms: the cheap rows certify 0.99997 of the exact
+    margin, so the escalation neither runs a step nor repeats, in a note of its own, what the
+    table's note already says of the order it skipped."""
+    import delaystab
+    agents = ["A1", "A2", "A3", "A4"]
+    text = ("name: ring\ndof: 2\nagents: [A1, A2, A3, A4]\ncoupling:\n  scheme: self-delayed\n"
+            "  edges:\n" + "".join(f"    - {{between: [{agents[i]}, {agents[(i + 1) % 4]}], "
+                                   "weight: 1.0}\n" for i in range(4))
+            + "delay:\n  tau: 0.05\n\nrobot:\n  model: planar-rods\n"
+            "  links: [{mass: 1.0, length: 0.3}, {mass: 0.5, length: 0.25}]\n"
+            "controller: {lambda: 3.0, K: 8.0, boundary_layer: 0.02}\n"
+            "reference:\n  q_d: [\"0.4*sin(0.5*t)\", \"0.2*sin(0.5*t)\"]\n")
+    result = delaystab.certify(delaystab.loads(text), budget=0)
+    rows = [r for r in result.rows if r.method != "crossing-set"]
+    from delaystab.lmi.result import home_window
+    assert anytime.ratio(rows, home_window(result.exact)) >= anytime.TARGET
+    assert anytime.escalate(result.system, result.system, rows, result.exact, 10.0, "auto",
+                            time.perf_counter() + 100) == ([], [])
