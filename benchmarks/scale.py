@@ -66,6 +66,27 @@ column loop, and each system's exact matrices converted to float/interval once:
 (`/usr/bin/time -v delaystab certify FILE --json` on the same file: 240 s wall with another
 job running, 5.5 GB peak resident memory, the same certificates as the third session's.)
 
+2026-12-25 (certify's anytime table merged; the machine shared with three other sessions,
+load average 2 for the first figure, 6 to 7.6 for the second):
+
+  /usr/bin/time -v delaystab certify ring-64.yaml       (scale.ring(64), 128 states)
+      10.6 s wall, 264 MB peak; the crossing-set row proves the exact margin (1.0000) in 2.0 s,
+      the LMI rows up to Bessel-Legendre N=2 0.99997; about 3 s of the 10.6 is importing
+      cvxpy (4.1-4.7 s alone under load 6), 7.3 s (under cProfile) the whole-system proofs.
+  /usr/bin/time -v py-spy record -- delaystab certify ring1-1000.yaml    (1,000 states)
+      before: the crossing-set row's exact search for rational blocks (a 999 x 999 rational
+      characteristic polynomial, 85 s alone under load, then Horner steps with its degree-200
+      factor) had not finished after 6 minutes, for blocks the kernel refuses anyway
+      (more than 24 states). Now refused in 2.9 s (`rational_blocks.largest_block_at_least`:
+      a factor of degree 100 modulo a prime), and the whole table took 12 min 55 s wall under
+      load 6-7.6, 5.58 GB peak, Bessel-Legendre N=2 range 0.99997 of exact. Where the time
+      went (py-spy samples): 48 % the kernel's whole-system proofs of the settled
+      certificates (37 % evaluating the 1,000-state programme's blocks in interval
+      arithmetic, dense products with the rebuilt decision matrices; 7.5 % Cholesky), 10 %
+      rebuilding the whole system's matrices from the blocks', 9 % cert_system (the exact
+      reduction), 7.5 % the block plan (decomposition, eigh, exact conversion), 6 % the
+      solver, 5 % the exact analysis, 3 % the block proofs.
+
 First session (the same day, before the block-by-block certificates), for the sizes not run
 again:
 
