@@ -76,8 +76,8 @@ load average 2 for the first figure, 6 to 7.6 for the second):
   /usr/bin/time -v py-spy record -- delaystab certify ring1-1000.yaml    (1,000 states)
       before: the crossing-set row's exact search for rational blocks (a 999 x 999 rational
       characteristic polynomial, 85 s alone under load, then Horner steps with its degree-200
-      factor) had not finished after 6 minutes, for blocks the kernel refuses anyway
-      (more than 24 states). Now refused in 2.9 s (`rational_blocks.largest_block_at_least`:
+      factor) was still running when the run (under cProfile) was stopped after 5 minutes,
+      for blocks the kernel refuses anyway (more than 24 states). Now refused in 2.9 s (`rational_blocks.largest_block_at_least`:
       a factor of degree 100 modulo a prime), and the whole table took 12 min 55 s wall under
       load 6-7.6, 5.58 GB peak, Bessel-Legendre N=2 range 0.99997 of exact. Where the time
       went (py-spy samples): 48 % the kernel's whole-system proofs of the settled
