@@ -25,7 +25,7 @@ Run:  python benchmarks/anytime.py [--quick] [--networks ring ring1 path random]
 ``--quick``: the 48-state pinned path and the 128-state ring only, budgets 10 and 60 s, no fixed
 criteria (4 minutes on the 2-core machine at a load average of 6-7, 2026-12-25). The full
 run (four shapes, 30 to 1,000 states, three budgets, three fixed criteria each) has not been
-run yet; its commands' limits add up to about 7 hours at most (12 networks x (3 budgets at
+run yet; its commands' limits add up to about 6 hours at most (12 networks x (3 budgets at
 2 b + 60 s, 3 fixed criteria at --fixed-limit)), and the 1,000-state ring alone takes about
 13 minutes per budget under load (its cheap rows exceed every budget).
 """
