@@ -49,6 +49,8 @@ _STRUCTURE = contextvars.ContextVar("delaystab_structure", default=True)
 _PLANS: dict = {}
 #: how many plans are kept
 PLANS_KEPT = 8
+#: ids of (A, B_k..., original) -> (those, (A_u, [B_u,k], S)) of `orthogonal_coordinates`
+_COORDINATES: dict = {}
 
 
 @contextlib.contextmanager
@@ -122,10 +124,28 @@ def orthogonal_coordinates(system: CertSystem):
     """(A, [B_k], S): the system's float matrices in coordinates u = S y of an orthonormal
     basis (S = (W^T W)^(1/2) for the disagreement dynamics y of x = W y, else None and the
     matrices themselves): similar to the system, so the same roots and stability set, and
-    a decomposition there is orthogonal (`_plan`)."""
+    a decomposition there is orthogonal (`_plan`). Computed once per system (cached by its
+    matrix A, as the plans are: at 1,000 states the eigendecomposition of W^T W and the
+    conversion of W take seconds, and the table's exact analysis and block plan both ask),
+    the arrays read-only."""
+    inputs = (system.A, *system.Bs, system.original)     # kept: their ids are not reused
+    key = tuple(id(x) for x in inputs)
+    if key in _COORDINATES and all(a is b for a, b in zip(_COORDINATES[key][0], inputs)):
+        return _COORDINATES[key][1]
+    out = _orthogonal_coordinates(system)
+    for M in (out[0], *out[1], out[2]):
+        if M is not None:
+            M.setflags(write=False)
+    if len(_COORDINATES) >= PLANS_KEPT:
+        _COORDINATES.pop(next(iter(_COORDINATES)))
+    _COORDINATES[key] = (inputs, out)
+    return out
+
+
+def _orthogonal_coordinates(system: CertSystem):
     A, Bs = system.A_float, list(system.Bs_float)
     if system.reduction != "disagreement" or system.original is None:
-        return A, Bs, None
+        return np.array(A, dtype=float), [np.array(B, dtype=float) for B in Bs], None
     W = np.asarray(system.original["W"], dtype=object).astype(float)
     lam, U = np.linalg.eigh(W.T @ W)
     S = (U * np.sqrt(lam)) @ U.T

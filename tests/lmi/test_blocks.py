@@ -182,3 +182,22 @@ def test_structure_off_uses_one_programme():
     # a decay view keeps the plan, with the decay on every block
     view = replace(system, decay=(Fraction(1, 20), Fraction(1)))
     assert all(s.decay == view.decay for s, _ in plan_of(view).blocks)
+
+
+def test_the_orthogonal_coordinates_are_computed_once_per_system():
+    """The table's exact analysis and its block plan both ask for a disagreement system's
+    orthonormal coordinates (an eigendecomposition at the system's size): the second call
+    returns the first's read-only arrays, equal to a fresh computation."""
+    import delaystab
+    import numpy as np
+    from delaystab.lmi import blocks
+    from delaystab.lmi.system import cert_system
+    from conftest import EXAMPLES
+    system = cert_system(delaystab.derive(EXAMPLES / "paper_three_arms.yaml"))
+    assert system.reduction == "disagreement"
+    first = blocks.orthogonal_coordinates(system)
+    second = blocks.orthogonal_coordinates(system)
+    assert second[0] is first[0] and all(a is b for a, b in zip(second[1], first[1]))
+    assert not first[0].flags.writeable
+    fresh = blocks._orthogonal_coordinates(system)
+    assert np.array_equal(fresh[0], first[0])
