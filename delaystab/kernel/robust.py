@@ -36,8 +36,41 @@ Gu, Kharitonov & Chen 2003) for every such choice of delays. Phi(theta) is multi
 theta, so lambda_max(Phi(theta)) is convex in each theta_i alone and its maximum over the
 box is at a vertex: Phi < 0 at the 2^m vertices gives Phi < 0 on the whole box.
 
-Size: about 420 lines, a third of them this docstring: two functionals of one claim, the
-strict reader of its certificate (box, monomial model, delays, decision) and the theorem.
+The moment functionals (``"functional": "bessel-legendre-vertices"``, ``"order": N``,
+N = 1 Wirtinger, N = 2; Seuret & Gouaisbaut, Automatica 49(9), 2013 and Systems & Control
+Letters 81, 2015, here for independent unknown constant delays). For each delay k, L_j the
+Legendre polynomials shifted to the window [t - tau_k, t] (L_j(t) = 1, L_j(t - tau_k) =
+(-1)^j), Omega_{k,j} = int_{t-tau_k}^t L_j x (j < N), z = [x; Omega_{k,j}]:
+
+    V = z^T P z + sum_k int_{t-tau_k}^t x^T S_k x + sum_k tau_k int_{-tau_k}^0 int_{t+s}^t x'^T R_k x',
+
+every term at the true (constant, unknown) delays tau_k (a delay with c_k = 0 keeps N_k = 0:
+no moment). With xi = [x; x(t - tau_k); Omega_{k,j}/tau_k], Gamma_{k,j} xi = int L_j x' =
+x - (-1)^j x(t - tau_k) - sum_{i<j} (2i+1)(1 - (-1)^{i+j}) Omega_{k,i}/tau_k (= d/dt
+Omega_{k,j}), z = (G_0 + sum_k tau_k G_{1,k}) xi, z' = H xi = [F xi; Gamma_{k,j} xi], the
+Bessel-Legendre inequality tau_k int_{t-tau_k}^t x'^T R_k x' >= sum_{j<=N} (2j+1)
+|Gamma_{k,j} xi|^2_{R_k}, and tau_k^2 |F xi|^2_{R_k} = max_{w_k} (2 tau_k w_k^T R_k F xi -
+w_k^T R_k w_k) (one Schur block w_k per delay, G_{W,k} z = w_k):
+
+    Phi(theta, tau) = He((G_0 + sum_k tau_k G_{1,k})^T P H) + sum_k (G_0^T S_k G_0 - G_k^T S_k G_k)
+          - sum_k sum_{j<=N} (2j+1) Gamma_{k,j}^T R_k Gamma_{k,j}
+          + sum_k (tau_k He(G_{W,k}^T R_k G_F) - G_{W,k}^T R_k G_{W,k}) < 0.
+
+Phi is affine in each tau_k and multi-affine in theta (F is; there is no product of two
+tau's), so its maximum eigenvalue over the box x prod_k [0, h_k] is at a vertex: the kernel
+proves the 2^m x 2^K' blocks with every tau_k in {0, h_k} (K' the delays with c_k > 0). At
+tau_k = 0 the xi with x(t - tau_k) = x, Omega_{k,0}/tau_k = x, Omega_{k,j>0}/tau_k = 0 (the
+window's limit) and w_k = 0 zeroes every k term, so the same block proves the system with
+B_k merged into A. Positivity: V >= z^T [P + sum_k (1/tau_k) diag((2j+1) S_k)] z
+(Bessel) >= z^T [P + sum_k (1/h_k) diag((2j+1) S_k)] z, the "positivity" block at the
+factor r (S_k > 0). P, S_k, R_k fixed for the whole box, V' <= -eps |x|^2 at every point of
+it. With P's moment rows zero the blocks at the delays' ends h_k are Jensen's, and those at
+tau_k = 0 weaker: never weaker than Jensen, up to strictness.
+
+Size: about 500 lines, a third of them this docstring: three functionals of one claim
+(Jensen, the moment functionals of order 1..2, the consensus one), the strict reader of its
+certificate (box, monomial model, delays, order, decision) and the theorem; split further it
+would separate a claim's reader from the functionals it reads.
 
 `program` builds these blocks (one "vertex j" block per vertex, and P, S_k, R_k > 0) in an
 arithmetic backend, for the solver (floats) and the proof (balls); `check` reads a robust
@@ -81,6 +114,8 @@ MAX_STATES, MAX_DELAYS, MAX_MONOMIALS = 400, 64, 4096
 #: most rows of one block ((K + 2) n) and of vertices x rows^3 (the proof's work, bounded
 #: before any is done: a stranger's certificate is proven in seconds or refused)
 MAX_ROWS, MAX_WORK = 1200, 2 * 10 ** 9
+#: the highest Legendre order of the moment functional (1 Wirtinger, 2 Bessel-Legendre)
+MAX_ORDER = 2
 _NAME = re.compile(r"[^\x00-\x1f]{1,200}")
 
 
@@ -123,34 +158,98 @@ class RobustSystem:
             yield dict(zip(self.names, corner))
 
 
-def program(system: RobustSystem, ops) -> Program:
-    """The blocks of the robust claim in the backend ``ops`` at the factor r (the Schur
-    terms carry r^2: h_k^2 = r^2 c_k^2); module docstring."""
+def orders(system: RobustSystem, order: int) -> list[int]:
+    """Per delayed term its Legendre order N_k: ``order``, or 0 for a delay bound c_k = 0
+    (that delay is always 0: no moment of an empty window)."""
+    return [order if c > 0 else 0 for c in system.c]
+
+
+def vertex_count(system: RobustSystem, order: int = 0) -> int:
+    """The blocks proven: 2^m parameter corners, times 2 delay ends per delay with a
+    moment (order >= 1, c_k > 0)."""
+    return 2 ** len(system.names) * 2 ** sum(1 for N in orders(system, order) if N)
+
+
+def rows(system: RobustSystem, order: int = 0) -> int:
+    """The rows of one vertex block: (K + 2) n for Jensen, (2 K + 1 + sum_k N_k) n for the
+    moment functionals (one Schur block per delay)."""
+    K, nw = len(system.c), sum(orders(system, order))
+    return ((K + 2) if not nw else (2 * K + 1 + nw)) * system.n
+
+
+def program(system: RobustSystem, ops, order: int = 0) -> Program:
+    """The blocks of the robust claim of Legendre order ``order`` (0 Jensen, 1 Wirtinger,
+    2 Bessel-Legendre N = 2) in the backend ``ops`` at the factor r (the P terms of the
+    moments carry r: tau_k = r c_k at a delay end; the Schur terms r^2: h_k^2 = r^2 c_k^2;
+    the moments' positivity 1/r); module docstring."""
+    if order not in range(MAX_ORDER + 1):
+        raise ValueError(f"the order must be in 0..{MAX_ORDER}")
     n, K = system.n, len(system.c)
-    m = K + 2
+    Ns = orders(system, order)
+    nw = sum(Ns)
+    nv = 1 if not nw else K                         # the Schur blocks: one, or one per delay
+    m = K + 1 + nw + nv                             # x, x(t - tau_k), Omega_{k,j}/tau_k, w
     G = [ops.selector(i, m, n) for i in range(m)]
-    G0, GW = G[0], G[K + 1]
-    variables = [Var("P", n)] + [Var(f"S{k}", n) for k in range(K)] + \
+    G0 = G[0]
+    GW = [G[K + 1 + nw + (k if nw else 0)] for k in range(K)]
+    base = [K + 1 + sum(Ns[:k]) for k in range(K)]  # the block of Omega_{k,0}/tau_k
+
+    def gamma(k, j):                                # int L_j x' on [t - tau_k, t]
+        row = ops.add(G0, ops.scale(-((-1) ** j), G[k + 1]))
+        for i in range(j):
+            coef = (2 * i + 1) * (1 - (-1) ** (i + j))
+            if coef:
+                row = ops.add(row, ops.scale(-coef, G[base[k] + i]))
+        return row
+
+    mz = 1 + nw
+    zero_row = ops.zeros(n, m * n)
+    moments = [(k, j) for k in range(K) for j in range(Ns[k])]
+    Gz0 = ops.blocks([[G0]] + [[zero_row] for _ in moments])
+    Gz1 = [ops.blocks([[zero_row]] + [[ops.scale(system.c[k], G[base[k] + j]) if k == l
+                                       else zero_row] for l, j in moments])
+           for k in range(K)]                       # Omega_{k,j} = tau_k (Omega_{k,j}/tau_k)
+    variables = [Var("P", mz * n)] + [Var(f"S{k}", n) for k in range(K)] + \
         [Var(f"R{k}", n) for k in range(K)]
+    ends = list(itertools.product(*[(False, True) if N else (False,) for N in Ns]))
     blocks = []
+    zero = ops.zeros(n, n)
     for j, point in enumerate(system.vertices()):
         A, Bs = system.at(point)
-        zero = ops.zeros(n, n)
-        GF = ops.blocks([[ops.mat(A)] + [ops.mat(B) for B in Bs] + [zero]])
-        terms = [Term(0, G0, "P", GF, sym=True)]
+        GF = ops.blocks([[ops.mat(A)] + [ops.mat(B) for B in Bs] +
+                         [zero for _ in range(nw + nv)]])
+        H = ops.blocks([[GF]] + [[gamma(k, i)] for k, i in moments])
+        common = [Term(0, Gz0, "P", H, sym=True)]
         for k in range(K):
-            Gk = G[k + 1]
-            diff = ops.add(G0, ops.scale(-1, Gk))
             c2 = system.c[k] * system.c[k]
-            terms += [Term(0, G0, f"S{k}", G0), Term(0, ops.scale(-1, Gk), f"S{k}", Gk),
-                      Term(0, ops.scale(-1, diff), f"R{k}", diff),
-                      Term(2, ops.scale(c2, GW), f"R{k}", GF, sym=True),
-                      Term(2, ops.scale(-c2, GW), f"R{k}", GW)]
-        blocks.append(Block(f"vertex {j}", m * n, tuple(terms), "neg", role="delay"))
+            common += [Term(0, G0, f"S{k}", G0), Term(0, ops.scale(-1, G[k + 1]), f"S{k}", G[k + 1])]
+            if nw:                                  # tau_k^2 F^T R_k F: He(tau_k w_k R_k F) - w_k R_k w_k
+                common.append(Term(0, ops.scale(-1, GW[k]), f"R{k}", GW[k]))
+            else:                                   # h_k^2 F^T R_k F, one w for all k
+                common += [Term(2, ops.scale(c2, GW[k]), f"R{k}", GF, sym=True),
+                           Term(2, ops.scale(-c2, GW[k]), f"R{k}", GW[k])]
+            for i in range(Ns[k] + 1):
+                g = gamma(k, i)
+                common.append(Term(0, ops.scale(-(2 * i + 1), g), f"R{k}", g))
+        for at_end in ends:
+            terms = common + [t for k in range(K) if at_end[k] for t in (
+                Term(1, Gz1[k], "P", H, sym=True),
+                Term(1, ops.scale(system.c[k], GW[k]), f"R{k}", GF, sym=True))]
+            name = f"vertex {j}" if not moments else f"vertex {j}, delays at " + "".join(
+                "h" if e else "0" for e, N in zip(at_end, Ns) if N)
+            blocks.append(Block(name, m * n, tuple(terms), "neg", role="delay"))
     eye = ops.eye(n)
-    for v in variables:
+    if moments:
+        eye_z = ops.eye(mz * n)
+        pos = [Term(0, eye_z, "P", eye_z)]
+        for idx, (k, i) in enumerate(moments):
+            sel = ops.selector(1 + idx, mz, n)
+            pos.append(Term(-1, ops.scale(Fraction(2 * i + 1) / system.c[k], sel), f"S{k}", sel))
+        blocks.append(Block("positivity", mz * n, tuple(pos), "pos", role="upper"))
+    for v in variables[0 if not moments else 1:]:
         blocks.append(Block(v.name, n, (Term(0, eye, v.name, eye),), "pos", role="static"))
-    return Program("robust-jensen", tuple(variables), tuple(blocks))
+    return Program("robust-jensen" if not order else f"robust-bessel-legendre-{order}",
+                   tuple(variables), tuple(blocks), {"order": order})
 
 
 @dataclass(frozen=True)
@@ -170,7 +269,21 @@ class RobustResult:
 
 
 #: the functionals a robust certificate may state
-FUNCTIONALS = ("jensen-vertices", "measurement-lasalle")
+FUNCTIONALS = ("jensen-vertices", "bessel-legendre-vertices", "measurement-lasalle")
+
+
+def order_of(data) -> int:
+    """The Legendre order a (well-formed) certificate states: 0 for ``jensen-vertices``
+    (no ``order`` key), 1..`MAX_ORDER` for ``bessel-legendre-vertices`` (required)."""
+    if data.get("functional") != "bessel-legendre-vertices":
+        if "order" in data:
+            raise FormatError("order: only the bessel-legendre-vertices functional states one")
+        return 0
+    order = data.get("order")
+    if isinstance(order, bool) or not isinstance(order, int) or \
+            not 1 <= order <= MAX_ORDER:
+        raise FormatError(f"order: expected an integer in 1..{MAX_ORDER}")
+    return order
 
 
 def read(data) -> tuple[RobustSystem, Fraction, dict]:
@@ -184,11 +297,13 @@ def read(data) -> tuple[RobustSystem, Fraction, dict]:
         raise FormatError("functional: expected one of " + ", ".join(FUNCTIONALS))
     if data.get("functional") == "measurement-lasalle":
         return _read_lasalle(data)
-    allowed = {"format", "box", "delays", "model", "factor", "decision", "name", "functional"}
+    allowed = {"format", "box", "delays", "model", "factor", "decision", "name", "functional",
+               "order"}
     for key in data:
         if key not in allowed:
             raise FormatError(f"robust certificate: unknown key {str(key)[:60]!r}")
-    system = _system(data)
+    order = order_of(data)
+    system = _system(data, order)
     r = rational(data.get("factor"), "factor")
     if r <= 0:
         raise FormatError("factor: must be positive")
@@ -197,12 +312,15 @@ def read(data) -> tuple[RobustSystem, Fraction, dict]:
     expected = ["P"] + [f"S{k}" for k in range(len(B))] + [f"R{k}" for k in range(len(B))]
     _keys(decision, "decision", tuple(expected))
     values = {}
+    sizes = {name: n for name in expected}
+    sizes["P"] = (1 + sum(orders(system, order))) * n
     for name in expected:
-        M = decision[name]
-        if not isinstance(M, list) or len(M) != n or not all(
-                isinstance(row, list) and len(row) == n and all(
+        M, size = decision[name], sizes[name]
+        if not isinstance(M, list) or len(M) != size or not all(
+                isinstance(row, list) and len(row) == size and all(
                     isinstance(v, float) and np.isfinite(v) for v in row) for row in M):
-            raise FormatError(f"decision.{name}: expected a {n}x{n} matrix of finite floats")
+            raise FormatError(f"decision.{name}: expected a {size}x{size} matrix of finite "
+                              "floats")
         values[name] = np.array(M, dtype=float)
     return system, r, values
 
@@ -237,7 +355,7 @@ def _read_lasalle(data):
     return system, None, {"masks": tuple(out), "D": D}
 
 
-def _system(data) -> RobustSystem:
+def _system(data, order: int = 0) -> RobustSystem:
     if data.get("format") != FORMAT:
         raise FormatError(f"format: expected {FORMAT!r}")
     box = _list(data.get("box"), "box", MAX_PARAMETERS)
@@ -260,9 +378,10 @@ def _system(data) -> RobustSystem:
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_STATES:
         raise FormatError(f"model.n: expected a number of states in 1..{MAX_STATES}")
     Bs = _list(model["B"], "model.B", MAX_DELAYS)
-    rows = (len(Bs) + 2) * n
-    if rows > MAX_ROWS or 2 ** len(names) * rows ** 3 > MAX_WORK:
-        raise FormatError(f"model: {2 ** len(names)} vertices of {rows} rows is more than the "
+    size = ((len(Bs) + 2) if not order else (len(Bs) * (2 + order) + 1)) * n
+    count = 2 ** len(names) * (2 ** len(Bs) if order else 1)
+    if size > MAX_ROWS or count * size ** 3 > MAX_WORK:
+        raise FormatError(f"model: {count} vertices of {size} rows is more than the "
                           f"kernel proves (MAX_ROWS {MAX_ROWS}, MAX_WORK {MAX_WORK:.0e})")
     A = _monomials(model["A"], "model.A", n, names)
     B = tuple(_monomials(b, f"model.B[{k}]", n, names) for k, b in enumerate(Bs))
@@ -294,16 +413,17 @@ def check(data) -> RobustResult:
         results = lasalle_checks(system, values["masks"], values["D"])
         failed = tuple(name for name, ok in results if not ok)
         return RobustResult(not failed, lasalle_theorem(system), failed, len(results))
-    prog, ops = proof_ops(program, system)
+    order = order_of(data)
+    prog, ops = proof_ops(program, system, order=order)
     try:
         results = check_blocks(evaluate_blocks(prog, values, [r], ops), ops)
     except (ArithmeticError, ValueError) as err:
         results = [(f"the proof could not be evaluated ({err})", False)]
     failed = tuple(name for name, ok in results if not ok)
-    return RobustResult(not failed, theorem(system, r), failed, len(results))
+    return RobustResult(not failed, theorem(system, r, order), failed, len(results))
 
 
-def theorem(system: RobustSystem, r: Fraction) -> dict:
+def theorem(system: RobustSystem, r: Fraction, order: int = 0) -> dict:
     """What a proven robust certificate states."""
     delays = [(label, r * c) for label, c in zip(system.labels, system.c)]
     box = [(name, lo, hi) for name, lo, hi in zip(system.names, system.lo, system.hi)]
@@ -312,12 +432,16 @@ def theorem(system: RobustSystem, r: Fraction) -> dict:
     if box:
         text += " and every " + ", ".join(f"{name} in [{_num(a)}, {_num(b)}]"
                                           for name, a, b in box)
-    text += (f": one Lyapunov-Krasovskii functional (Jensen, one integral block per delay) "
-             f"proven at the {2 ** len(box)} vertices of the box, A and B_k multi-affine in "
-             "the parameters")
+    kind = {0: "Jensen", 1: "Wirtinger (Bessel-Legendre N = 1)"}.get(
+        order, f"Bessel-Legendre N = {order}")
+    count = vertex_count(system, order)
+    where = f"the {count} vertices of the box" if count == 2 ** len(box) else (
+        f"the {count} vertices of the box and of the delays' intervals")
+    text += (f": one Lyapunov-Krasovskii functional ({kind}, one integral block per delay) "
+             f"proven at {where}, A and B_k multi-affine in the parameters")
     return {"statement": text, "delays": [{"label": lab, "max": str(h)} for lab, h in delays],
             "box": [{"name": n, "lo": str(a), "hi": str(b)} for n, a, b in box],
-            "vertices": 2 ** len(box)}
+            "vertices": count, "order": order}
 
 
 def _num(q: Fraction) -> str:

@@ -8,13 +8,17 @@ parameter enters non-affinely, i.e. a monomial has a parameter squared, or a coe
 irrational), one delayed term per distinct delay, each delay tau_k in [0, r c_k] with c_k the
 upper end of its interval (`delaystab.certificates.robust.robust_system`, shared with
 ``verify``). `certify_robust` finds the largest factor r at which the
-vertex LMIs are feasible and proven (bisection, `delaystab.lmi.search.largest`): r >= 1
-certifies the file's box, and r c_k is the certified robust bound of each delay. Beside it
-the worst case found by the exact analysis (`delaystab.exact_analysis.worst_case`).
+vertex LMIs are feasible and proven (bisection, `delaystab.lmi.search.largest`), for each
+functional in turn: Jensen (order 0), then Wirtinger (order 1) from Jensen's factor up, then
+Bessel-Legendre N = 2 where affordable (`AFFORDABLE_WORK`); the best proven factor is kept.
+r >= 1 certifies the file's box, and r c_k is the certified robust bound of each delay.
+Beside it the worst case found by the exact analysis (`delaystab.exact_analysis.worst_case`).
 
-The vertex count is 2^m for the m uncertain matrix parameters (the uncertain delays add no
-vertex: the functional's delay bounds cover each whole interval [0, h_k]); each vertex is
-one block of (K + 2) n rows, K the delayed terms and n the states. A system with a zero
+Jensen's vertex count is 2^m for the m uncertain matrix parameters (the uncertain delays add
+no vertex: the functional's delay bounds cover each whole interval [0, h_k]); each vertex is
+one block of (K + 2) n rows, K the delayed terms and n the states. The moment functionals
+(order N >= 1) add a factor 2^K (each delay at 0 and at its bound, the functional being
+affine in the delays) and N K n rows per block. A system with a zero
 root for every delay (a network's consensus mode, no agent pinned) is not certified: the
 functional proves asymptotic stability of every point.
 """
@@ -30,13 +34,21 @@ import numpy as np
 
 from ..certificates.robust import robust_system
 from ..errors import NotCertifiable
-from ..kernel import robust_check, robust_format, robust_program, RobustSystem
+from ..kernel import (ROBUST_MAX_ORDER, RobustSystem, robust_check, robust_format,
+                      robust_program, robust_rows, robust_vertex_count)
 from .search import Certifier, largest
 
 #: relative tolerance of the certified factor's bisection
 RTOL = 1e-3
 #: the factor searched up to when the worst case found has no finite margin
 R_MAX = 100.0
+#: the moment functionals are tried while (vertex blocks) x rows^3 stays below this (the
+#: interior-point cost of one solve grows like it: 64 blocks of 21 rows take ~4 s a solve)
+AFFORDABLE_WORK = 6 * 10 ** 5
+#: the solves of the bisection of a moment functional (it starts at the lower order's factor)
+MORE_SOLVES = 8
+#: the printed names of the functionals, by Legendre order
+FUNCTIONAL_NAMES = {0: "Jensen", 1: "Wirtinger", 2: "Bessel-Legendre N=2"}
 
 
 @dataclass(frozen=True)
@@ -49,8 +61,11 @@ class RobustReport:
     certificate: the JSON certificate at the largest r (None without one).
     theorem: the kernel's theorem of it.
     worst: the worst case found (`WorstCase`, a margin), or None.
-    vertices: 2^m; seconds: the certification's wall time (the worst case's its own).
+    vertices: the blocks proven by the certificate kept (2^m for Jensen; 2^m x 2^K for the
+        moment functionals); seconds: the certification's wall time (the worst case's its own).
     refused: the reason nothing could be certified (one line), or None.
+    order: the Legendre order of the certificate kept (0 Jensen, 1 Wirtinger, 2), or None.
+    tried: per functional tried (order, the largest factor proven or None, solves).
     """
 
     name: str
@@ -64,6 +79,8 @@ class RobustReport:
     seconds: float
     refused: str | None = None
     solves: int = 0
+    order: int | None = None
+    tried: tuple = ()
 
     @property
     def ok(self) -> bool:
@@ -104,6 +121,11 @@ class RobustReport:
                      f"{self.seconds:>6.1f}s")
         lines.append("  the file's box: " + ("certified" if self.box_certified
                                              else "NOT certified"))
+        if self.tried:
+            lines.append("  functionals: " + ", ".join(
+                f"{FUNCTIONAL_NAMES[o]} r = " + ("-" if r is None else f"{float(r):.6g}")
+                for o, r, _ in self.tried) + (
+                f" (kept: {FUNCTIONAL_NAMES[self.order]})" if self.order is not None else ""))
         return "\n".join(lines)
 
     def to_json(self) -> dict:
@@ -117,14 +139,21 @@ class RobustReport:
                 "worst": None if self.worst is None else self.worst.to_json(),
                 "vertices": self.vertices, "seconds": self.seconds, "solves": self.solves,
                 "refused": self.refused,
+                "functional": None if self.order is None else FUNCTIONAL_NAMES[self.order],
+                "order": self.order,
+                "tried": [{"functional": FUNCTIONAL_NAMES[o], "order": o,
+                           "factor": None if r is None else str(r), "solves": n}
+                          for o, r, n in self.tried],
                 "theorem": None if self.theorem is None else self.theorem["statement"]}
 
 
-def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str) -> dict:
+def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str,
+                 order: int = 0) -> dict:
     def rows(M):
         return [[str(v) for v in row] for row in M]
+    head = {"functional": "bessel-legendre-vertices", "order": order} if order else {}
     return {
-        "format": robust_format, "name": name,
+        "format": robust_format, "name": name, **head,
         "box": [{"name": nm, "lo": str(a), "hi": str(b)}
                 for nm, a, b in zip(system.names, system.lo, system.hi)],
         "delays": [{"label": lab, "bound": str(c)} for lab, c in zip(system.labels, system.c)],
@@ -166,30 +195,46 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
         bounds = tuple((lab, math.inf) for lab in system.labels)
         return RobustReport(u.name, None, True, bounds, cert, checked.theorem, worst,
                             vertices, time.perf_counter() - t0, None, 0)
-    certifier = Certifier(system, robust_program, npoints=1, solver=solver)
     c_max = max(system.c)
     if c_max == 0:
         return _refused(u, "every delay bound is 0", worst, vertices, t0)
     hi = R_MAX
-    if worst is not None and math.isfinite(worst.value):
+    open_top = worst is not None and math.isfinite(worst.value)
+    if open_top:
         hi = min(R_MAX, worst.value / float(c_max))     # nothing is certified beyond it
-    best = largest(lambda r: certifier.attempt([Fraction(r)]), max(hi, 1e-6), rtol=rtol,
-                   open_top=worst is not None and math.isfinite(worst.value))
-    if best is None or not best.verified:
-        return RobustReport(u.name, None, False, (), None, None, worst, vertices,
-                            time.perf_counter() - t0, "the vertex LMIs are infeasible or "
-                            "not proven at every factor tried", certifier.solves)
-    r = best.points[0]
-    cert = _certificate(system, r, best.values, u.name)
-    checked = robust_check(cert)                     # the kernel's own reading and proof
-    if not checked.verified:
-        return RobustReport(u.name, None, False, (), None, None, worst, vertices,
-                            time.perf_counter() - t0, "the kernel did not prove the "
-                            "certificate (" + ", ".join(checked.failed[:3]) + ")",
-                            certifier.solves)
+    hi = max(hi, 1e-6)
+    best, tried, solves = None, [], 0
+    for order in range(ROBUST_MAX_ORDER + 1):
+        if order and robust_vertex_count(system, order) * robust_rows(system, order) ** 3 \
+                > AFFORDABLE_WORK:
+            break
+        if best is not None and best[1] >= hi * (1 - rtol):
+            break                                       # at the worst case found already
+        certifier = Certifier(system, robust_program, npoints=1, solver=solver,
+                              params={"order": order})
+        lo = None if best is None else float(best[1])
+        found = largest(lambda r: certifier.attempt([Fraction(r)]), hi, lo=lo, rtol=rtol,
+                        open_top=open_top, **({"max_solves": MORE_SOLVES} if order else {}))
+        solves += certifier.solves
+        r = found.points[0] if found is not None and found.verified else None
+        if r is not None and (best is None or r > best[1]):
+            cert = _certificate(system, r, found.values, u.name, order)
+            checked = robust_check(cert)                 # the kernel's own reading and proof
+            if checked.verified:
+                best = (order, r, cert, checked)
+            else:
+                r = None
+        tried.append((order, r, certifier.solves))
+    seconds = time.perf_counter() - t0
+    if best is None:
+        return RobustReport(u.name, None, False, (), None, None, worst, vertices, seconds,
+                            "the vertex LMIs are infeasible or not proven at every factor "
+                            "tried", solves, None, tuple(tried))
+    order, r, cert, checked = best
     bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
-    return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst, vertices,
-                        time.perf_counter() - t0, None, certifier.solves)
+    return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst,
+                        robust_vertex_count(system, order), seconds, None, solves, order,
+                        tuple(tried))
 
 
 def _lasalle(u, system: RobustSystem):
@@ -240,7 +285,8 @@ def certify_file(spec, *, solver: str = "auto", values=None, **others) -> Robust
     for name, value in others.items():
         if name in flags and value is not None and value != "file":
             raise SpecError("a robust certificate is one functional over the box (Jensen, "
-                            "one block per delay): no other claim or criterion",
+                            "Wirtinger or Bessel-Legendre N=2, one block per delay, the "
+                            "best proven kept): no other claim or criterion",
                             key=flags[name])
     if values:
         from ..spec.network_file import with_values
