@@ -215,3 +215,64 @@ def test_a_certificate_too_large_to_prove_is_refused_before_any_work(honest):
     with pytest.raises(FormatError, match="MAX_"):
         robust_check(cert)
     assert time.perf_counter() - t0 < 1
+
+
+SCALAR_FINITE = ("name: scalar with a finite margin\nsystem:\n  A: [[-1]]\n  delays:\n"
+                 "    - {B: [[{range: [-3, -1.2]}]], tau: [0, 1]}\n")
+
+
+@pytest.fixture(scope="module")
+def moments():
+    """Proven certificates of the moment functionals (order 1 and 2) of a scalar box with a
+    finite robust margin (exact: arccos(-1/3)/sqrt(8) = 0.6755 s at b = -3)."""
+    from delaystab.kernel import robust_program
+    from delaystab.lmi.robust import _certificate
+    from delaystab.certificates.robust import robust_system
+    from delaystab.lmi.search import Certifier
+    from delaystab.spec.network_file import loads
+    system = robust_system(derive_uncertain(loads(SCALAR_FINITE, file="scalar.yaml")))
+    out = {}
+    for order, r in ((1, "0.6"), (2, "0.64")):
+        attempt = Certifier(system, robust_program, npoints=1,
+                            params={"order": order}).attempt([Fraction(r)])
+        assert attempt.verified
+        out[order] = _certificate(system, Fraction(r), attempt.values, "scalar", order)
+    return out
+
+
+def test_the_moment_certificates_prove_beyond_jensen_and_are_true(moments):
+    """Jensen stops at 0.5639 on this box; the Wirtinger and N = 2 certificates prove 0.6
+    and 0.64 (exact 0.6755), and their theorems are true."""
+    for order, cert in moments.items():
+        result = robust_check(cert)
+        assert result.verified and true_theorem(cert)
+        assert f"N = {order}" in result.theorem["statement"]
+        assert result.theorem["vertices"] == 4           # 2 corners x 2 delay ends
+
+
+def test_every_field_of_a_moment_certificate_mutated(moments):
+    """The order and functional fields included: refused, not proven, or true."""
+    for order, cert in moments.items():
+        seen = {"refused": 0, "not proven": 0, "proven true": 0}
+        for path, mutant in mutants(cert, every=3):
+            seen[judge(mutant)] += 1
+        assert seen["refused"] > 0 and seen["not proven"] > 0
+
+
+@pytest.mark.parametrize("value", [0, 3, -1, True, "1", 1.0, None])
+def test_a_moment_certificates_order_is_read_strictly(moments, value):
+    cert = replaced(moments[1], ("order",), value)
+    with pytest.raises(FormatError, match="order"):
+        robust_check(cert)
+
+
+def test_a_moment_certificate_read_as_another_functional_is_not_proven(moments):
+    """Order 1 read as order 2 (the decision's sizes differ), its order dropped, or read as
+    Jensen: refused; a factor beyond the exact margin: not proven."""
+    with pytest.raises(FormatError):
+        robust_check(replaced(moments[1], ("order",), 2))
+    with pytest.raises(FormatError, match="order"):
+        robust_check(replaced(moments[1], ("functional",), "jensen-vertices"))
+    with pytest.raises(FormatError):
+        robust_check(replaced(moments[1], ("order",), DELETE))
+    assert not robust_check(replaced(moments[2], ("factor",), "0.7")).verified

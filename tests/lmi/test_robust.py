@@ -96,3 +96,20 @@ def test_verify_proves_it_and_binds_it_to_its_file(tmp_path):
     assert verify_robust(path, file).ok
     other = verify_robust(path, DATA / "robust" / "pinned_weights.yaml")
     assert not other.ok and other.about is False
+
+
+def test_the_moment_functionals_close_the_scalar_gap_to_a_tenth():
+    """x' = -x + b x(t - tau), b in [-3, -1.2]: Jensen certifies 0.834 x the exact robust
+    margin; Wirtinger and N = 2 (tried after it, the best kept) reach >= 0.9 x, never above
+    it, and the report says which functional it kept and what each reached."""
+    u = derive_uncertain(load(DATA / "robust" / "scalar_unstable_vertex.yaml"))
+    exact = math.acos(-1 / 3) / math.sqrt(8)
+    report = certify_robust(u, worst=worst_margin(u, starts=2))
+    assert 0.9 * exact <= report.certified_margin < exact
+    assert report.order >= 1 and report.vertices == 4
+    tried = {o: r for o, r, _ in report.tried}
+    assert tried[0] is not None and tried[report.order] > tried[0]
+    data = report.to_json()
+    assert data["functional"] in ("Wirtinger", "Bessel-Legendre N=2")
+    assert [t["order"] for t in data["tried"]][:2] == [0, 1]
+    assert "functionals: Jensen" in report.to_text()
