@@ -1,5 +1,6 @@
-"""Robust margins: per system, the certified robust bound of the largest delay (one Jensen
-functional over the box's vertices, `delaystab.lmi.robust`), the worst case found (the
+"""Robust margins: per system, the certified robust bound of the largest delay (one
+functional over the box's vertices, the best of Jensen, Wirtinger and Bessel-Legendre N=2,
+`delaystab.lmi.robust`), the functional kept, the worst case found (the
 smallest exact delay margin over the box, `delaystab.exact_analysis.worst_case`), their
 ratio, the vertex count and the times.
 
@@ -23,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from delaystab.exact_analysis.worst_case import worst_margin  # noqa: E402
-from delaystab.lmi.robust import certify_robust  # noqa: E402
+from delaystab.lmi.robust import FUNCTIONAL_NAMES, certify_robust  # noqa: E402
 from delaystab.spec.network_file import load, loads  # noqa: E402
 from delaystab.symbolic.uncertain import derive_uncertain  # noqa: E402
 
@@ -43,7 +44,10 @@ def row(name, u, exact=None, starts=16):
     fmt = (lambda x: "-" if x is None else "inf" if math.isinf(x) else f"{x:.6g}")
     ratio = "-" if report.gap is None else f"{report.gap:.3f}"
     note = report.refused or ("box certified" if report.box_certified else "box not certified")
-    print(f"| {name} | {fmt(cert)} | {fmt(worst.value)} | {fmt(exact)} | {ratio} | "
+    kept = "-" if report.order is None else FUNCTIONAL_NAMES[report.order]
+    if report.order is None and report.certified_margin is not None:
+        kept = "consensus"
+    print(f"| {name} | {fmt(cert)} | {kept} | {fmt(worst.value)} | {fmt(exact)} | {ratio} | "
           f"{report.vertices} | {t_worst:.1f} | {report.seconds:.1f} | {note[:60]} |")
 
 
@@ -52,9 +56,9 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="4 random starts instead of 16")
     args = ap.parse_args()
     starts = 4 if args.quick else 16
-    print("| system | certified tau_max [s] | worst found [s] | exact [s] | ratio | vertices "
-          "| worst-case time [s] | certify time [s] | |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
+    print("| system | certified tau_max [s] | functional | worst found [s] | exact [s] | ratio "
+          "| vertices | worst-case time [s] | certify time [s] | |")
+    print("|---|---:|---|---:|---:|---:|---:|---:|---:|---|")
     for name, text, a, c in CASES:
         exact = None if a is None else math.acos(-a / c) / math.sqrt(c * c - a * a)
         row(name, derive_uncertain(loads(text, file=name)), exact, starts)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, progress, values
+from .common import EXIT_NEGATIVE, EXIT_OK, closing, emit, load, progress, refuse_table, values
 from .parents import TABLE_FORMATS, inputs
 
 
@@ -19,7 +19,9 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
                     "reference frozen at q_d(0), no disturbances and generic initial offsets "
                     "(switching files too; the output says so); compare the measured exponential rate of the distance to "
                     "consensus (or of the state) with the spectral abscissa. tau: the largest delay, "
-                    "all link delays scaled together. Exit code 0 when "
+                    "all link delays scaled together. A file stating uncertainty: runs of the "
+                    "linear error DDE at the corners and random points of the certified "
+                    "robust box, each of which must decay. Exit code 0 when "
                     "everything agrees, 1 when not.",
         epilog="example:\n  delaystab validate examples/self_delayed_ring.yaml",
         formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -32,6 +34,13 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 def run(args) -> int:
     from ..validation.agreement import validate
 
+    spec = load(args)
+    if getattr(spec, "uncertainty", None):           # the robust box: its own runs
+        from ..validation.robust import validate_robust_file
+        refuse_table(args, "the robust validation has none")
+        result = validate_robust_file(spec, values=values(args.set))
+        emit(result, args)
+        return EXIT_OK if result.ok else EXIT_NEGATIVE
     bar = progress(args, "validate: simulating")
     try:
         result = validate(args.file, values=values(args.set), progress=bar,
