@@ -43,7 +43,8 @@ RTOL = 1e-3
 #: the factor searched up to when the worst case found has no finite margin
 R_MAX = 100.0
 #: the moment functionals are tried while (vertex blocks) x rows^3 stays below this (the
-#: interior-point cost of one solve grows like it: 64 blocks of 21 rows take ~4 s a solve)
+#: interior-point cost of one solve grows like it: 64 blocks of 21 rows take ~4 s a solve; the
+#: Wirtinger blocks of the pinned line of benchmarks/robust.py are 64 x 21^3 = 5.9 x 10^5)
 AFFORDABLE_WORK = 6 * 10 ** 5
 #: the solves of the bisection of a moment functional (it starts at the lower order's factor)
 MORE_SOLVES = 8

@@ -6,8 +6,8 @@ validate, proofs — and returns a `ReportData` (`delaystab.reporting.data`), wh
 `delaystab.reporting.pdf.write_pdf` into a PDF.
 
 Each analysis runs once: certify and validate take the exact analysis (and validate
-certify's result, whose best certificate it tests) from the stages before them. Size: about
-420 lines because it still re-phrases the stages' results for the template (the peak-gain
+certify's result, whose best certificate it tests) from the stages before them. A file
+stating uncertainty gets the robust section (`robust_section`). Size: about 450 lines because it still re-phrases the stages' results for the template (the peak-gain
 labels, the crossings' directions, the verdict sentence); those belong with the results'
 own text.
 """
@@ -173,6 +173,13 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
         data.sections["certify"] = {"error": str(err), "rows": [], "nominal_certified": False}
     seconds["certify"] = time.perf_counter() - t0
 
+    t0 = time.perf_counter()
+    try:
+        data.sections["robust"] = robust_section(spec, values, quick)
+    except DelaystabError as err:
+        data.sections["robust"] = {"error": str(err)}
+    seconds["robust"] = time.perf_counter() - t0
+
     # 5. simulations
     step("simulate", 3)
     t0 = time.perf_counter()
@@ -208,6 +215,35 @@ def build(source, *, values: dict | None = None, quick: bool = False, progress=N
     data.seconds = seconds
     data.provenance = _provenance(data.command, seconds, path)
     return data.result()
+
+
+def robust_section(spec, values, quick: bool) -> dict | None:
+    """The robust section of a file stating uncertainty (None without): the uncertain error
+    DDE (its text: how each parameter enters), the box, the certified robust bound of the
+    largest delay [s] (`delaystab.lmi.robust.certify_robust`: the best of Jensen, Wirtinger
+    and N = 2 at the box's vertices) beside the worst case found (the smallest exact delay
+    margin over the box, `delaystab.exact_analysis.worst_case.worst_margin`; 4 random starts
+    with --quick, else its default), their ratio and the vertex count."""
+    if not getattr(spec, "uncertainty", None):
+        return None
+    from ..exact_analysis.worst_case import worst_margin
+    from ..lmi.robust import FUNCTIONAL_NAMES, certify_robust
+    from ..spec.network_file import with_values
+    from ..symbolic.uncertain import derive_uncertain
+    u = derive_uncertain(with_values(spec, values or {}))
+    worst = worst_margin(u, **({"starts": 4} if quick else {}))
+    report = certify_robust(u, worst=worst)
+    kept = None if report.order is None else FUNCTIONAL_NAMES[report.order]
+    c, w = report.certified_margin, worst.value
+    finite = c is not None and c != float("inf") and w != float("inf")
+    return {"every_delay": c == float("inf"), "gap_seconds": w - c if finite else None,"dde": u.to_text(), "box": u.uncertainty.statement(),
+            "entering": [{"parameter": p, "interval": i, "how": h} for p, i, h in u.entering()],
+            "certified": report.certified_margin, "worst": worst.value,
+            "worst_point": {k: float(v) for k, v in worst.point.items()},
+            "gap": report.gap, "vertices": report.vertices, "box_certified": report.box_certified,
+            "functional": kept if kept or report.certified_margin is None else "consensus",
+            "theorem": None if report.theorem is None else report.theorem["statement"],
+            "refused": report.refused, "json": json.dumps(report.to_json(), indent=1)}
 
 
 _GAIN_LABELS = {
