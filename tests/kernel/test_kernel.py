@@ -300,8 +300,9 @@ def test_the_kernel_is_small():
     # real roots of the resultant's unit-circle part, kernel/real_roots.py, which replaced
     # enclosing all its complex roots: 7x faster on a dense 12-state block; about 2,540
     # with the robust claim over a box of parameters, kernel/robust.py, 280 lines: its
-    # strict reader, the vertex programme and the measured-position consensus form)
-    assert code < 2560, code
+    # strict reader, the vertex programme and the measured-position consensus form; about
+    # 2,610 with its moment functionals, Wirtinger and N = 2 at the delays' ends, 350 lines)
+    assert code < 2630, code
 
 
 def test_canonical_form_and_hash():
