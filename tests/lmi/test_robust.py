@@ -59,12 +59,19 @@ def test_a_consensus_mode_beyond_measurement_errors_is_refused_in_one_line(chang
     assert "\n" not in report.refused
 
 
-def test_every_sample_of_a_certified_box_is_stable():
+@pytest.fixture(scope="module")
+def pinned():
+    """The pinned self-delayed line's robust report (its Wirtinger certificate: 64 vertex
+    blocks, about 30 s), shared by the tests that read it."""
+    u = derive_uncertain(load(DATA / "robust" / "pinned_self_delayed.yaml"))
+    return u, certify_robust(u)
+
+
+def test_every_sample_of_a_certified_box_is_stable(pinned):
     """The pinned self-delayed line: certified over its box; every vertex and random point of
     the parameters, at delays anywhere in the certified bounds, has a negative exact
     spectral abscissa."""
-    u = derive_uncertain(load(DATA / "robust" / "pinned_self_delayed.yaml"))
-    report = certify_robust(u)
+    u, report = pinned
     assert report.box_certified
     bounds = [h for _, h in report.bounds]
     rng = np.random.default_rng(1)
@@ -86,9 +93,9 @@ def _folded(dde, taus):
     return LinearDDE(A=A, terms=terms)
 
 
-def test_verify_proves_it_and_binds_it_to_its_file(tmp_path):
+def test_verify_proves_it_and_binds_it_to_its_file(tmp_path, pinned):
     file = DATA / "robust" / "pinned_self_delayed.yaml"
-    report = certify_robust(derive_uncertain(load(file)))
+    report = pinned[1]
     path = tmp_path / "robust.json"
     assert write_certificate(report, path)
     alone = verify_robust(path)
