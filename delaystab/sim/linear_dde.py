@@ -189,7 +189,7 @@ def integrate(dde: LinearDDE, *, x0, history, grid_h: float, t_end: float, t0: f
     for i, mode in enumerate(modes):
         A[i] = mode.A
         for t in mode.terms:
-            B[i, term_of[t.delay]] = t.B
+            B[i, term_of[t.delay]] += t.B             # terms of one delay: summed
         for f in mode.forcing:
             F[i, keys.index(-1 if f.delay is None or f.tau == 0 else term_of[f.delay])] = f.F
     if keys:

@@ -113,3 +113,17 @@ def test_library_is_named_by_the_hash_of_its_text(monkeypatch, tmp_path):
     assert k.path.name == f"linear_dde_{hashlib.sha256(text.encode()).hexdigest()[:20]}.so"
     assert k.path.with_suffix(".c").read_text() == text
     assert "static void rhs(" in text and "int integrate_chunk(" in text
+
+
+def test_two_terms_of_one_delay_are_both_integrated():
+    """x' = -x + b1 x(t - 1) + b2 x(t - 1) is x' = -x + (b1 + b2) x(t - 1): a term of a
+    delay another term has is summed with it, not dropped."""
+    from delaystab.model.dde import DelayTerm, LinearDDE
+    A = np.array([[-1.0]])
+    two = LinearDDE(A=A, terms=(DelayTerm(np.array([[0.3]]), 1.0),
+                                DelayTerm(np.array([[0.5]]), 1.0)))
+    one = LinearDDE(A=A, terms=(DelayTerm(np.array([[0.8]]), 1.0),))
+    hist = lambda t: (np.ones((len(t), 1)), np.zeros((len(t), 1)))   # noqa: E731
+    runs = [linear_dde.integrate(d, x0=np.ones(1), history=hist, grid_h=0.01, t_end=3.0)
+            for d in (two, one)]
+    assert np.allclose(runs[0].x, runs[1].x, rtol=0, atol=1e-12)
