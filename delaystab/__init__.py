@@ -86,10 +86,9 @@ def exact(dde, *, tau=None, roots=10, tau_max=None, pade=False, gains=False, met
     return with_proof(dde, result)
 
 
-def certify(source, *, methods=None, method=None, order=None, values=None, kinds=None,
-            solver="auto", tau_max=None, rtol=1e-6, decay=None, rate="file", l2=False,
-            progress=None, exact=None, structure=True, thorough=False, sparsity=None,
-            budget=None):
+def certify(source, *, methods=None, kinds=None, solver="auto", tau_max=None, rtol=1e-6,
+            decay=None, rate="file", l2=False, progress=None, exact=None, structure=True,
+            thorough=False, sparsity=None, budget=None, method=None, order=None, values=None):
     """Lyapunov–Krasovskii certificates of the delay margin beside the exact margin: what
     ``delaystab certify`` prints (cvxpy is imported on first use).
 

@@ -120,8 +120,12 @@ def _implementations():
 
 
 #: keyword parameters a wrapper adds by composing another stage (exact's ``prove``: the
-#: crossing-set proof of `delaystab.lmi.crossing_set.with_proof`, a layer above the analysis)
-COMPOSED = {"exact": [("prove", inspect.Parameter.KEYWORD_ONLY, False)]}
+#: crossing-set proof of `delaystab.lmi.crossing_set.with_proof`, a layer above the analysis;
+#: certify's request resolved by `delaystab.lmi.certify`)
+COMPOSED = {"exact": [("prove", inspect.Parameter.KEYWORD_ONLY, False)],
+            # certify's request (`delaystab.lmi.request`): one criterion, the file's values
+            "certify": [(name, inspect.Parameter.KEYWORD_ONLY, None)
+                        for name in ("method", "order", "values")]}
 
 
 @pytest.mark.parametrize("name", ["exact", "certify", "verify", "simulate", "validate",

@@ -86,9 +86,10 @@ def add_parser(sub, common) -> argparse.ArgumentParser:
 
 
 def method_choices() -> list[str]:
-    """The ``--method`` choices (`delaystab.lmi.request.method_choices`)."""
-    from ..lmi.request import method_choices as choices
-    return choices()
+    """The ``--method`` choices: the kernel's registry (`delaystab.kernel.CRITERIA`), the
+    criteria with a programme for constant delays (importing no solver)."""
+    from ..kernel import constant_delay_methods
+    return constant_delay_methods()
 
 
 def run(args) -> int:

@@ -20,7 +20,7 @@ imports these names from `delaystab.kernel` and nothing from its modules
   `robust_check` and its `robust_format`;
 - `DEFINITIONS`, which the solving side (`delaystab.lmi`) builds from, so that what it
   solves is what the checker proves: the criteria registry (`CRITERIA` of `Criterion`,
-  `criteria_for`, `EXPLICIT`, `CROSSING_SET`) and the criteria's own programmes
+  `criteria_for`, `constant_delay_methods`, `EXPLICIT`, `CROSSING_SET`) and the criteria's own programmes
   (`bessel_legendre_program`, `delay_independent_program`, `time_varying_program`, as the
   proofs of their derivations test them); the programme form (`Program`, `Var`, `Term`,
   `Block`, `role_points`) and its proof (`evaluate_blocks`, `check_blocks`, `proof_ops`;
@@ -46,7 +46,8 @@ every reader of the file sees; `delaystab.certificates.bundle.read_bundle` does 
 from .bessel_legendre import program as bessel_legendre_program
 from .checker import FORMAT, Result, certificates, check, read, theorem
 from .consensus import check as check_consensus
-from .criteria import CRITERIA, CROSSING_SET, EXPLICIT, Criterion, criteria_for
+from .criteria import (CRITERIA, CROSSING_SET, EXPLICIT, Criterion, constant_delay_methods,
+                       criteria_for)
 from .crossing_claim import bounds as ball_bounds, decimal_outward
 from .crossing_set import MAX_MULTIPLE, MAX_STATES, derive as derive_crossings, ray
 from .delay_independent import program as delay_independent_program
@@ -72,7 +73,7 @@ CHECKING = ("FORMAT", "FormatError", "Model", "Result", "certificates", "check",
             "robust_read")
 #: the definitions side: what the solving side builds its programmes and searches from
 DEFINITIONS = (
-    "CRITERIA", "CROSSING_SET", "Criterion", "EXPLICIT", "criteria_for", "bessel_legendre_program",
+    "CRITERIA", "CROSSING_SET", "Criterion", "EXPLICIT", "criteria_for", "constant_delay_methods", "bessel_legendre_program",
     "delay_independent_program", "time_varying_program", "Block", "Program", "Term", "Var",
     "check_blocks", "evaluate_blocks", "proof_ops", "role_points", "BallOps", "PRECISION", "ball",
     "CertSystem", "consensus_basis", "fmpq_of", "fractions_from_fmpq", "full", "in_span",

@@ -125,3 +125,9 @@ def criteria_for(kind: str) -> tuple[Criterion, ...]:
     """The criteria that prove claims of ``kind``, in registry order."""
     return tuple(c for c in CRITERIA.values() if kind in c.kinds)
 
+
+def constant_delay_methods() -> list[str]:
+    """The criteria with a programme for constant delays, by name (``certify --method``;
+    the time-varying ones run with ``--kind time-varying``)."""
+    return [c.name for c in CRITERIA.values() if c.build is not None
+            and {"point", "range", "delay-independent"} & set(c.kinds)]

@@ -22,9 +22,10 @@ from .default_table import check_methods
 
 
 def method_choices() -> list[str]:
-    """The criteria with a programme for constant delays, by name."""
-    return [c.name for c in CRITERIA.values() if c.build is not None
-            and {"point", "range", "delay-independent"} & set(c.kinds)]
+    """The criteria with a programme for constant delays, by name
+    (`delaystab.kernel.constant_delay_methods`)."""
+    from ..kernel import constant_delay_methods
+    return constant_delay_methods()
 
 
 def either(names) -> str:

@@ -115,10 +115,12 @@ def _nominal(value, lo, hi):
 
 
 def _has_ranges(coupling) -> bool:
-    for mode in coupling.get("modes") or []:
+    modes = coupling.get("modes")
+    for mode in modes if isinstance(modes, list) else []:
         if not isinstance(mode, dict):
             continue
-        for item in mode.get("edges") or []:
+        edges = mode.get("edges")
+        for item in edges if isinstance(edges, list) else []:
             if isinstance(item, dict) and (isinstance(item.get("tau"), list)
                                            or _is_interval(item.get("weight"))):
                 return True

@@ -147,7 +147,7 @@ def test_tau_binds_the_rational_typed_and_says_what_was_compared(files, certific
 def test_the_library_takes_exact_delays():
     from delaystab.certificates.binding import exact_delay
     assert exact_delay("0.1") == Fraction(1, 10) and exact_delay(Fraction(3, 7)) == Fraction(3, 7)
-    assert exact_delay(0.1) == Fraction(0.1) and exact_delay("1e-400") == Fraction(1, 10 ** 400)
+    assert exact_delay(0.1) == Fraction(1, 10) and exact_delay("1e-400") == Fraction(1, 10 ** 400)
     for bad in (True, None, -1, 0, "1/0", float("inf"), float("nan")):
         with pytest.raises(SpecError):
             exact_delay(bad)
