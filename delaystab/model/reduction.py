@@ -264,7 +264,8 @@ class ConsensusReduction:
         else:
             Q = sp.eye(n) - W * (W.T * W).inv() * W.T
             QV = sp.eye(n) - V * (V.T * V).inv() * V.T
-            zero = lambda v: sp.simplify(v) == 0      # noqa: E731
+            def zero(v):             # expand decides polynomial entries; simplify the rest
+                return v == 0 or sp.expand(v) == 0 or sp.simplify(v) == 0
             cons = all(zero(v) for M in [A, *Bs] for v in Q * (M * W))
             disc = V.shape[1] == c and all(zero(v) for M in [A, *Bs] for v in (V.T * M) * QV)
 

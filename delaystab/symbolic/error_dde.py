@@ -146,11 +146,14 @@ class ErrorDDE:
         system from the exact kernel of A + sum B_k, carrying the SVD's float bases when
         they span a subspace of the same dimension. Decided in python-flint rationals, in
         sympy when entries are irrational or free parameters remain (then 'invariant' means
-        for all their values). None for a raw system with free parameters (its `LinearDDE` decides numerically)."""
+        for all their values). None for a raw system with free parameters or an irrational
+        entry (its `LinearDDE` decides numerically)."""
         mats = [self.A] + [t.B for t in self.terms]
         if self.consensus is None:
             if self.free_parameters:
                 return None
+            if any(not v.is_Rational for M in mats for v in M.values()):
+                return None      # an irrational entry: decided numerically (no sympy rref)
             exact = ConsensusReduction.exactly(mats[0], mats[1:])
             num = ConsensusReduction.numerically(_floats(self.A), [_floats(t.B) for t in self.terms])
             if exact.dimension != num.dimension:

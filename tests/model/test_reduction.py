@@ -158,3 +158,21 @@ def test_a_ray_point_given_by_its_largest_delay_is_that_delay_exactly():
     spec = load(EXAMPLES / "paper_three_arms.yaml")
     point = at_tau(spec, 0.3)
     assert max(e.delay.max for e in point.edges) == sp.Rational(3, 10)
+
+
+def test_an_irrational_raw_system_is_decided_numerically_in_no_time(tmp_path):
+    """A raw system with an irrational entry (pi) is not sent through sympy's exact kernel
+    (seconds to minutes at 12 states, found by the fuzzer): its LinearDDE decides it."""
+    import time
+    rows = [[f"-{2 + i}" if i == j else ("pi" if (i, j) == (6, 3) else "0.01")
+             for j in range(12)] for i in range(12)]
+    text = "name: irrational\nsystem:\n  A: " + str(rows).replace("'", "") + \
+        "\n  delays:\n    - {tau: 0.5, B: " + str([["0.1" if i == j else "0" for j in range(12)]
+                                               for i in range(12)]).replace("'", "") + "}\n"
+    f = tmp_path / "pi.yaml"
+    f.write_text(text)
+    t0 = time.perf_counter()
+    dde = derive(f)
+    assert dde.reduction is None
+    assert dde.numeric().reduction.dimension == 0
+    assert time.perf_counter() - t0 < 5
