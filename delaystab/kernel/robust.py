@@ -67,7 +67,7 @@ factor r (S_k > 0). P, S_k, R_k fixed for the whole box, V' <= -eps |x|^2 at eve
 it. With P's moment rows zero the blocks at the delays' ends h_k are Jensen's, and those at
 tau_k = 0 weaker: never weaker than Jensen, up to strictness.
 
-Size: about 500 lines, a third of them this docstring: three functionals of one claim
+Size: about 540 lines, a third of them this docstring: three functionals of one claim
 (Jensen, the moment functionals of order 1..2, the consensus one), the strict reader of its
 certificate (box, monomial model, delays, order, decision) and the theorem; split further it
 would separate a claim's reader from the functionals it reads.

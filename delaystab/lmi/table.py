@@ -18,7 +18,7 @@ consensus mode's own analysis, and the verdict on the nominal delay.
 Every certified number is checked against the exact analysis: a certificate beyond the
 exact stability set is a bug and raises `CertificationError` instead of being reported.
 
-Size: about 580 lines: the plan of the table (`certify`) is a third of it, the rest the
+Size: about 610 lines: the plan of the table (`certify`) is a third of it, the rest the
 small steps it uses (a criterion's window rows, escalation, other windows, the verdict's
 covering, the consensus mode).
 """

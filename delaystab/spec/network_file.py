@@ -13,7 +13,7 @@ which the file declares in a top-level list ``parameters: [a, h]``; a name used 
 declared is an error at load (most often a mistyped number, ``weight: "one"``). The values
 come from ``--set`` (`with_values` substitutes them and validates the result again).
 
-Size: about 450 lines: the network file's grammar (agents, coupling, edges, pinning,
+Size: about 470 lines: the network file's grammar (agents, coupling, edges, pinning,
 delays, parameters, raw systems) read in one pass with one reader's positions.
 """
 

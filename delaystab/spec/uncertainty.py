@@ -144,14 +144,7 @@ def _edges(r: Reader, coupling, found: list[Parameter]) -> None:
         key = f"coupling.edges[{k}]"
         label = _edge_label(item, k)
         if isinstance(item.get("tau"), list):
-            where = item.line_of("tau")
-            lo, hi = _interval(r, item["tau"], key + ".tau", where)
-            for end, v in (("[0]", lo), ("[1]", hi)):
-                r.checked_delay(Delay(v), key + ".tau" + end, where)
-            item["tau"] = str(hi)
-            if lo < hi:
-                found.append(Parameter(f"tau[{label}]", "delay", key + ".tau", f"tau {label}",
-                                       hi, lo, hi, where))
+            _delay_range(r, item, key, f"tau[{label}]", f"tau {label}", found)
         if _is_interval(item.get("weight")):
             p = _scalar_interval(r, item["weight"], key + ".weight", item.line_of("weight"),
                                  f"w[{label}]", "weight", f"weight {label}", positive=True)
@@ -203,14 +196,20 @@ def _raw(r: Reader, system, found: list[Parameter]) -> None:
                                       found)
         _entries(r, item.get("B"), key + ".B", item.line_of("B"), f"B{k + 1}", found)
         if isinstance(item.get("tau"), list):
-            where = item.line_of("tau")
-            lo, hi = _interval(r, item["tau"], key + ".tau", where)
-            for end, v in (("[0]", lo), ("[1]", hi)):
-                r.checked_delay(Delay(v), key + ".tau" + end, where)
-            item["tau"] = str(hi)
-            if lo < hi:
-                found.append(Parameter(f"tau[{k + 1}]", "delay", key + ".tau",
-                                       f"tau_{k + 1}", hi, lo, hi, where))
+            _delay_range(r, item, key, f"tau[{k + 1}]", f"tau_{k + 1}", found)
+
+
+def _delay_range(r: Reader, item, key: str, name: str, label: str,
+                 found: list[Parameter]) -> None:
+    """``item["tau"]`` given as [lo, hi] (a constant but unknown delay): each end checked as
+    a delay, the upper end kept as the nominal, and a parameter when lo < hi."""
+    where = item.line_of("tau")
+    lo, hi = _interval(r, item["tau"], key + ".tau", where)
+    for end, v in (("[0]", lo), ("[1]", hi)):
+        r.checked_delay(Delay(v), key + ".tau" + end, where)
+    item["tau"] = str(hi)
+    if lo < hi:
+        found.append(Parameter(name, "delay", key + ".tau", label, hi, lo, hi, where))
 
 
 def _scalar_entry(r: Reader, value, key, line, name, found: list[Parameter]) -> str:
