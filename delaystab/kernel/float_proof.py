@@ -9,7 +9,8 @@ BIT 39, 1999; N. J. Higham, "Accuracy and Stability of Numerical Algorithms", 2n
 SIAM 2002, Lemma 3.1 and Section 3.1 (inner products), Section 2.1 (gradual underflow)):
 
 * a float matrix product of inner dimension k: |fl(A B) - A B| <= gamma_k |A| |B| + k eta,
-  gamma_k = k u / (1 - k u), u = 2^-53, in any order of summation (so for BLAS), eta the
+  gamma_k = k u / (1 - k u), u = 2^-53, in any order of summation (so for BLAS, and for a
+  sparse product, which sums the non-zero terms only: the others are exact zeros), eta the
   smallest subnormal; the radius of the product is
   |m_A| (r_B + gamma_k |m_B|) + r_A (|m_B| + r_B), itself a sum of non-negative products
   computed in floats and so raised by the factor `_up` and an absolute `_tiny`;
@@ -45,6 +46,7 @@ from fractions import Fraction
 
 import numpy as np
 from scipy.linalg.lapack import dpotrf
+from scipy.sparse import csr_matrix
 
 U = 2.0 ** -53
 ETA = 2.0 ** -1074
@@ -52,6 +54,9 @@ REALMIN = 2.0 ** -1022
 #: Products of fewer entries than this are computed densely (selecting the non-zero rows and
 #: columns costs more than it saves).
 SMALL = 4096
+#: A factor with at most this fraction of non-zero entries is multiplied as a sparse matrix
+#: (a criterion's selectors, a network's A and B_k): O(nnz n) instead of O(n^3).
+SPARSE = 0.05
 
 
 def _gamma(k: int) -> float:
@@ -135,6 +140,17 @@ def _scalar(c) -> tuple[float, float]:
     return m, 2.0 * U * abs(m) + 2.0 * ETA
 
 
+def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """fl(a b), through scipy.sparse when a factor of at least `SMALL` entries is mostly
+    zeros: each entry is then the float sum of its non-zero terms, one order of summation of
+    the module docstring's bound."""
+    if a.size >= SMALL and np.count_nonzero(a) <= SPARSE * a.size:
+        return np.asarray(csr_matrix(a) @ b)
+    if b.size >= SMALL and np.count_nonzero(b) <= SPARSE * b.size:
+        return np.asarray((csr_matrix(b.T) @ a.T).T)
+    return a @ b
+
+
 class IntervalOps:
     """Rigorous float64 interval matrices (see the module docstring)."""
 
@@ -210,7 +226,7 @@ class IntervalOps:
         if k == 0:
             return Interval(np.zeros((am.shape[0], bm.shape[1])))
         g = _gamma(k)
-        mid = am @ bm
+        mid = _product(am, bm)
         exact_a, exact_b = not np.any(ar), not np.any(br)
         if am.size + bm.size < SMALL:
             abs_a, abs_b = np.abs(am), np.abs(bm)

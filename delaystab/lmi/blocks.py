@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
@@ -229,6 +230,29 @@ def rebuild(values: list, plan: Plan, n: int) -> dict:
     return out
 
 
+class Rebuilt(Mapping):
+    """The whole system's decision matrices of the blocks' ``per_block`` (`rebuild`),
+    computed on first access: a search proves many attempts block by block and uses the
+    whole matrices of the few it keeps (at 1,000 states a rebuild costs about a second)."""
+
+    def __init__(self, per_block: list, plan: Plan, n: int):
+        self._args, self._values = (per_block, plan, n), None
+
+    def _whole(self) -> dict:
+        if self._values is None:
+            self._values = rebuild(*self._args)
+        return self._values
+
+    def __getitem__(self, name):
+        return self._whole()[name]
+
+    def __iter__(self):
+        return iter(self._args[0][0])
+
+    def __len__(self):
+        return len(self._args[0][0])
+
+
 @dataclass(eq=False)
 class BlockCertifier(Certifier):
     """`search.Certifier` for a decomposed system: the distinct blocks' programmes compiled
@@ -300,7 +324,7 @@ class BlockCertifier(Certifier):
             if failed:
                 return values, failed
             self._parts = values
-            return rebuild(per_block, self.plan, self.system.n), ()
+            return Rebuilt(per_block, self.plan, self.system.n), ()
         return values, self._prove_whole(values, points)
 
     def _prove_blocks(self, parts, points) -> tuple:

@@ -92,6 +92,35 @@ def test_large_products_enclose_the_exact_result(seed):
         assert _encloses(OPS.mul(OPS.mat(left), OPS.mat(right)), _exact_product(left, right))
 
 
+@pytest.mark.parametrize("seed", range(2))
+def test_sparse_factors_enclose_the_exact_product(seed):
+    """A factor of mostly zeros is multiplied as a sparse matrix (`_product`): the product
+    still encloses the exact one, on either side, with scattered non-zeros (no zero row or
+    column to skip) and radii on the dense side."""
+    from delaystab.kernel import float_proof
+    rng = np.random.default_rng(20 + seed)
+    n = 70
+    sparse = np.full((n, n), Fraction(0), dtype=object)
+    for i in range(n):
+        for j in rng.choice(n, 2, replace=False):
+            sparse[i, j] = _fractions(rng, (1, 1))[0, 0]
+    sparse[np.arange(n), (np.arange(n) + 1) % n] = Fraction(1, 3)
+    dense = _fractions(rng, (n, 12))
+    S, D = OPS.mat(sparse), OPS.mat(dense)
+    assert np.count_nonzero(S.mid) <= float_proof.SPARSE * S.mid.size
+    assert S.mid.size >= float_proof.SMALL and np.any(D.rad)
+    calls = []
+    real = float_proof.csr_matrix
+    float_proof.csr_matrix = lambda m: calls.append(m.shape) or real(m)
+    try:
+        left, right = OPS.mul(S, D), OPS.mul(OPS.T(D), OPS.T(S))
+    finally:
+        float_proof.csr_matrix = real
+    assert len(calls) >= 2                       # the sparse path ran, on both sides
+    assert _encloses(left, _exact_product(sparse, dense))
+    assert _encloses(right, _exact_product(dense.T, sparse.T))
+
+
 def test_scale_exp_encloses_the_exponential():
     from flint import arb, ctx
     ctx.prec = 256
