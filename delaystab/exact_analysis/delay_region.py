@@ -118,6 +118,12 @@ class DelayRegion:
         return self.status.ok
 
     @property
+    def margin_known(self) -> bool:
+        """r* is known to `TOL` (every block traced, the bound reached)."""
+        return self.factor_tolerance <= 10 * TOL * max(1.0, self.factor) \
+            if math.isfinite(self.factor) else self.factor_tolerance == 0
+
+    @property
     def margin(self) -> float:
         """r* times the largest upper end [s]: the largest delay of the first unstable
         scaled box (comparable with a robust certificate's bound of the largest delay)."""
@@ -449,8 +455,8 @@ def delay_region(dde: LinearDDE, box, *, labels=("tau1", "tau2"), tau_max: float
                 reason = (f"the spectrum at the corner ({corner[0]:g}, {corner[1]:g}) s has "
                           f"abscissa {s:.3g} 1/s, which the curves do not explain")
                 break
-    if reasons and verdict != "undecided":
-        f_tol = math.inf if not math.isinf(factor) else f_tol
+    if reasons:                       # a block not traced: r* is not known either
+        f_tol = math.inf
     return DelayRegion(name if name is not None else dde.name, box, tuple(labels), verdict,
                        entry, sa, dist, factor, f_tol, f_point, window, len(blocks), polishes,
                        time.perf_counter() - t0, reason)

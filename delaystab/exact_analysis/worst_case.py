@@ -33,6 +33,7 @@ from ..model.dde import DelayTerm, LinearDDE
 from ..model.delay import Delay
 from ..symbolic.uncertain import derive_uncertain
 from .analysis import stability_set
+from .delay_region import not_applicable, uncertain_region
 from .spectrum import spectral_abscissa
 
 #: most vertices evaluated (beyond, that many drawn at random)
@@ -83,8 +84,8 @@ class WorstCase:
 
     def to_text(self) -> str:
         unit = "1/s" if self.quantity == "abscissa" else "s"
-        what = ("largest spectral abscissa" if self.quantity == "abscissa"
-                else "smallest delay margin")
+        what = {"abscissa": "largest spectral abscissa", "margin": "smallest delay margin",
+                "exact margin": "exact margin along the box's scaling"}[self.quantity]
         value = f"inf (no crossing up to {self.examined:g} s on any ray tried)" \
             if math.isinf(self.value) \
             else f"{self.value:.10g} {unit}"
@@ -217,29 +218,72 @@ class WorstCases:
     box: str
     abscissa: WorstCase
     margin: WorstCase
+    region: object = None           # the exact two-delay `DelayRegion`, when it applies
+
+    @property
+    def decided(self) -> bool:
+        """The exact two-delay region decided the box (stable or unstable)."""
+        return self.region is not None and self.region.verdict != "undecided"
 
     @property
     def ok(self) -> bool:
-        """No point of the box found unstable (a search, not a proof)."""
-        return not self.abscissa.unstable
+        """The box decided stable exactly, or (not decided) no point found unstable."""
+        if self.abscissa.unstable:
+            return False
+        return self.region.verdict == "stable" if self.decided else True
 
     @property
     def status(self) -> str:
+        if self.decided:
+            return "stable (exact)" if self.region.verdict == "stable" else "unstable (exact)"
         return "unstable point found" if self.abscissa.unstable else "no unstable point found"
 
     def to_text(self) -> str:
-        verdict = ("UNSTABLE at a point of the box" if self.abscissa.unstable else
-                   "no unstable point found (a search, not a proof: see certify --robust)")
-        return "\n".join([f"Worst case over the box: {self.name}", f"  box: {self.box}",
-                          self.abscissa.to_text(), self.margin.to_text(), f"  {verdict}"])
+        if self.abscissa.unstable:
+            verdict = "UNSTABLE at a point of the box"
+        elif self.decided:
+            verdict = ("STABLE at every point of the box (the exact two-delay region)"
+                       if self.region.verdict == "stable" else
+                       "UNSTABLE: a crossing curve meets the box (the exact two-delay region)")
+        else:
+            verdict = "no unstable point found (a search, not a proof: see certify --robust)"
+        parts = [f"Worst case over the box: {self.name}", f"  box: {self.box}",
+                 self.abscissa.to_text(), self.margin.to_text()]
+        if self.region is not None:
+            parts.append(self.region.to_text())
+        return "\n".join(parts + [f"  {verdict}"])
 
     def to_json(self) -> dict:
         return {"name": self.name, "box": self.box, "ok": self.ok, "status": self.status,
-                "abscissa": self.abscissa.to_json(), "margin": self.margin.to_json()}
+                "abscissa": self.abscissa.to_json(), "margin": self.margin.to_json(),
+                "region": None if self.region is None else self.region.to_json()}
 
 
 def worst_case(spec, *, seed: int = 0, tau_max: float | None = None) -> WorstCases:
-    """Both searches on a spec whose file states uncertainty (`SpecError` when it does not)."""
+    """Both searches on a spec whose file states uncertainty (`SpecError` when it does not),
+    and the exact two-delay region beside them when it applies."""
     u = derive_uncertain(spec)
+    region = None if not_applicable(u) else uncertain_region(u, tau_max=tau_max)
     return WorstCases(u.name, u.uncertainty.statement(), worst_abscissa(u, seed=seed),
-                      worst_margin(u, seed=seed, tau_max=tau_max))
+                      worst_margin(u, seed=seed, tau_max=tau_max), region)
+
+
+def exact_margin(region) -> WorstCase:
+    """A `DelayRegion`'s exact margin as a `WorstCase` (quantity ``"exact margin"``): the
+    largest delay [s] of the first unstable box [0, r* hi1] x [0, r* hi2] (inf: none within
+    the window), at the point where the region's boundary is touched."""
+    point = {} if region.factor_point is None else dict(
+        zip(region.labels, (float(t) for t in region.factor_point["tau"])))
+    return WorstCase("exact margin", region.margin, point, region.polishes, 0, 0,
+                     region.seconds, region.window * max(hi for _, hi in region.box))
+
+
+def comparison_margin(u, *, seed: int = 0, tau_max: float | None = None) -> WorstCase:
+    """What a robust certificate of ``u`` is compared against: the exact margin along the
+    box's scaling for a two-delay box whose region gives it to `delay_region.TOL`
+    (`exact_margin`), else the smallest delay margin found (`worst_margin`)."""
+    if not not_applicable(u):
+        region = uncertain_region(u, tau_max=tau_max)
+        if region.margin_known:
+            return exact_margin(region)
+    return worst_margin(u, seed=seed, tau_max=tau_max)

@@ -12,7 +12,10 @@ vertex LMIs are feasible and proven (bisection, `delaystab.lmi.search.largest`),
 functional in turn: Jensen (order 0), then Wirtinger (order 1) from Jensen's factor up, then
 Bessel-Legendre N = 2 where affordable (`AFFORDABLE_WORK`); the best proven factor is kept.
 r >= 1 certifies the file's box, and r c_k is the certified robust bound of each delay.
-Beside it the worst case found by the exact analysis (`delaystab.exact_analysis.worst_case`).
+Beside it the worst case found by the exact analysis (`delaystab.exact_analysis.worst_case`),
+or, for a box of two delays and nothing else, the exact margin along the box's scaling from
+the exact two-delay region (`delaystab.exact_analysis.delay_region`): then the ratio is the
+true gap.
 
 Jensen's vertex count is 2^m for the m uncertain matrix parameters (the uncertain delays add
 no vertex: the functional's delay bounds cover each whole interval [0, h_k]); each vertex is
@@ -113,10 +116,12 @@ class RobustReport:
             lines.append("  theorem: " + self.theorem["statement"])
         worst = "-" if self.worst is None else (
             "inf" if math.isinf(self.worst.value) else f"{self.worst.value:.6g} s")
+        against = "exact" if getattr(self.worst, "quantity", None) == "exact margin" \
+            else "worst found"
         cert = "-" if self.certified_margin is None else "every delay" if math.isinf(
             self.certified_margin) else f"{self.certified_margin:.6g} s"
         ratio = "-" if self.gap is None else f"{self.gap:.3f}"
-        lines.append(f"  {'certified tau_max':>18} {'worst found':>12} {'ratio':>6} "
+        lines.append(f"  {'certified tau_max':>18} {against:>12} {'ratio':>6} "
                      f"{'vertices':>8} {'time':>7}")
         lines.append(f"  {cert:>18} {worst:>12} {ratio:>6} {self.vertices:>8} "
                      f"{self.seconds:>6.1f}s")
@@ -292,10 +297,10 @@ def certify_file(spec, *, solver: str = "auto", values=None, **others) -> Robust
     if values:
         from ..spec.network_file import with_values
         spec = with_values(spec, values)
-    from ..exact_analysis.worst_case import worst_margin
+    from ..exact_analysis.worst_case import comparison_margin
     from ..symbolic.uncertain import derive_uncertain
     u = derive_uncertain(spec)
-    return certify_robust(u, worst=worst_margin(u), solver=solver)
+    return certify_robust(u, worst=comparison_margin(u), solver=solver)
 
 
 def write_certificate(report: RobustReport, path) -> bool:
