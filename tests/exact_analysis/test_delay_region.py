@@ -67,6 +67,8 @@ def test_a_box_touching_the_boundary_has_the_boundary_as_margin_and_no_certifica
     assert touching.factor == pytest.approx(1.0, abs=10 * TOL)
     assert touching.factor_tolerance <= 10 * TOL
     assert touching.verdict != "stable"             # on the boundary: never called stable
+    near = uncertain_region(two(hi1=m * (1 - TOL / 3), hi2=m * (1 - TOL / 3)))
+    assert near.verdict == "undecided"              # within the tolerance: not decided
     assert uncertain_region(two(hi1=m * (1 - 1e-4), hi2=m * (1 - 1e-4))).verdict == "stable"
     assert uncertain_region(two(hi1=m * (1 + 1e-4), hi2=m * (1 + 1e-4))).verdict == "unstable"
     u = two()
