@@ -8,8 +8,11 @@ ratio, the vertex count and the times.
 
 Systems: the scalar closed forms x' = -a x + b x(t - tau), b in an interval (exact robust
 margin arccos(-a/c)/sqrt(c^2 - a^2) at the largest |b| = c), the files of tests/data/robust/,
-and the seed's three arms with independent link delays in [0, 0.4] s and +-20 % measurement
-gain on every agent (tests/data/robust/seed_measurement.yaml).
+the seed's three arms with independent link delays in [0, 0.4] s and +-20 % measurement
+gain on every agent (tests/data/robust/seed_measurement.yaml), and a two-delay box (a pinned
+self-delayed line, link delays in [0, 0.4] s and [0, 0.6] s) whose exact margin along the
+box's scaling comes from the exact two-delay region (`delaystab.exact_analysis.delay_region`):
+its ratio is certified / exact, the true gap.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from delaystab.exact_analysis.worst_case import worst_margin  # noqa: E402
+from delaystab.exact_analysis.worst_case import comparison_margin, worst_margin  # noqa: E402
 from delaystab.lmi.robust import FUNCTIONAL_NAMES, certify_robust  # noqa: E402
 from delaystab.spec.network_file import load, loads  # noqa: E402
 from delaystab.symbolic.uncertain import derive_uncertain  # noqa: E402
@@ -33,13 +36,28 @@ CASES = [("scalar a=1, b in [-3, -1.2]", SCALAR.format(a=-1, lo=-3, hi=-1.2), 1,
          ("scalar a=0, b in [-1.5, -0.5]", SCALAR.format(a=0, lo=-1.5, hi=-0.5), 0, 1.5),
          ("scalar a=2, b in [-1, 1.5]", SCALAR.format(a=-2, lo=-1, hi=1.5), None, None)]
 FILES = ["pinned_self_delayed", "pinned_weights", "seed_measurement"]
+TWO_DELAYS = ("two-delay pinned self-delayed line", """dof: 1
+agents: [a, b, c]
+coupling:
+  scheme: self-delayed
+  edges:
+    - {between: [a, b], weight: 1.0, tau: [0, 0.4]}
+    - {between: [b, c], weight: 2.0, tau: [0, 0.6]}
+  pinning: {a: 1.0}
+""")
 
 
-def row(name, u, exact=None, starts=16):
+def row(name, u, exact=None, starts=16, region=False):
     t0 = time.perf_counter()
     worst = worst_margin(u, starts=starts)
     t_worst = time.perf_counter() - t0
-    report = certify_robust(u, worst=worst)
+    compared = worst
+    if region:                      # the exact margin along the box's scaling
+        t1 = time.perf_counter()
+        compared = comparison_margin(u)
+        exact = compared.value
+        t_worst = time.perf_counter() - t1
+    report = certify_robust(u, worst=compared)
     cert = report.certified_margin
     fmt = (lambda x: "-" if x is None else "inf" if math.isinf(x) else f"{x:.6g}")
     ratio = "-" if report.gap is None else f"{report.gap:.3f}"
@@ -65,6 +83,8 @@ def main() -> None:
     for name in FILES:
         row(name, derive_uncertain(load(ROOT / "tests" / "data" / "robust" / f"{name}.yaml")),
             None, starts)
+    name, text = TWO_DELAYS
+    row(name, derive_uncertain(loads(text, file="two_delays.yaml")), None, starts, region=True)
 
 
 if __name__ == "__main__":
