@@ -44,6 +44,9 @@ decided block by block: the region is the intersection of the blocks' regions.
 
 Units: delays in s, frequencies in rad/s; phi, psi and the tolerances in units of the box's
 upper ends (dimensionless).
+
+Size: about 500 lines, one decision: the branch and bound over the curves' chords exists only
+for it (its two functions, phi and psi, are the box's), beside the result and the file entry.
 """
 
 from __future__ import annotations
