@@ -64,7 +64,8 @@ class RobustReport:
     bounds: per delayed term (label, certified upper bound [s]).
     certificate: the JSON certificate at the largest r (None without one).
     theorem: the kernel's theorem of it.
-    worst: the worst case found (`WorstCase`, a margin), or None.
+    worst: the worst case found (`WorstCase`, a margin; quantity ``"exact margin"`` for a
+        two-delay box: the exact margin along the box's scaling), or None.
     vertices: the blocks proven by the certificate kept (2^m for Jensen; 2^m x 2^K for the
         moment functionals); seconds: the certification's wall time (the worst case's its own).
     refused: the reason nothing could be certified (one line), or None.
@@ -97,7 +98,8 @@ class RobustReport:
 
     @property
     def gap(self) -> float | None:
-        """certified / worst found (1 is the best: no gap), None when either is missing."""
+        """certified / worst found, or / exact for a two-delay box (1 is the best: no gap),
+        None when either is missing."""
         w = None if self.worst is None else self.worst.value
         c = self.certified_margin
         if c is None or w is None:
