@@ -252,6 +252,18 @@ class Rebuilt(Mapping):
     def __len__(self):
         return len(self._args[0][0])
 
+    @property
+    def plan(self) -> Plan:
+        return self._args[1]
+
+    def transformed(self, change) -> tuple[dict, "Rebuilt"]:
+        """(parts keyed (block, name), their `Rebuilt`) of ``change(values, block n)`` applied
+        to each distinct block's matrices (an embedding into a higher order, say)."""
+        per_block, plan, n = self._args
+        new = [change(v, s.n) for v, (s, _) in zip(per_block, plan.blocks)]
+        parts = {(i, name): v for i, values in enumerate(new) for name, v in values.items()}
+        return parts, Rebuilt(new, plan, n)
+
 
 @dataclass(eq=False)
 class BlockCertifier(Certifier):

@@ -22,7 +22,7 @@ from ..errors import CertificationError, SpecError
 from ..kernel import CRITERIA, EXPLICIT, criteria_for
 from .certificate import Certificate, Piece, builder
 from .result import ClaimKind, Row, home_window, sound_intervals
-from .blocks import certifier
+from .blocks import Rebuilt, certifier
 from .covering import cover
 from .hierarchy import embed, order_of
 from .report_text import CAPPED_NOTE
@@ -407,8 +407,17 @@ def _embedded(cert, method, order, start):
             or start.system.delays != cert.system.delays:
         return None
     piece = start.pieces[0]
-    values = embed(piece.matrices, cert.system.n, len(cert.system.delays), low, high)
-    a = cert.prove(Attempt(piece.points, piece.margin, "embedded", False, values), piece.points)
+    K = len(cert.system.delays)
+    if isinstance(piece.matrices, Rebuilt) and getattr(cert, "plan", None) is piece.matrices.plan:
+        # found block by block on the same plan: embedded and proven block by block (the
+        # whole system's proof comes with the certificate the search settles on)
+        parts, values = piece.matrices.transformed(lambda v, n: embed(v, n, K, low, high))
+        attempt = Attempt(piece.points, piece.margin, "embedded", False, values,
+                          provisional=True, parts=parts)
+    else:
+        values = embed(piece.matrices, cert.system.n, K, low, high)
+        attempt = Attempt(piece.points, piece.margin, "embedded", False, values)
+    a = cert.prove(attempt, piece.points)
     return a if a.verified else None
 
 

@@ -201,3 +201,28 @@ def test_the_orthogonal_coordinates_are_computed_once_per_system():
     assert not first[0].flags.writeable
     fresh = blocks._orthogonal_coordinates(system)
     assert np.array_equal(fresh[0], first[0])
+
+
+def test_a_lower_order_found_block_by_block_is_embedded_block_by_block(monkeypatch):
+    """The point search of a higher Bessel-Legendre order starts from the lower order's
+    certificate: when both are solved block by block on one plan, the embedding is proven
+    block by block (the whole system's proof comes once, with the certificate kept), and
+    the higher order still certifies at least the lower order's delay."""
+    from delaystab.exact_analysis.analysis import stability_set
+    from delaystab.lmi import claims
+    from delaystab.lmi.blocks import analysed
+    system = cert_system(_ring(6))
+    exact = stability_set(analysed(system), check=False)
+    low = claims.search_window(system, "wirtinger", None, "point", exact, 4.0, "auto", 1e-3)
+    assert isinstance(low.certificate.pieces[0].matrices, claims.Rebuilt)
+    whole = []
+    real = BlockCertifier._prove_whole
+    monkeypatch.setattr(BlockCertifier, "_prove_whole",
+                        lambda self, v, p: whole.append(p) or real(self, v, p))
+    cert = certifier(system, builder("bessel-legendre"), 1, "auto", {"order": 2})
+    start = claims._embedded(cert, "bessel-legendre", 2, low.certificate)
+    assert start is not None and start.verified and start.provisional and not whole
+    assert cert.confirm(start).verified and len(whole) == 1
+    high = claims.search_window(system, "bessel-legendre", 2, "point", exact, 4.0, "auto", 1e-3,
+                                start=low.certificate)
+    assert high.certificate.factors[0] >= low.certificate.factors[0]
