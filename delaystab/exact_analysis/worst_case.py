@@ -278,7 +278,8 @@ def exact_margin(region) -> WorstCase:
                      region.seconds, region.window * max(hi for _, hi in region.box))
 
 
-def comparison_margin(u, *, seed: int = 0, tau_max: float | None = None) -> WorstCase:
+def comparison_margin(u, *, seed: int = 0, starts: int = STARTS,
+                      tau_max: float | None = None) -> WorstCase:
     """What a robust certificate of ``u`` is compared against: the exact margin along the
     box's scaling for a two-delay box whose region gives it to `delay_region.TOL`
     (`exact_margin`), else the smallest delay margin found (`worst_margin`)."""
@@ -286,4 +287,4 @@ def comparison_margin(u, *, seed: int = 0, tau_max: float | None = None) -> Wors
         region = uncertain_region(u, tau_max=tau_max)
         if region.margin_known:
             return exact_margin(region)
-    return worst_margin(u, seed=seed, tau_max=tau_max)
+    return worst_margin(u, seed=seed, starts=starts, tau_max=tau_max)

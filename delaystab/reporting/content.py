@@ -221,17 +221,18 @@ def robust_section(spec, values, quick: bool) -> dict | None:
     """The robust section of a file stating uncertainty (None without): the uncertain error
     DDE (its text: how each parameter enters), the box, the certified robust bound of the
     largest delay [s] (`delaystab.lmi.robust.certify_robust`: the best of Jensen, Wirtinger
-    and N = 2 at the box's vertices) beside the worst case found (the smallest exact delay
-    margin over the box, `delaystab.exact_analysis.worst_case.worst_margin`; 4 random starts
-    with --quick, else its default), their ratio and the vertex count."""
+    and N = 2 at the box's vertices) beside what it is compared with
+    (`delaystab.exact_analysis.worst_case.comparison_margin`: for a two-delay box the exact
+    margin along the box's scaling, else the smallest exact delay margin found over the box;
+    4 random starts with --quick, else its default), their ratio and the vertex count."""
     if not getattr(spec, "uncertainty", None):
         return None
-    from ..exact_analysis.worst_case import worst_margin
+    from ..exact_analysis.worst_case import comparison_margin
     from ..lmi.robust import FUNCTIONAL_NAMES, certify_robust
     from ..spec.network_file import with_values
     from ..symbolic.uncertain import derive_uncertain
     u = derive_uncertain(with_values(spec, values or {}))
-    worst = worst_margin(u, **({"starts": 4} if quick else {}))
+    worst = comparison_margin(u, **({"starts": 4} if quick else {}))
     report = certify_robust(u, worst=worst)
     kept = None if report.order is None else FUNCTIONAL_NAMES[report.order]
     c, w = report.certified_margin, worst.value
@@ -239,6 +240,7 @@ def robust_section(spec, values, quick: bool) -> dict | None:
     return {"every_delay": c == float("inf"), "gap_seconds": w - c if finite else None,"dde": u.to_text(), "box": u.uncertainty.statement(),
             "entering": [{"parameter": p, "interval": i, "how": h} for p, i, h in u.entering()],
             "certified": report.certified_margin, "worst": worst.value,
+            "compared": "exact" if worst.quantity == "exact margin" else "worst found",
             "worst_point": {k: float(v) for k, v in worst.point.items()},
             "gap": report.gap, "vertices": report.vertices, "box_certified": report.box_certified,
             "functional": kept if kept or report.certified_margin is None else "consensus",

@@ -36,3 +36,22 @@ def test_the_page_shows_the_robust_section():
     assert "certified / worst" in part and "NOT certified" in part
     assert f"{data.sections['robust']['gap']:.3g}" in part
     assert "enters" in part and "affinely in B_1" in part
+
+
+def test_a_two_delay_box_is_compared_with_its_exact_margin(tmp_path):
+    """Two uncertain delays and nothing else: the section compares the certificate with the
+    exact margin along the box's scaling (the region's), so its ratio is the true gap."""
+    from delaystab.spec.network_file import loads
+    text = """name: two delays
+system:
+  A: [[-1]]
+  delays:
+    - {B: [[-1]], tau: [0, 3]}
+    - {B: [[-0.8]], tau: [0, 3]}
+"""
+    section = robust_section(loads(text, file="two.yaml"), None, True)
+    assert section["compared"] == "exact"
+    assert 0 < section["certified"] <= section["worst"]
+    path = tmp_path / "two.yaml"
+    path.write_text(text)
+    assert "certified / exact" in render(build(str(path), quick=True))
