@@ -8,6 +8,14 @@ interval of one point is no uncertainty):
 - a scalar weight ``coupling.edges[k].weight: {nominal: w, range: [lo, hi]}`` and a scalar
   pinning gain ``coupling.pinning.AGENT: {nominal: k, range: [lo, hi]}`` (lo > 0, so that the
   weight is positive at every point; nominal defaults to the midpoint);
+- a matrix weight or pinning gain per entry, in the weight's own forms: n diagonal entries
+  ``{nominal: [w1, .., wn], range: [[lo1, hi1], .., [lon, hin]]}`` or a full symmetric
+  matrix ``{nominal: [[..], ..], range: [[[lo, hi], ..], ..]}``; the (i, j) and (j, i)
+  entries are one parameter (their intervals must be equal), and the weight must be
+  positive definite at every point of the box (decided exactly:
+  `delaystab.model.interval_matrix`);
+- any of these with ``range: P%`` (0 <= P < 100) instead: each entry v in v -+ P % of |v|
+  (a zero entry stays 0), as an engineer states hand-tuned gains ("within +-10 %");
 - a measurement gain error ``uncertainty: {measurement: {AGENT: [lo, hi]}}``, or
   ``{measurement: {all: [lo, hi]}}`` for every agent: the agent's positions are read as
   (1 + delta) q, lo > -1 (a positive measured gain), |delta| <= `MAX_GAIN_ERROR`;
@@ -28,6 +36,8 @@ import sympy as sp
 from .. import limits
 from ..model.delay import Delay
 from ..model.uncertainty import Parameter, Uncertainty
+from .intervals import interval as _interval
+from .intervals import scalar_interval as _scalar_interval, weight as _weight
 from .reader import Reader, show
 
 #: the largest relative measurement gain error |delta| a file may state
@@ -146,11 +156,9 @@ def _edges(r: Reader, coupling, found: list[Parameter]) -> None:
         if isinstance(item.get("tau"), list):
             _delay_range(r, item, key, f"tau[{label}]", f"tau {label}", found)
         if _is_interval(item.get("weight")):
-            p = _scalar_interval(r, item["weight"], key + ".weight", item.line_of("weight"),
-                                 f"w[{label}]", "weight", f"weight {label}", positive=True)
-            item["weight"] = str(p.nominal)
-            if p.lo < p.hi:
-                found.append(p)
+            item["weight"] = _weight(r, item["weight"], key + ".weight",
+                                     item.line_of("weight"), f"w[{label}]", "weight",
+                                     f"weight {label}", found)
 
 
 def _edge_label(item, k: int) -> str:
@@ -172,12 +180,8 @@ def _pinning(r: Reader, coupling, found: list[Parameter]) -> None:
         return
     for a, gain in list(pins.items()):
         if _is_interval(gain):
-            key = f"coupling.pinning.{a}"
-            p = _scalar_interval(r, gain, key, pins.line_of(a), f"k[{a}]", "pinning",
-                                 f"pinning {a}", positive=True)
-            pins[a] = str(p.nominal)
-            if p.lo < p.hi:
-                found.append(p)
+            pins[a] = _weight(r, gain, f"coupling.pinning.{a}", pins.line_of(a), f"k[{a}]",
+                              "pinning", f"pinning {a}", found)
 
 
 def _raw(r: Reader, system, found: list[Parameter]) -> None:
@@ -236,42 +240,3 @@ def _entries(r: Reader, rows, key, line, name, found: list[Parameter]) -> None:
                 row[j] = str(p.nominal)
                 if p.lo < p.hi:
                     found.append(p)
-
-
-def _scalar_interval(r: Reader, value, key, line, name, kind, label,
-                     positive: bool = False) -> Parameter:
-    """``{nominal: v, range: [lo, hi]}`` (nominal optional: the midpoint)."""
-    r.keys(value, key, ("nominal", "range"), required=("range",))
-    lo, hi = _interval(r, value["range"], key + ".range", value.line_of("range"))
-    if positive and lo <= 0:
-        r.fail(key + ".range", f"a {kind} must be positive at every point of its range, "
-               f"got {lo}", value.line_of("range"))
-    if value.get("nominal") is None:
-        nominal = (lo + hi) / 2
-    else:
-        nominal = _number(r, value["nominal"], key + ".nominal", value.line_of("nominal"))
-        if not lo <= nominal <= hi:
-            r.fail(key + ".nominal", f"the nominal value {nominal} is outside the range "
-                   f"[{lo}, {hi}]", value.line_of("nominal"))
-    return Parameter(name, kind, key, label, nominal, lo, hi, value.line_of("range"))
-
-
-def _interval(r: Reader, value, key, line) -> tuple[sp.Rational, sp.Rational]:
-    if not isinstance(value, list) or len(value) != 2:
-        r.fail(key, f"expected an interval [lo, hi] of two numbers, got {show(value)}", line)
-    lo = _number(r, value[0], key + "[0]", line)
-    hi = _number(r, value[1], key + "[1]", line)
-    if lo > hi:
-        r.fail(key, f"an interval's lower end ({lo}) exceeds its upper end ({hi})", line)
-    return lo, hi
-
-
-def _number(r: Reader, value, key, line) -> sp.Rational:
-    if isinstance(value, (bool, list, dict)) or value is None:
-        r.fail(key, f"expected a number, got {show(value)}", line)
-    v = r.expr(value, key, line)
-    r.finite(v, key, line)
-    if not v.is_Rational:
-        r.fail(key, f"expected a rational number (a decimal or p/q) without parameters, "
-               f"got {v}", line)
-    return v

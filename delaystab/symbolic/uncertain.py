@@ -3,7 +3,8 @@ parameters theta (`delaystab.model.uncertainty`), and how each parameter enters 
 
 The derivation is `delaystab.symbolic.error_dde.derive`'s (seed eqs. 7, 8, 24-28) with each
 uncertain value replaced by its symbol: a weight interval by w I_n, a pinning interval by
-k I_n, a raw entry by its symbol, and each uncertain link delay by its own delay tau_e (one
+k I_n, a matrix weight's or pinning gain's uncertain entry by its symbol at (i, j) and
+(j, i) (one parameter: the weight stays symmetric), a raw entry by its symbol, and each uncertain link delay by its own delay tau_e (one
 delayed term B_e per uncertain link: the links' delays are independent). A measurement gain
 error delta_i makes agent i's positions read as (1 + delta_i) q_i wherever the
 synchronisation error zeta2 uses them (seed eq. 8 with measured positions; the reference
@@ -247,20 +248,34 @@ def derive_uncertain(spec: Network | RawSystem) -> UncertainDDE:
 
 def _symbolic_network(net: Network, box: Uncertainty):
     by_key = {p.key: p for p in box.parameters}
-    eye = sp.eye(net.dof)
     edges = []
     for e in net.edges:
-        weight, delay = e.weight, e.delay
-        if e.key + ".weight" in by_key:
-            weight = sp.ImmutableMatrix(eye * by_key[e.key + ".weight"].symbol)
+        delay = e.delay
         if e.key + ".tau" in by_key:
             delay = Delay(by_key[e.key + ".tau"].symbol)
-        edges.append(dataclasses.replace(e, weight=weight, delay=delay))
-    pinning = tuple((a, sp.ImmutableMatrix(eye * by_key[f"coupling.pinning.{a}"].symbol)
-                     if f"coupling.pinning.{a}" in by_key else K) for a, K in net.pinning)
+        edges.append(dataclasses.replace(e, weight=_symbolic_weight(e.weight, e.key + ".weight",
+                                                                    by_key), delay=delay))
+    pinning = tuple((a, _symbolic_weight(K, f"coupling.pinning.{a}", by_key))
+                    for a, K in net.pinning)
     gains = {p.name[len("delta["):-1]: 1 + p.symbol for p in box.parameters
              if p.kind == "measurement"}
     return dataclasses.replace(net, edges=tuple(edges), pinning=pinning), gains
+
+
+def _symbolic_weight(W, key: str, by_key: dict) -> sp.ImmutableMatrix:
+    """A weight or pinning gain with its uncertain values as symbols: a scalar interval
+    (``KEY``) as w I, an entry's (``KEY[i][j]``, i <= j) symbol at (i, j) and (j, i) (the
+    weight stays symmetric; it enters the error DDE linearly, seed eqs. 7, 8)."""
+    n = W.shape[0]
+    if key in by_key:
+        return sp.ImmutableMatrix(sp.eye(n) * by_key[key].symbol)
+    M = sp.Matrix(W)
+    for i in range(n):
+        for j in range(i, n):
+            p = by_key.get(f"{key}[{i}][{j}]")
+            if p is not None:
+                M[i, j] = M[j, i] = p.symbol
+    return sp.ImmutableMatrix(M)
 
 
 def _symbolic_raw(raw: RawSystem, box: Uncertainty) -> RawSystem:
