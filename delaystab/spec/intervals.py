@@ -119,7 +119,8 @@ def _form(r: Reader, value, key) -> str:
         if nominal and not any(isinstance(row, list) for row in nominal):
             return "diagonal"
         r.fail(key + ".nominal", "expected a number, a list of diagonal entries or a matrix "
-               f"(list of rows), got {show(nominal)}", value.line_of("nominal"))
+               "(list of rows), got " + ("an empty list" if not nominal else
+                                         "a mix of numbers and rows"), value.line_of("nominal"))
     rng = value["range"]
     if not isinstance(rng, list) or not rng or not isinstance(rng[0], list):
         return "scalar"
