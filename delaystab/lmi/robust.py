@@ -18,13 +18,19 @@ Jensen's vertex count is 2^m for the m uncertain matrix parameters (the uncertai
 no vertex: the functional's delay bounds cover each whole interval [0, h_k]); each vertex is
 one block of (K + 2) n rows, K the delayed terms and n the states. The moment functionals
 (order N >= 1) add a factor 2^K (each delay at 0 and at its bound, the functional being
-affine in the delays) and N K n rows per block. A system with a zero
+affine in the delays) and N K n rows per block. `growth` states these counts before any
+solve (the report's ``growth``); a box whose Jensen blocks x rows^3 exceed `MAX_WORK` is
+refused before solving, with the count and the estimated seconds of one solve. No structural
+reduction of the count is made: the kernel enumerates every corner itself, and none of the
+cheap candidates (a parameter confined to one block of a decomposition, a shared rank-one
+direction) gives fewer corners without a functional of another form. A system with a zero
 root for every delay (a network's consensus mode, no agent pinned) is not certified: the
 functional proves asymptotic stability of every point.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -46,6 +52,13 @@ R_MAX = 100.0
 #: interior-point cost of one solve grows like it: 64 blocks of 21 rows take ~4 s a solve; the
 #: Wirtinger blocks of the pinned line of benchmarks/robust.py are 64 x 21^3 = 5.9 x 10^5)
 AFFORDABLE_WORK = 6 * 10 ** 5
+#: the largest (vertex blocks) x rows^3 of Jensen's functional that is solved at all; beyond
+#: it `certify_robust` refuses before any solve, with the estimated cost (`growth`): at
+#: SECONDS_PER_WORK one solve of 10^7 takes about a minute and a bisection a quarter hour
+MAX_WORK = 10 ** 7
+#: the seconds of one interior-point solve per unit of (blocks) x rows^3 (64 blocks of 21
+#: rows take ~4 s on 2 busy cores)
+SECONDS_PER_WORK = 4 / (64 * 21 ** 3)
 #: the solves of the bisection of a moment functional (it starts at the lower order's factor)
 MORE_SOLVES = 8
 #: the printed names of the functionals, by Legendre order
@@ -65,6 +78,7 @@ class RobustReport:
     vertices: the blocks proven by the certificate kept (2^m for Jensen; 2^m x 2^K for the
         moment functionals); seconds: the certification's wall time (the worst case's its own).
     refused: the reason nothing could be certified (one line), or None.
+    growth: per functional (`Growth`), the vertex blocks and rows its proof costs.
     order: the Legendre order of the certificate kept (0 Jensen, 1 Wirtinger, 2), or None.
     tried: per functional tried (order, the largest factor proven or None, solves).
     """
@@ -82,6 +96,7 @@ class RobustReport:
     solves: int = 0
     order: int | None = None
     tried: tuple = ()
+    growth: tuple = ()
 
     @property
     def ok(self) -> bool:
@@ -122,6 +137,8 @@ class RobustReport:
                      f"{self.seconds:>6.1f}s")
         lines.append("  the file's box: " + ("certified" if self.box_certified
                                              else "NOT certified"))
+        if self.growth:
+            lines.append("  vertex blocks: " + "; ".join(g.text() for g in self.growth))
         if self.tried:
             lines.append("  functionals: " + ", ".join(
                 f"{FUNCTIONAL_NAMES[o]} r = " + ("-" if r is None else f"{float(r):.6g}")
@@ -145,7 +162,51 @@ class RobustReport:
                 "tried": [{"functional": FUNCTIONAL_NAMES[o], "order": o,
                            "factor": None if r is None else str(r), "solves": n}
                           for o, r, n in self.tried],
+                "growth": [g.to_json() for g in self.growth],
                 "theorem": None if self.theorem is None else self.theorem["statement"]}
+
+
+@dataclass(frozen=True)
+class Growth:
+    """What one functional's proof costs: 2^m parameter corners (m the uncertain matrix
+    parameters) times 2^K' delay ends (K' the delays with a moment: order >= 1), each a
+    block of ``rows`` rows; the interior-point work grows like blocks x rows^3."""
+
+    order: int
+    m: int
+    delay_ends: int
+    blocks: int
+    rows: int
+
+    @property
+    def work(self) -> int:
+        return self.blocks * self.rows ** 3
+
+    @property
+    def seconds(self) -> float:
+        """The estimated seconds of one solve (`SECONDS_PER_WORK`)."""
+        return self.work * SECONDS_PER_WORK
+
+    def text(self) -> str:
+        count = f"2^{self.m}" + (f" x 2^{self.delay_ends}" if self.delay_ends else "")
+        cost = "<1 s" if self.seconds < 1 else f"~{self.seconds:.2g} s"
+        return (f"{FUNCTIONAL_NAMES[self.order]} {count} = {self.blocks} of {self.rows} rows "
+                f"({cost} a solve)")
+
+    def to_json(self) -> dict:
+        return {"functional": FUNCTIONAL_NAMES[self.order], "order": self.order,
+                "parameters": self.m, "delay_ends": self.delay_ends, "blocks": self.blocks,
+                "rows": self.rows, "work": self.work, "seconds_per_solve": self.seconds}
+
+
+def growth(system: RobustSystem) -> tuple[Growth, ...]:
+    """Per functional (Jensen, Wirtinger, N = 2), the blocks and rows of its proof."""
+    out = []
+    for order in range(ROBUST_MAX_ORDER + 1):
+        blocks = robust_vertex_count(system, order)
+        ends = 0 if not order else sum(1 for c in system.c if c > 0)
+        out.append(Growth(order, len(system.names), ends, blocks, robust_rows(system, order)))
+    return tuple(out)
 
 
 def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str,
@@ -179,6 +240,7 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
         system = robust_system(u)
     except NotCertifiable as err:
         return _refused(u, str(err), worst, vertices, t0)
+    costs = growth(system)
     nominal = u.at({})
     S = nominal.A + sum(t.B for t in nominal.terms)
     sv = np.linalg.svd(S, compute_uv=False)
@@ -195,7 +257,12 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
                             vertices, t0)
         bounds = tuple((lab, math.inf) for lab in system.labels)
         return RobustReport(u.name, None, True, bounds, cert, checked.theorem, worst,
-                            vertices, time.perf_counter() - t0, None, 0)
+                            vertices, time.perf_counter() - t0, None, 0, growth=costs[:1])
+    if costs[0].work > MAX_WORK:              # refused before any solve, with its cost
+        return dataclasses.replace(_refused(u, (
+            f"the box's vertex blocks, {costs[0].text()}, are beyond the affordable work "
+            f"({costs[0].work:.3g} blocks x rows^3 > MAX_WORK = {MAX_WORK:.0e}): fix or "
+            "narrow some parameters"), worst, vertices, t0), growth=costs)
     c_max = max(system.c)
     if c_max == 0:
         return _refused(u, "every delay bound is 0", worst, vertices, t0)
@@ -206,8 +273,7 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
     hi = max(hi, 1e-6)
     best, tried, solves = None, [], 0
     for order in range(ROBUST_MAX_ORDER + 1):
-        if order and robust_vertex_count(system, order) * robust_rows(system, order) ** 3 \
-                > AFFORDABLE_WORK:
+        if order and costs[order].work > AFFORDABLE_WORK:
             break
         if best is not None and best[1] >= hi * (1 - rtol):
             break                                       # at the worst case found already
@@ -230,12 +296,12 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
     if best is None:
         return RobustReport(u.name, None, False, (), None, None, worst, vertices, seconds,
                             "the vertex LMIs are infeasible or not proven at every factor "
-                            "tried", solves, None, tuple(tried))
+                            "tried", solves, None, tuple(tried), costs)
     order, r, cert, checked = best
     bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
     return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst,
                         robust_vertex_count(system, order), seconds, None, solves, order,
-                        tuple(tried))
+                        tuple(tried), costs)
 
 
 def _lasalle(u, system: RobustSystem):

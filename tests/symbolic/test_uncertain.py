@@ -97,3 +97,36 @@ def test_no_uncertainty_is_a_located_error():
     with pytest.raises(SpecError) as err:
         derive_uncertain(load(DATA.parent.parent / "examples" / "paper_three_arms.yaml"))
     assert err.value.key == "uncertainty"
+
+
+MATRIX_WEIGHT = """
+dof: 2
+agents: [a, b]
+coupling:
+  scheme: cross-coupled
+  edges:
+    - between: [a, b]
+      weight: {nominal: [[2, 0.5], [0.5, 1]], range: [[[1.8, 2.2], [0.4, 0.6]], [[0.4, 0.6], [1, 1]]]}
+  pinning: {a: {nominal: [1, 1], range: [[0.5, 1.5], [1, 1]]}}
+delay: {tau: 0.2}
+"""
+
+
+def test_a_matrix_weights_entries_enter_affinely_at_both_symmetric_places():
+    """The cross-coupled pair: zeta' = -(W + K) zeta(t) + W zeta(t - tau) on agent a's block;
+    the entry w[1,2] sits at (1,2) and (2,1) of W, the pinning entry at K's (1,1)."""
+    spec = loads(MATRIX_WEIGHT, file="m.yaml")
+    u = derive_uncertain(spec)
+    w11, w12, k11 = (sp.Symbol(n, real=True) for n in ("w[a-b][1,1]", "w[a-b][1,2]", "k[a][1,1]"))
+    W = sp.Matrix([[w11, w12], [w12, 1]])
+    K = sp.diag(k11, 1)
+    A, B = u.matrices
+    assert sp.Matrix(A[:2, :2]) == -(W + K) and sp.Matrix(B[:2, 2:]) == W
+    assert sp.Matrix(A[2:, 2:]) == -W and sp.Matrix(B[2:, :2]) == W
+    assert u.dependence.jointly_affine
+    text = u.to_text()
+    assert "weight a-b [1,2] in [0.4, 0.6]: enters affinely in A, B_1" in text
+    assert "pinning a [1,1] in [0.5, 1.5]: enters affinely in A" in text
+    # at the nominal point it is the nominal derivation
+    nominal = derive(spec)
+    assert np.allclose(u.at({}).A, np.array(nominal.A.tolist(), dtype=float))
