@@ -125,6 +125,12 @@ def best(cert: dict | None, tau_max: float | None) -> str:
     them (decay-rate rows left out: they claim something else)."""
     if cert is None:
         return "-"
+    if "box_certified" in cert:                # certify --robust: one functional over a box
+        if cert["certified_margin"] is None:
+            return "nothing certified" if cert["factor"] is None else \
+                "every constant delay over the box"
+        return (f"[0, {cert['certified_margin']:.8g}] over the box ({cert['functional']}, "
+                f"{cert['vertices']} vertex blocks)")
     if cert.get("switching"):                  # the common functional's rows
         done = [r for r in cert["rows"] if r["tau_certified"] is not None]
         if not done:
@@ -160,6 +166,9 @@ def best(cert: dict | None, tau_max: float | None) -> str:
 def verdict(cert: dict | None, code: int, err: str) -> str:
     if cert is None:
         return f"error: {err.splitlines()[-1] if err else 'no output'}"
+    if "box_certified" in cert:
+        return "the file's box certified" if cert["box_certified"] else \
+            "the file's box NOT certified"
     tau = _num(cert["nominal_tau"])
     if cert.get("switching"):
         return (f"{tau} s certified for arbitrary switching" if cert["ok"] else
