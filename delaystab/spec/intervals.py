@@ -48,7 +48,8 @@ def scalar_interval(r: Reader, value, key, line, name, kind, label,
     return Parameter(name, kind, key, label, nominal, lo, hi, value.line_of("range"))
 
 
-def weight(r: Reader, value, key, line, name, kind, label, found: list[Parameter]):
+def weight(r: Reader, value, key, line, name, kind, label, found: list[Parameter],
+           dof: int | None = None):
     """A weight or pinning gain with an interval, in any of the weight's forms: a scalar
     ``{nominal: w, range: [lo, hi]}``, n diagonal entries ``{nominal: [w1, .., wn], range:
     [[lo1, hi1], .., [lon, hin]]}`` or a full symmetric matrix ``{nominal: [[..], ..],
@@ -57,7 +58,9 @@ def weight(r: Reader, value, key, line, name, kind, label, found: list[Parameter
     (each entry v within v -+ P % of |v|; a zero entry stays 0). The uncertain entries are
     appended to ``found`` (one `Parameter` per entry i <= j with lo < hi, keyed
     ``KEY[i][j]``); the weight must be positive definite at every point of the box
-    (`delaystab.model.interval_matrix`). Returns the nominal value in the file's form."""
+    (`delaystab.model.interval_matrix`). ``dof``: the file's joints per agent when known
+    (a matrix of another size is refused before its entries are read). Returns the nominal
+    value in the file's form."""
     r.keys(value, key, ("nominal", "range"), required=("range",))
     form = _form(r, value, key)
     if form == "scalar":
@@ -66,10 +69,13 @@ def weight(r: Reader, value, key, line, name, kind, label, found: list[Parameter
             found.append(p)
         return str(p.nominal)
     rline = value.line_of("range")
-    centre = _nominal_of(r, value, key) if value.get("nominal") is not None else None
-    n = len(centre) if centre is not None else len(value["range"])
+    n = len(value["nominal"] if value.get("nominal") is not None else value["range"])
+    if dof is not None and n != dof:
+        r.fail(key, f"expected {dof} diagonal entries or a {dof}x{dof} matrix (dof is {dof}), "
+               f"got {n} " + ("rows" if form == "matrix" else "entries"), line)
     if n > limits.MAX_DOF:
         r.fail(key, limits.over("MAX_DOF", f"a {n}x{n} weight"), line)
+    centre = _nominal_of(r, value, key) if value.get("nominal") is not None else None
     if _percent(value["range"]) is not None:
         if centre is None:
             r.fail(key + ".nominal", "missing: a relative range (P%) is relative to the "
@@ -94,6 +100,10 @@ def weight(r: Reader, value, key, line, name, kind, label, found: list[Parameter
                        f"{list(map(str, box[i][j]))} and [{j}][{i}] "
                        f"{list(map(str, box[j][i]))} differ: they are one parameter of a "
                        "symmetric weight", rline)
+    count = sum(1 for i in range(n) for j in range(i, n) if box[i][j][0] < box[i][j][1])
+    if len(found) + count > limits.MAX_UNCERTAIN_PARAMETERS:
+        r.fail(key + ".range", limits.over("MAX_UNCERTAIN_PARAMETERS", f"{len(found) + count} "
+               f"uncertain parameters so far (this weight's {count} entries)"), rline)
     _positive_definite_box(r, box, key + ".range", rline, label)
     for i in range(n):
         for j in range(i, n):

@@ -60,8 +60,10 @@ def extract(r: Reader, data) -> tuple[list[Parameter], object]:
         if "modes" in coupling and (section is not None or _has_ranges(coupling)):
             r.fail("coupling.modes", "uncertainty (delay ranges, weight intervals, "
                    "measurement errors) is not supported in a switching file")
-        _edges(r, coupling, found)
-        _pinning(r, coupling, found)
+        dof = data.get("dof")
+        dof = dof if isinstance(dof, int) and not isinstance(dof, bool) and dof > 0 else None
+        _edges(r, coupling, found, dof)
+        _pinning(r, coupling, found, dof)
     system = data.get("system")
     if isinstance(system, dict):
         _raw(r, system, found)
@@ -144,7 +146,7 @@ def _is_interval(value) -> bool:
     return isinstance(value, dict) and ("range" in value or "nominal" in value)
 
 
-def _edges(r: Reader, coupling, found: list[Parameter]) -> None:
+def _edges(r: Reader, coupling, found: list[Parameter], dof: int | None = None) -> None:
     edges = coupling.get("edges")
     if not isinstance(edges, list):
         return
@@ -158,7 +160,7 @@ def _edges(r: Reader, coupling, found: list[Parameter]) -> None:
         if _is_interval(item.get("weight")):
             item["weight"] = _weight(r, item["weight"], key + ".weight",
                                      item.line_of("weight"), f"w[{label}]", "weight",
-                                     f"weight {label}", found)
+                                     f"weight {label}", found, dof)
 
 
 def _edge_label(item, k: int) -> str:
@@ -174,14 +176,14 @@ def _edge_label(item, k: int) -> str:
     return f"edge {k}"
 
 
-def _pinning(r: Reader, coupling, found: list[Parameter]) -> None:
+def _pinning(r: Reader, coupling, found: list[Parameter], dof: int | None = None) -> None:
     pins = coupling.get("pinning")
     if not isinstance(pins, dict):
         return
     for a, gain in list(pins.items()):
         if _is_interval(gain):
             pins[a] = _weight(r, gain, f"coupling.pinning.{a}", pins.line_of(a), f"k[{a}]",
-                              "pinning", f"pinning {a}", found)
+                              "pinning", f"pinning {a}", found, dof)
 
 
 def _raw(r: Reader, system, found: list[Parameter]) -> None:

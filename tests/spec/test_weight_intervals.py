@@ -8,9 +8,13 @@ import copy
 import pytest
 import sympy as sp
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from delaystab.errors import SpecError
 from delaystab.spec.network_file import loads
+
+from test_fuzz_files import bounded
 
 R = sp.Rational
 FULL = {"nominal": [[2, 0.5], [0.5, 1]],
@@ -139,3 +143,43 @@ def test_a_pinning_gains_entries_are_checked_the_same_way():
     with pytest.raises(SpecError) as err:
         _load(_with(("coupling", "pinning", "a"), bad))
     assert err.value.key == "coupling.pinning.a.range" and "one parameter" in err.value.problem
+
+
+HOSTILE = st.recursive(
+    st.one_of(st.none(), st.booleans(), st.integers(-10**30, 10**30),
+              st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=6),
+              st.sampled_from(["10%", "-5%", "1e999%", "%", "nan", "x", "1/0", "100%"])),
+    lambda inner: st.one_of(st.lists(inner, max_size=3),
+                            st.dictionaries(st.sampled_from(["nominal", "range", "x"]), inner,
+                                            max_size=2)),
+    max_leaves=12)
+
+#: every field of the per-entry grammar (paths into NETWORK)
+FIELDS = [("coupling", "edges", 0, "weight"), ("coupling", "edges", 0, "weight", "nominal"),
+          ("coupling", "edges", 0, "weight", "nominal", 0),
+          ("coupling", "edges", 0, "weight", "nominal", 0, 1),
+          ("coupling", "edges", 0, "weight", "range"),
+          ("coupling", "edges", 0, "weight", "range", 0),
+          ("coupling", "edges", 0, "weight", "range", 0, 1),
+          ("coupling", "edges", 0, "weight", "range", 1, 0, 1),
+          ("coupling", "edges", 1, "weight", "range"), ("coupling", "pinning", "a"),
+          ("coupling", "pinning", "a", "nominal")]
+
+
+@settings(max_examples=200, deadline=None)
+@given(path=st.sampled_from(FIELDS), value=HOSTILE)
+def test_fuzz_every_entry_field(path, value):
+    """A hostile value at any field of the per-entry grammar: a file whose every weight of
+    the box is positive definite, or one located SpecError."""
+    try:
+        text = yaml.safe_dump(_with(path, value), sort_keys=False)
+    except (yaml.YAMLError, ValueError):
+        return
+    with bounded(seconds=10):
+        try:
+            spec = loads(text, file="fuzz.yaml")
+        except SpecError as err:
+            assert err.file == "fuzz.yaml" and "\n" not in str(err)
+            return
+    for p in spec.uncertainty.parameters:
+        assert p.lo < p.hi and p.lo <= p.nominal <= p.hi
