@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from .. import limits
 from .common import (EXIT_NEGATIVE, EXIT_OK, closing, emit, is_text, load, load_numeric, number,
@@ -122,9 +123,11 @@ def run(args) -> int:
 def _robust(spec, args) -> int:
     """certify on a file stating uncertainty (`delaystab.lmi.robust.certify_file`)."""
     from ..lmi.robust import certify_file, write_certificate
+    note = (lambda line: print("certify --robust: " + line, file=sys.stderr)) \
+        if sys.stderr.isatty() and not args.quiet else None     # the growth, before solving
     result = certify_file(spec, solver=args.solver, values=values(args.set), method=args.method,
                           order=args.order, kinds=args.kind, rate=args.rate, decay=args.decay,
-                          l2=args.l2, sparsity=args.sparsity)
+                          l2=args.l2, sparsity=args.sparsity, note=note)
     emit(result, args)
     if args.out:
         written = write_certificate(result, args.out)

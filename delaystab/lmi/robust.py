@@ -227,11 +227,12 @@ def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str,
         "decision": {k: np.asarray(v, dtype=float).tolist() for k, v in values.items()}}
 
 
-def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
-                   ) -> RobustReport:
+def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
+                   note=None) -> RobustReport:
     """The largest certified factor r of the file's delay bounds over its whole box, the
     certificate there (proven by the kernel before it is returned) and the comparison with
-    ``worst`` (a `WorstCase` margin, or None)."""
+    ``worst`` (a `WorstCase` margin, or None). ``note``: called with one line, the vertex
+    blocks' growth (`growth`), before any solve."""
     t0 = time.perf_counter()
     vertices = 2 ** len(u.uncertainty.matrix_parameters)
     if not u.symbolic.terms:
@@ -258,6 +259,8 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
         bounds = tuple((lab, math.inf) for lab in system.labels)
         return RobustReport(u.name, None, True, bounds, cert, checked.theorem, worst,
                             vertices, time.perf_counter() - t0, None, 0, growth=costs[:1])
+    if note is not None:
+        note("vertex blocks: " + "; ".join(g.text() for g in costs))
     if costs[0].work > MAX_WORK:              # refused before any solve, with its cost
         return dataclasses.replace(_refused(u, (
             f"the box's vertex blocks, {costs[0].text()}, are beyond the affordable work "
@@ -339,13 +342,14 @@ def _refused(u, reason, worst, vertices, t0) -> RobustReport:
                         time.perf_counter() - t0, reason)
 
 
-def certify_file(spec, *, solver: str = "auto", values=None, **others) -> RobustReport:
+def certify_file(spec, *, solver: str = "auto", values=None, note=None,
+                 **others) -> RobustReport:
     """``delaystab certify --robust``: the uncertain error DDE of ``spec`` (a file stating
     uncertainty, after ``values``, the ``--set`` parameters; `SpecError` otherwise), the
     worst case found (its delay margin) and the robust certificate beside it. ``others``:
     the options of another claim (method, order, kinds, rate, decay, l2, sparsity), each
     refused when given (`SpecError` keyed by its option): a robust certificate is one
-    functional over the box."""
+    functional over the box. ``note``: as for `certify_robust`."""
     from ..errors import SpecError
     flags = {"method": "--method", "order": "--order", "kinds": "--kind", "rate": "--rate",
              "decay": "--decay", "l2": "--l2", "sparsity": "--sparsity"}
@@ -361,7 +365,7 @@ def certify_file(spec, *, solver: str = "auto", values=None, **others) -> Robust
     from ..exact_analysis.worst_case import worst_margin
     from ..symbolic.uncertain import derive_uncertain
     u = derive_uncertain(spec)
-    return certify_robust(u, worst=worst_margin(u), solver=solver)
+    return certify_robust(u, worst=worst_margin(u), solver=solver, note=note)
 
 
 def write_certificate(report: RobustReport, path) -> bool:

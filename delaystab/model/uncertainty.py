@@ -3,7 +3,8 @@
 A network (or raw system) file may give, instead of one value, an interval for
 
 - a link's delay, ``tau: [0.05, 0.3]`` (constant but unknown, each link independently) [s];
-- a scalar coupling weight or pinning gain, ``weight: {nominal: 2.0, range: [1.8, 2.2]}``;
+- a scalar coupling weight or pinning gain, ``weight: {nominal: 2.0, range: [1.8, 2.2]}``,
+  or a matrix one's entries, each (i, j) = (j, i) entry its own parameter;
 - an agent's relative measurement gain error, ``uncertainty: {measurement: {R1: [-0.2,
   0.2]}}``: the agent's positions are read as (1 + delta) q (dimensionless);
 - a raw system's matrix entry, ``{nominal: 0.5, range: [0.2, 0.8]}``.

@@ -82,8 +82,10 @@ def test_the_growth_is_stated_and_a_box_beyond_the_work_is_refused_before_solvin
     4096 x 18^3 = 2.4 x 10^7 > MAX_WORK: refused in one line, at once."""
     u = derive_uncertain(loads(TWELVE, file="twelve.yaml"))
     t0 = time.perf_counter()
-    report = certify_robust(u)
+    notes = []
+    report = certify_robust(u, note=notes.append)
     assert time.perf_counter() - t0 < 5
+    assert notes == ["vertex blocks: " + "; ".join(g.text() for g in report.growth)]
     assert not report.ok and report.solves == 0 and report.certificate is None
     assert "2^12 = 4096 of 18 rows" in report.refused and "MAX_WORK" in report.refused
     assert "\n" not in report.refused
