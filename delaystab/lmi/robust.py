@@ -54,8 +54,9 @@ R_MAX = 100.0
 AFFORDABLE_WORK = 6 * 10 ** 5
 #: the largest (vertex blocks) x rows^3 of Jensen's functional that is solved at all; beyond
 #: it `certify_robust` refuses before any solve, with the estimated cost (`growth`): at
-#: SECONDS_PER_WORK one solve of 10^7 takes about a minute and a bisection a quarter hour
-MAX_WORK = 10 ** 7
+#: SECONDS_PER_WORK one solve of 3 x 10^6 takes ~20 s and a bisection minutes; on a busy
+#: machine several times that (benchmarks/robust_growth.py measures it)
+MAX_WORK = 3 * 10 ** 6
 #: the seconds of one interior-point solve per unit of (blocks) x rows^3 (64 blocks of 21
 #: rows take ~4 s on 2 busy cores)
 SECONDS_PER_WORK = 4 / (64 * 21 ** 3)
