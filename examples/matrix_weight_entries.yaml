@@ -3,7 +3,8 @@
 # and its coupling entry [1,2] (= [2,1], one parameter: the weight stays symmetric) in
 # intervals, its [2,2] entry exact (a one-point interval); R2-R3's diagonal weight is
 # within +-10 % per entry. Every weight of the box is positive definite (checked exactly).
-# delaystab derive: the 4 entry parameters enter A and B_1 affinely.
+# delaystab derive: the 4 entry parameters enter B_1 affinely (the self-delayed scheme delays
+# every coupling term).
 # delaystab exact --worst: the smallest delay margin over the box, at the heaviest corner.
 # delaystab certify: certified, exit 0 (one functional at the 16 vertices of the box).
 name: Pinned self-delayed line, matrix weights per entry
