@@ -6,7 +6,8 @@
 # delaystab derive: the 4 entry parameters enter B_1 affinely (the self-delayed scheme delays
 # every coupling term).
 # delaystab exact --worst: the smallest delay margin over the box, at the heaviest corner.
-# delaystab certify: certified, exit 0 (one functional at the 16 vertices of the box).
+# delaystab certify: certified, exit 0: tau in [0, 0.284] s over the whole box (Wirtinger, the
+# 16 corners x both ends of the delay: 32 vertex blocks) against a worst case found of 0.2906 s.
 name: Pinned self-delayed line, matrix weights per entry
 dof: 2
 agents: [R1, R2, R3]
