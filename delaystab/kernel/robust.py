@@ -67,10 +67,18 @@ factor r (S_k > 0). P, S_k, R_k fixed for the whole box, V' <= -eps |x|^2 at eve
 it. With P's moment rows zero the blocks at the delays' ends h_k are Jensen's, and those at
 tau_k = 0 weaker: never weaker than Jensen, up to strictness.
 
-Size: about 540 lines, a third of them this docstring: three functionals of one claim
-(Jensen, the moment functionals of order 1..2, the consensus one), the strict reader of its
-certificate (box, monomial model, delays, order, decision) and the theorem; split further it
-would separate a claim's reader from the functionals it reads.
+Time-varying delays (``"functional": "jensen-rcc-vertices"``): each entry of ``delays``
+states its ``rate``: null (a constant delay), a rational mu_k >= 0 (tau_k(t) in [0, r c_k],
+tau_k' <= mu_k) or "unbounded"; the functional, its theorem and its proof are
+`delaystab.kernel.robust_varying`'s (one block per delay, Jensen and the reciprocally convex
+combination, independent of tau_k(t), so the 2^m vertices of the box alone). This module
+reads the rates and states the theorem.
+
+Size: about 600 lines, a third of them this docstring: four functionals of one claim
+(Jensen, the moment functionals of order 1..2, the consensus one, and the reader and theorem
+of the time-varying one), the strict reader of its certificate (box, monomial model, delays,
+order, decision) and the theorem; split further it would separate a claim's reader from the
+functionals it reads.
 
 `program` builds these blocks (one "vertex j" block per vertex, and P, S_k, R_k > 0) in an
 arithmetic backend, for the solver (floats) and the proof (balls); `check` reads a robust
@@ -101,6 +109,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from . import robust_varying as varying
 from .consensus import check as consensus_checks
 from .model import FormatError, matrix, rational
 from .program import Block, Program, Term, Var, check_blocks, evaluate_blocks, proof_ops
@@ -128,6 +137,9 @@ class RobustSystem:
         B one list per delayed term.
     c: per delayed term its bound c_k >= 0 (the delays tau_k in [0, r c_k]).
     labels: per delayed term its printed name.
+    rates: empty for constant delays; for the time-varying functional
+        (`delaystab.kernel.robust_varying`) per delayed term its rate bound: None (constant),
+        a Fraction mu_k >= 0 (tau_k' <= mu_k) or ``"unbounded"``.
     """
 
     n: int
@@ -138,6 +150,7 @@ class RobustSystem:
     B: tuple
     c: tuple[Fraction, ...]
     labels: tuple[str, ...]
+    rates: tuple = ()
 
     def at(self, point: dict):
         """(A, [B_k]) at ``point`` (name -> Fraction), exactly."""
@@ -160,7 +173,9 @@ class RobustSystem:
 
 def orders(system: RobustSystem, order: int) -> list[int]:
     """Per delayed term its Legendre order N_k: ``order``, or 0 for a delay bound c_k = 0
-    (that delay is always 0: no moment of an empty window)."""
+    (that delay is always 0: no moment of an empty window); 0 for the time-varying one."""
+    if system.rates:
+        return [0] * len(system.c)
     return [order if c > 0 else 0 for c in system.c]
 
 
@@ -173,6 +188,8 @@ def vertex_count(system: RobustSystem, order: int = 0) -> int:
 def rows(system: RobustSystem, order: int = 0) -> int:
     """The rows of one vertex block: (K + 2) n for Jensen, (2 K + 1 + sum_k N_k) n for the
     moment functionals (one Schur block per delay)."""
+    if system.rates:
+        return varying.rows(system)
     K, nw = len(system.c), sum(orders(system, order))
     return ((K + 2) if not nw else (2 * K + 1 + nw)) * system.n
 
@@ -182,8 +199,10 @@ def program(system: RobustSystem, ops, order: int = 0) -> Program:
     2 Bessel-Legendre N = 2) in the backend ``ops`` at the factor r (the P terms of the
     moments carry r: tau_k = r c_k at a delay end; the Schur terms r^2: h_k^2 = r^2 c_k^2;
     the moments' positivity 1/r); module docstring."""
-    if order not in range(MAX_ORDER + 1):
-        raise ValueError(f"the order must be in 0..{MAX_ORDER}")
+    if order not in range(MAX_ORDER + 1) or (order and system.rates):
+        raise ValueError(f"the order must be in 0..{MAX_ORDER} (0 for time-varying delays)")
+    if system.rates:
+        return varying.program(system, ops)
     n, K = system.n, len(system.c)
     Ns = orders(system, order)
     nw = sum(Ns)
@@ -269,7 +288,10 @@ class RobustResult:
 
 
 #: the functionals a robust certificate may state
-FUNCTIONALS = ("jensen-vertices", "bessel-legendre-vertices", "measurement-lasalle")
+FUNCTIONALS = ("jensen-vertices", "bessel-legendre-vertices", "measurement-lasalle",
+               "jensen-rcc-vertices")
+#: the functional of time-varying delays (`delaystab.kernel.robust_varying`)
+VARYING = "jensen-rcc-vertices"
 
 
 def order_of(data) -> int:
@@ -310,6 +332,8 @@ def read(data) -> tuple[RobustSystem, Fraction, dict]:
     n, B = system.n, system.B
     decision = data.get("decision")
     expected = ["P"] + [f"S{k}" for k in range(len(B))] + [f"R{k}" for k in range(len(B))]
+    if system.rates:
+        expected = varying.decision_names(system)
     _keys(decision, "decision", tuple(expected))
     values = {}
     sizes = {name: n for name in expected}
@@ -379,6 +403,9 @@ def _system(data, order: int = 0) -> RobustSystem:
         raise FormatError(f"model.n: expected a number of states in 1..{MAX_STATES}")
     Bs = _list(model["B"], "model.B", MAX_DELAYS)
     size = ((len(Bs) + 2) if not order else (len(Bs) * (2 + order) + 1)) * n
+    tv = data.get("functional") == VARYING
+    if tv:
+        size = (2 * len(Bs) + 2) * n
     count = 2 ** len(names) * (2 ** len(Bs) if order else 1)
     if size > MAX_ROWS or count * size ** 3 > MAX_WORK:
         raise FormatError(f"model: {count} vertices of {size} rows is more than the "
@@ -389,9 +416,11 @@ def _system(data, order: int = 0) -> RobustSystem:
     if len(delays) != len(B) or not B:
         raise FormatError("delays: expected one entry per delayed term of model.B (at least "
                           "one)")
-    c, labels = [], []
+    c, labels, rates = [], [], []
     for k, item in enumerate(delays):
-        _keys(item, f"delays[{k}]", ("label", "bound"))
+        _keys(item, f"delays[{k}]", ("label", "bound", "rate") if tv else ("label", "bound"))
+        if tv:
+            rates.append(_rate(item["rate"], f"delays[{k}].rate"))
         label = item["label"]
         if not isinstance(label, str) or not _NAME.fullmatch(label):
             raise FormatError(f"delays[{k}].label: expected a non-empty string")
@@ -400,7 +429,18 @@ def _system(data, order: int = 0) -> RobustSystem:
             raise FormatError(f"delays[{k}].bound: must be >= 0")
         c.append(bound)
         labels.append(label)
-    return RobustSystem(n, tuple(names), tuple(lo), tuple(hi), A, B, tuple(c), tuple(labels))
+    return RobustSystem(n, tuple(names), tuple(lo), tuple(hi), A, B, tuple(c), tuple(labels),
+                        tuple(rates))
+
+
+def _rate(value, where):
+    """A delay's rate bound: null (constant), "unbounded", or a rational mu >= 0."""
+    if value is None or value == varying.UNBOUNDED:
+        return value
+    mu = rational(value, where)
+    if mu < 0:
+        raise FormatError(f"{where}: must be >= 0")
+    return mu
 
 
 def check(data) -> RobustResult:
@@ -427,6 +467,8 @@ def theorem(system: RobustSystem, r: Fraction, order: int = 0) -> dict:
     """What a proven robust certificate states."""
     delays = [(label, r * c) for label, c in zip(system.labels, system.c)]
     box = [(name, lo, hi) for name, lo, hi in zip(system.names, system.lo, system.hi)]
+    if system.rates:
+        return _varying_theorem(system, r, delays, box)
     text = ("asymptotically stable for every constant " + ", ".join(
         f"{label} in [0, {_num(h)}] s" for label, h in delays) + " (independently)")
     if box:
@@ -442,6 +484,31 @@ def theorem(system: RobustSystem, r: Fraction, order: int = 0) -> dict:
     return {"statement": text, "delays": [{"label": lab, "max": str(h)} for lab, h in delays],
             "box": [{"name": n, "lo": str(a), "hi": str(b)} for n, a, b in box],
             "vertices": count, "order": order}
+
+
+def _varying_theorem(system: RobustSystem, r: Fraction, delays, box) -> dict:
+    """What a proven ``jensen-rcc-vertices`` certificate states."""
+    def one(label, h, rate):
+        if rate is None:
+            return f"constant {label} in [0, {_num(h)}] s"
+        bound = "any rate" if rate == varying.UNBOUNDED else f"|{label}'(t)| <= {_num(rate)}"
+        return f"{label}(t) in [0, {_num(h)}] s with {bound}"
+    text = ("asymptotically stable for every " + ", ".join(
+        one(label, h, rate) for (label, h), rate in zip(delays, system.rates))
+        + " (independently, time-varying)")
+    if box:
+        text += " and every " + ", ".join(f"{name} in [{_num(a)}, {_num(b)}]"
+                                          for name, a, b in box)
+    count = vertex_count(system)
+    text += (": one Lyapunov-Krasovskii functional (Jensen and the reciprocally convex "
+             f"combination, one block per delay) proven at the {count} vertices of the box, "
+             "A and B_k multi-affine in the parameters")
+    return {"statement": text,
+            "delays": [{"label": lab, "max": str(h),
+                        "rate": None if rate is None else str(rate)}
+                       for (lab, h), rate in zip(delays, system.rates)],
+            "box": [{"name": n, "lo": str(a), "hi": str(b)} for n, a, b in box],
+            "vertices": count, "order": 0, "time_varying": True}
 
 
 def _num(q: Fraction) -> str:

@@ -2,7 +2,9 @@
 
 A network (or raw system) file may give, instead of one value, an interval for
 
-- a link's delay, ``tau: [0.05, 0.3]`` (constant but unknown, each link independently) [s];
+- a link's delay, ``tau: [0.05, 0.3]`` (constant but unknown, each link independently) [s],
+  or ``tau: {range: [0.05, 0.3], rate: 0.5}`` (time-varying, tau(t) in the range with
+  |tau'(t)| <= 0.5, dimensionless; ``rate: unbounded``: any rate);
 - a scalar coupling weight or pinning gain, ``weight: {nominal: 2.0, range: [1.8, 2.2]}``;
 - an agent's relative measurement gain error, ``uncertainty: {measurement: {R1: [-0.2,
   0.2]}}``: the agent's positions are read as (1 + delta) q (dimensionless);
@@ -23,6 +25,8 @@ import sympy as sp
 
 #: the kinds of uncertain parameter, as the file names them
 KINDS = ("delay", "weight", "pinning", "measurement", "entry")
+#: the rate of a time-varying delay with no bound on its derivative
+UNBOUNDED = "unbounded"
 
 
 @dataclass(frozen=True)
@@ -36,6 +40,8 @@ class Parameter:
     label: as printed (``tau R1-R2``, ``weight R1-R2``, ``measurement R1``).
     nominal, lo, hi: exact rationals, lo <= nominal <= hi, lo < hi.
     line: its line in the file (None when unknown).
+    rate: a delay's rate bound: None (constant but unknown), a rational mu >= 0
+        (time-varying, |tau'(t)| <= mu) or `UNBOUNDED` (time-varying at any rate).
     """
 
     name: str
@@ -46,6 +52,21 @@ class Parameter:
     lo: sp.Rational
     hi: sp.Rational
     line: int | None = None
+    rate: object = None
+
+    @property
+    def varying(self) -> bool:
+        """A time-varying delay (a rate stated)."""
+        return self.rate is not None
+
+    def rate_text(self) -> str:
+        """``|tau R1-R2'(t)| <= 0.5``, ``any rate``, or ``constant``."""
+        from .delay import format_value
+        if self.rate is None:
+            return "constant"
+        if self.rate == UNBOUNDED:
+            return "time-varying at any rate"
+        return f"time-varying, |{self.label}'(t)| <= {format_value(self.rate)}"
 
     @property
     def symbol(self) -> sp.Symbol:
@@ -96,4 +117,5 @@ class Uncertainty:
 
     def statement(self) -> str:
         """``tau R1-R2 in [0, 0.3], measurement R1 in [-0.2, 0.2]``."""
-        return ", ".join(f"{p.label} in {p.interval_text()}" for p in self.parameters)
+        return ", ".join(f"{p.label} in {p.interval_text()}" + (
+            f" ({p.rate_text()})" if p.varying else "") for p in self.parameters)

@@ -4,7 +4,10 @@ Grammar (every interval is a list of two rational numbers ``[lo, hi]``, lo <= hi
 interval of one point is no uncertainty):
 
 - a link's delay ``coupling.edges[k].tau: [lo, hi]`` [s]: constant but unknown, each link on
-  its own (lo >= 0, both within the delay limits); the nominal delay is hi;
+  its own (lo >= 0, both within the delay limits); the nominal delay is hi; or
+  ``tau: {range: [lo, hi], rate: mu}``: time-varying, tau(t) in [lo, hi] with |tau'(t)| <= mu
+  (mu >= 0, dimensionless; ``rate: unbounded`` for any rate; ``rate: null`` or no rate: as
+  the list, constant but unknown; a rate needs lo < hi);
 - a scalar weight ``coupling.edges[k].weight: {nominal: w, range: [lo, hi]}`` and a scalar
   pinning gain ``coupling.pinning.AGENT: {nominal: k, range: [lo, hi]}`` (lo > 0, so that the
   weight is positive at every point; nominal defaults to the midpoint);
@@ -27,7 +30,7 @@ import sympy as sp
 
 from .. import limits
 from ..model.delay import Delay
-from ..model.uncertainty import Parameter, Uncertainty
+from ..model.uncertainty import UNBOUNDED, Parameter, Uncertainty
 from .reader import Reader, show
 
 #: the largest relative measurement gain error |delta| a file may state
@@ -121,7 +124,7 @@ def _has_ranges(coupling) -> bool:
             continue
         edges = mode.get("edges")
         for item in edges if isinstance(edges, list) else []:
-            if isinstance(item, dict) and (isinstance(item.get("tau"), list)
+            if isinstance(item, dict) and (_is_delay_range(item.get("tau"))
                                            or _is_interval(item.get("weight"))):
                 return True
         if isinstance(mode.get("pinning"), dict) and any(
@@ -134,6 +137,12 @@ def _is_interval(value) -> bool:
     return isinstance(value, dict) and ("range" in value or "nominal" in value)
 
 
+def _is_delay_range(value) -> bool:
+    """``[lo, hi]`` or ``{range: [lo, hi], rate: mu}`` (a dict without ``range`` is the
+    network grammar's time-varying delay ``{max, min, rate}``)."""
+    return isinstance(value, list) or (isinstance(value, dict) and "range" in value)
+
+
 def _edges(r: Reader, coupling, found: list[Parameter]) -> None:
     edges = coupling.get("edges")
     if not isinstance(edges, list):
@@ -143,7 +152,7 @@ def _edges(r: Reader, coupling, found: list[Parameter]) -> None:
             continue
         key = f"coupling.edges[{k}]"
         label = _edge_label(item, k)
-        if isinstance(item.get("tau"), list):
+        if _is_delay_range(item.get("tau")):
             _delay_range(r, item, key, f"tau[{label}]", f"tau {label}", found)
         if _is_interval(item.get("weight")):
             p = _scalar_interval(r, item["weight"], key + ".weight", item.line_of("weight"),
@@ -195,21 +204,45 @@ def _raw(r: Reader, system, found: list[Parameter]) -> None:
             item["B"] = _scalar_entry(r, item["B"], key + ".B", item.line_of("B"), f"B{k + 1}",
                                       found)
         _entries(r, item.get("B"), key + ".B", item.line_of("B"), f"B{k + 1}", found)
-        if isinstance(item.get("tau"), list):
+        if _is_delay_range(item.get("tau")):
             _delay_range(r, item, key, f"tau[{k + 1}]", f"tau_{k + 1}", found)
 
 
 def _delay_range(r: Reader, item, key: str, name: str, label: str,
                  found: list[Parameter]) -> None:
-    """``item["tau"]`` given as [lo, hi] (a constant but unknown delay): each end checked as
-    a delay, the upper end kept as the nominal, and a parameter when lo < hi."""
-    where = item.line_of("tau")
-    lo, hi = _interval(r, item["tau"], key + ".tau", where)
+    """``item["tau"]`` given as [lo, hi] (a constant but unknown delay) or as {range: [lo,
+    hi], rate: mu} (time-varying when the rate is not null): each end checked as a delay,
+    the upper end kept as the nominal, and a parameter when lo < hi."""
+    where, value, at, rate = item.line_of("tau"), item["tau"], key + ".tau", None
+    if isinstance(value, dict):
+        r.keys(value, at, ("range", "rate"), required=("range",))
+        where = value.line_of("range")
+        rate = _rate(r, value.get("rate"), at + ".rate", value.line_of("rate"))
+        value, at = value["range"], at + ".range"
+    lo, hi = _interval(r, value, at, where)
     for end, v in (("[0]", lo), ("[1]", hi)):
-        r.checked_delay(Delay(v), key + ".tau" + end, where)
+        r.checked_delay(Delay(v), at + end, where)
+    if rate is not None and lo == hi:
+        r.fail(key + ".tau.rate", f"a rate on a point delay (the range [{lo}, {hi}] has one "
+               "point, so tau(t) cannot vary): give lo < hi or drop the rate", where)
     item["tau"] = str(hi)
     if lo < hi:
-        found.append(Parameter(name, "delay", key + ".tau", label, hi, lo, hi, where))
+        found.append(Parameter(name, "delay", key + ".tau", label, hi, lo, hi, where, rate))
+
+
+def _rate(r: Reader, value, key, line):
+    """A delay's rate bound: None (absent or null), `UNBOUNDED`, or a rational mu >= 0."""
+    if value is None:
+        return None
+    if value == UNBOUNDED:
+        return UNBOUNDED
+    if (isinstance(value, float) and value == float("inf")) or (
+            isinstance(value, str) and value.strip().lower() in ("inf", "infinity", "oo")):
+        r.fail(key, f"write 'rate: {UNBOUNDED}' for a delay that may vary at any rate", line)
+    mu = _number(r, value, key, line)
+    if mu < 0:
+        r.fail(key, f"a delay rate cannot be negative, got {mu}", line)
+    return mu
 
 
 def _scalar_entry(r: Reader, value, key, line, name, found: list[Parameter]) -> str:
