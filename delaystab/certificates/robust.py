@@ -5,9 +5,11 @@ needs of `delaystab.lmi.robust`'s certificates without the solving side (no cvxp
 model (`delaystab.kernel.robust`): A(theta) and B_k(theta) as monomials of the matrix
 parameters, refused (`NotCertifiable`) when a parameter enters non-affinely (a monomial with
 a parameter squared) or a coefficient is irrational; each delayed term's bound c_k the upper
-end of its interval. `verify_robust` re-checks a certificate with the kernel alone and, with
-the file, requires it to be that file's: the same box, every monomial matrix exactly, and
-delay bounds covering the file's intervals.
+end of its interval, and, when a delay is time-varying (a range with a rate, or the network
+grammar's ``{max, rate}``), every term's rate (`delaystab.kernel.robust_varying`).
+`verify_robust` re-checks a certificate with the kernel alone and, with the file, requires
+it to be that file's: the same box, every monomial matrix exactly, delay bounds covering the
+file's intervals and rate bounds covering its rates.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import sympy as sp
 
 from ..errors import NotCertifiable
 from ..kernel import RobustSystem, robust_check, robust_format
+from ..model.uncertainty import UNBOUNDED
 
 
 def robust_system(u) -> RobustSystem:
@@ -39,7 +42,27 @@ def robust_system(u) -> RobustSystem:
     return RobustSystem(n, tuple(p.name for p in params),
                         tuple(Fraction(int(p.lo.p), int(p.lo.q)) for p in params),
                         tuple(Fraction(int(p.hi.p), int(p.hi.q)) for p in params),
-                        mats[0], tuple(mats[1:]), c, labels)
+                        mats[0], tuple(mats[1:]), c, labels, delay_rates(u))
+
+
+def delay_rates(u) -> tuple:
+    """Per delayed term its rate bound (None constant, a Fraction, or ``"unbounded"``), or
+    () when every delay is constant: an uncertain delay's `Parameter.rate`, a known
+    time-varying delay's ``rate`` (its ``min`` dropped: [0, max] covers it; no rate: any)."""
+    out = []
+    for t, name in zip(u.symbolic.terms, u.delay_names):
+        if name is not None:
+            rate = u.uncertainty.by_name(name).rate
+        elif t.delay.varying:
+            rate = UNBOUNDED if t.delay.rate is None else sp.Rational(t.delay.rate)
+        else:
+            rate = None
+        if rate is not None and rate != UNBOUNDED:
+            if not getattr(rate, "is_Rational", False):
+                raise NotCertifiable(f"the rate bound {rate} is not a rational number")
+            rate = Fraction(int(rate.p), int(rate.q))
+        out.append(rate)
+    return tuple(out) if any(rate is not None for rate in out) else ()
 
 
 def _label(u, k: int) -> str:
@@ -162,4 +185,24 @@ def _difference(file: RobustSystem, cert: RobustSystem, r: Fraction) -> str | No
     for label, c_file, c_cert in zip(file.labels, file.c, cert.c):
         if r is not None and r * c_cert < c_file:     # r None: every constant delay
             return f"{label}: the certificate covers [0, {r * c_cert}] s, the file up to {c_file} s"
+    for k, label in enumerate(file.labels):
+        want = file.rates[k] if file.rates else None
+        have = cert.rates[k] if cert.rates else None
+        if not _covers(have, want):
+            return (f"{label}: the file's delay is {_rate_words(want)}, the certificate "
+                    f"covers {_rate_words(have)}")
     return None
+
+
+def _covers(have, want) -> bool:
+    """Whether a certificate's rate bound ``have`` covers a file's ``want`` (None constant,
+    a Fraction mu, ``"unbounded"``): a constant delay is covered by every rate, a rate mu by
+    a rate >= mu or an unbounded one."""
+    if want is None or have == UNBOUNDED:
+        return True
+    return have is not None and want != UNBOUNDED and have >= want
+
+
+def _rate_words(rate) -> str:
+    return ("constant" if rate is None else "time-varying at any rate" if rate == UNBOUNDED
+            else f"time-varying with |rate| <= {float(rate):g}")

@@ -21,6 +21,14 @@ one block of (K + 2) n rows, K the delayed terms and n the states. The moment fu
 affine in the delays) and N K n rows per block. A system with a zero
 root for every delay (a network's consensus mode, no agent pinned) is not certified: the
 functional proves asymptotic stability of every point.
+
+Time-varying delays (a range with a rate, `delaystab.model.uncertainty.Parameter.rate`):
+one functional only, Jensen with the reciprocally convex combination
+(`delaystab.kernel.robust_varying`): 2^m vertex blocks of (2 K + 2) n rows, the constant
+delays of the file in it with rate 0. The worst case found by the exact analysis is over
+constant delays (those are among the time-varying ones): an upper bound of the time-varying
+robust margin, so certified / worst found is not a certified-vs-true gap there. A consensus
+mode with time-varying delays is refused (the consensus functional proves constant delays).
 """
 
 from __future__ import annotations
@@ -50,6 +58,8 @@ AFFORDABLE_WORK = 6 * 10 ** 5
 MORE_SOLVES = 8
 #: the printed names of the functionals, by Legendre order
 FUNCTIONAL_NAMES = {0: "Jensen", 1: "Wirtinger", 2: "Bessel-Legendre N=2"}
+#: the printed name of the time-varying functional
+VARYING_NAME = "Jensen + reciprocally convex"
 
 
 @dataclass(frozen=True)
@@ -67,6 +77,9 @@ class RobustReport:
     refused: the reason nothing could be certified (one line), or None.
     order: the Legendre order of the certificate kept (0 Jensen, 1 Wirtinger, 2), or None.
     tried: per functional tried (order, the largest factor proven or None, solves).
+    varying: per delayed term (label, rate bound: None constant, a Fraction, "unbounded")
+        when a delay is time-varying, else (): the worst case found is then over constant
+        delays only, an upper bound of the time-varying margin.
     """
 
     name: str
@@ -82,10 +95,14 @@ class RobustReport:
     solves: int = 0
     order: int | None = None
     tried: tuple = ()
+    varying: tuple = ()
 
     @property
     def ok(self) -> bool:
         return self.box_certified
+
+    def functional_name(self, order) -> str:
+        return VARYING_NAME if self.varying else FUNCTIONAL_NAMES[order]
 
     @property
     def certified_margin(self) -> float | None:
@@ -122,11 +139,18 @@ class RobustReport:
                      f"{self.seconds:>6.1f}s")
         lines.append("  the file's box: " + ("certified" if self.box_certified
                                              else "NOT certified"))
+        if self.varying:
+            lines.append("  time-varying delays: " + ", ".join(
+                f"{lab} {_rate_text(rate)}" for lab, rate in self.varying))
+            lines.append("  worst found: over CONSTANT delays (the exact analysis), an upper "
+                         "bound of the time-varying margin; the ratio is not a "
+                         "certified-vs-true gap")
         if self.tried:
             lines.append("  functionals: " + ", ".join(
-                f"{FUNCTIONAL_NAMES[o]} r = " + ("-" if r is None else f"{float(r):.6g}")
+                f"{self.functional_name(o)} r = " + ("-" if r is None else f"{float(r):.6g}")
                 for o, r, _ in self.tried) + (
-                f" (kept: {FUNCTIONAL_NAMES[self.order]})" if self.order is not None else ""))
+                f" (kept: {self.functional_name(self.order)})" if self.order is not None
+                else ""))
         return "\n".join(lines)
 
     def to_json(self) -> dict:
@@ -140,12 +164,21 @@ class RobustReport:
                 "worst": None if self.worst is None else self.worst.to_json(),
                 "vertices": self.vertices, "seconds": self.seconds, "solves": self.solves,
                 "refused": self.refused,
-                "functional": None if self.order is None else FUNCTIONAL_NAMES[self.order],
+                "functional": None if self.order is None else self.functional_name(self.order),
                 "order": self.order,
-                "tried": [{"functional": FUNCTIONAL_NAMES[o], "order": o,
+                "time_varying": [{"label": lab, "rate": None if rate is None else str(rate)}
+                                 for lab, rate in self.varying],
+                "worst_over": "constant delays (an upper bound of the time-varying margin)"
+                if self.varying else "the box",
+                "tried": [{"functional": self.functional_name(o), "order": o,
                            "factor": None if r is None else str(r), "solves": n}
                           for o, r, n in self.tried],
                 "theorem": None if self.theorem is None else self.theorem["statement"]}
+
+
+def _rate_text(rate) -> str:
+    return "constant" if rate is None else "any rate" if rate == "unbounded" else \
+        f"|rate| <= {float(rate):.6g}"
 
 
 def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str,
@@ -153,11 +186,16 @@ def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str,
     def rows(M):
         return [[str(v) for v in row] for row in M]
     head = {"functional": "bessel-legendre-vertices", "order": order} if order else {}
+    delays = [{"label": lab, "bound": str(c)} for lab, c in zip(system.labels, system.c)]
+    if system.rates:
+        head = {"functional": "jensen-rcc-vertices"}
+        for item, rate in zip(delays, system.rates):
+            item["rate"] = None if rate is None else str(rate)
     return {
         "format": robust_format, "name": name, **head,
         "box": [{"name": nm, "lo": str(a), "hi": str(b)}
                 for nm, a, b in zip(system.names, system.lo, system.hi)],
-        "delays": [{"label": lab, "bound": str(c)} for lab, c in zip(system.labels, system.c)],
+        "delays": delays,
         "model": {"n": system.n,
                   "A": [{"monomial": list(m), "matrix": rows(C)} for m, C in system.A],
                   "B": [[{"monomial": list(m), "matrix": rows(C)} for m, C in b]
@@ -182,7 +220,13 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
     nominal = u.at({})
     S = nominal.A + sum(t.B for t in nominal.terms)
     sv = np.linalg.svd(S, compute_uv=False)
+    varying = tuple(zip(system.labels, system.rates))
     if sv.min() <= 1e-9 * max(1.0, sv.max()):
+        if varying:
+            return _refused(u, "a zero characteristic root for every delay (a consensus mode: "
+                            "no agent pinned, or A + sum B_k singular) with time-varying "
+                            "delays: the consensus functional proves constant delays only",
+                            worst, vertices, t0, varying)
         cert, reason = _lasalle(u, system)
         if cert is None:
             return _refused(u, "a zero characteristic root for every delay (a consensus mode: "
@@ -205,7 +249,7 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
         hi = min(R_MAX, worst.value / float(c_max))     # nothing is certified beyond it
     hi = max(hi, 1e-6)
     best, tried, solves = None, [], 0
-    for order in range(ROBUST_MAX_ORDER + 1):
+    for order in range(ROBUST_MAX_ORDER + 1 if not varying else 1):
         if order and robust_vertex_count(system, order) * robust_rows(system, order) ** 3 \
                 > AFFORDABLE_WORK:
             break
@@ -230,12 +274,12 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL
     if best is None:
         return RobustReport(u.name, None, False, (), None, None, worst, vertices, seconds,
                             "the vertex LMIs are infeasible or not proven at every factor "
-                            "tried", solves, None, tuple(tried))
+                            "tried", solves, None, tuple(tried), varying)
     order, r, cert, checked = best
     bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
     return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst,
                         robust_vertex_count(system, order), seconds, None, solves, order,
-                        tuple(tried))
+                        tuple(tried), varying)
 
 
 def _lasalle(u, system: RobustSystem):
@@ -268,9 +312,9 @@ def _lasalle(u, system: RobustSystem):
     return cert, None
 
 
-def _refused(u, reason, worst, vertices, t0) -> RobustReport:
+def _refused(u, reason, worst, vertices, t0, varying=()) -> RobustReport:
     return RobustReport(u.name, None, False, (), None, None, worst, vertices,
-                        time.perf_counter() - t0, reason)
+                        time.perf_counter() - t0, reason, varying=varying)
 
 
 def certify_file(spec, *, solver: str = "auto", values=None, **others) -> RobustReport:

@@ -173,7 +173,7 @@ class UncertainDDE:
         """The derive section: the parameters, where each enters and how."""
         lines = ["Uncertain error DDE (each uncertain value as its symbol):"]
         for p in self.uncertainty.delays:
-            lines.append(f"  {p.name}: {p.label} in {p.interval_text()} s, constant, "
+            lines.append(f"  {p.name}: {p.label} in {p.interval_text()} s, {p.rate_text()}, "
                          "its own delayed term")
         for label, interval, how in self.entering():
             lines.append(f"  {label} in {interval}: enters {how}")
