@@ -4,7 +4,8 @@ It depends on nothing of the solving side (no cvxpy, no solver, no search): only
 certificate format (`check`), the exact model and its hash (`model`), exact rationals and
 python-flint balls (`system`, `ops`), and the definitions of the criteria's inequalities
 (`program`, `bessel_legendre`, `time_varying`, `delay_independent`, `multiple_delay`,
-`consensus`, `robust`, registered in `criteria`), which `delaystab certify` builds its SDPs from too;
+`consensus`, `robust` with its time-varying functional `robust_varying`, registered in
+`criteria`), which `delaystab certify` builds its SDPs from too;
 and the frequency-domain proof of the exact stability set along the ray of commensurate
 delays (`crossing_set`, its claims and theorem `crossing_claim`: about 500 of the kernel's
 code lines, exact polynomial algebra and root isolation, the finder's search left

@@ -301,8 +301,11 @@ def test_the_kernel_is_small():
     # enclosing all its complex roots: 7x faster on a dense 12-state block; about 2,540
     # with the robust claim over a box of parameters, kernel/robust.py, 280 lines: its
     # strict reader, the vertex programme and the measured-position consensus form; about
-    # 2,610 with its moment functionals, Wirtinger and N = 2 at the delays' ends, 350 lines)
-    assert code < 2630, code
+    # 2,610 with its moment functionals, Wirtinger and N = 2 at the delays' ends, 350 lines;
+    # about 2,720 with its time-varying functional, Jensen and the reciprocally convex
+    # combination with a rate per delay, kernel/robust_varying.py, 56 lines, and the reading
+    # of the rates and the theorem in kernel/robust.py, 49 lines)
+    assert code < 2740, code
 
 
 def test_canonical_form_and_hash():

@@ -276,3 +276,162 @@ def test_a_moment_certificate_read_as_another_functional_is_not_proven(moments):
     with pytest.raises(FormatError):
         robust_check(replaced(moments[1], ("order",), DELETE))
     assert not robust_check(replaced(moments[2], ("factor",), "0.7")).verified
+
+
+# --------------------------------------------------------------- time-varying delays
+
+SCALAR_VARYING = ("name: scalar with a time-varying delay\nsystem:\n  A: [[-1]]\n  delays:\n"
+                  "    - {B: [[{range: [-3, -1.2]}]], tau: {range: [0, 1], rate: 0.5}}\n")
+TWO_VARYING = ("name: two time-varying links\nsystem:\n  A: [[-2, 0.5], [0, -1.5]]\n"
+               "  delays:\n    - {B: [[-0.5, 0], [0.2, -0.4]], tau: {range: [0, 0.6], "
+               "rate: 0.2}}\n    - {B: [[{range: [-0.5, -0.3]}, 0], [0, -0.6]], tau: {range: "
+               "[0, 0.4], rate: unbounded}}\n")
+
+
+def _simulated_decay(system, r) -> bool:
+    """Euler runs of the vertices with delays that move as fast as their rates allow
+    (tau_k(t) = h_k (1 + sin(2 mu_k t / h_k)) / 2; a switching sawtooth for an unbounded
+    rate): every run decays (a necessary check of a time-varying theorem, independent of
+    the kernel)."""
+    dt, T = 0.002, 40.0
+    steps = int(T / dt)
+    h = [float(r * c) for c in system.c]
+    for point in system.vertices():
+        A, Bs = system.at(point)
+        A = np.array(A, dtype=float)
+        Bs = [np.array(B, dtype=float) for B in Bs]
+        lag = [int(round(hk / dt)) for hk in h]
+        x = np.ones((steps + max(lag) + 1, system.n))
+        start = max(lag)
+        for i in range(start, start + steps):
+            t = (i - start) * dt
+            dx = A @ x[i]
+            for k, B in enumerate(Bs):
+                rate = system.rates[k]
+                if rate is None:
+                    tau = h[k]
+                elif rate == "unbounded":
+                    tau = h[k] * ((t * 7.3) % 1.0)
+                else:
+                    w = 2 * float(rate) / h[k] if h[k] else 0.0
+                    tau = h[k] * (1 + np.sin(w * t)) / 2
+                dx = dx + B @ x[i - int(round(tau / dt))]
+            x[i + 1] = x[i] + dt * dx
+        if not np.abs(x[-1]).max() < 0.5:
+            return False
+    return True
+
+
+def varying_truth(data) -> bool:
+    """`true_theorem`'s samples of constant delays, and `_simulated_decay` (cached)."""
+    system, r, _ = robust_read(data)
+    key = json.dumps(["varying", data["box"], data["model"], data["delays"], str(r)],
+                     sort_keys=True)
+    if key not in _TRUTH:
+        _TRUTH[key] = _sampled_truth(system, r) and _simulated_decay(system, r)
+    return _TRUTH[key]
+
+
+@pytest.fixture(scope="module")
+def varying():
+    """Proven certificates of the time-varying functional: a scalar box (2 vertices, rate
+    0.5) and a two-link box (one rate 0.2, one unbounded)."""
+    from delaystab.spec.network_file import loads
+    out = {}
+    for name, text in (("scalar", SCALAR_VARYING), ("two", TWO_VARYING)):
+        report = certify_robust(derive_uncertain(loads(text, file=f"{name}.yaml")))
+        assert report.certificate is not None, report.to_text()
+        out[name] = report.certificate
+    return out
+
+
+def test_the_time_varying_certificates_are_proven_and_true(varying):
+    for cert in varying.values():
+        result = robust_check(cert)
+        assert cert["functional"] == "jensen-rcc-vertices"
+        assert result.verified and varying_truth(cert)
+        assert result.theorem["time_varying"] and "(t) in [0, " in result.theorem["statement"]
+    text = robust_check(varying["two"]).theorem["statement"]
+    assert "|tau_1'(t)| <= 0.2" in text and "tau_2(t) in [0, " in text and "any rate" in text
+
+
+def _judge_varying(mutant) -> str:
+    data = json.loads(json.dumps(mutant, allow_nan=True))
+    try:
+        result = robust_check(data)
+    except FormatError as err:
+        assert "\n" not in str(err)
+        return "refused"
+    if not result.verified:
+        return "not proven"
+    assert varying_truth(data), "a proven mutant states a false theorem"
+    return "proven true"
+
+
+def test_every_field_of_a_time_varying_certificate_mutated(varying):
+    """The rates and the functional included: refused, not proven, or true."""
+    seen = {"refused": 0, "not proven": 0, "proven true": 0}
+    for path, mutant in mutants(varying["scalar"], every=2):
+        seen[_judge_varying(mutant)] += 1
+    assert seen["refused"] > 0 and seen["not proven"] > 0
+
+
+@pytest.mark.parametrize("rate", ["-1/2", "x", "1/0", "1e400", 0.5, True, [], {}])
+def test_a_rate_is_read_strictly(varying, rate):
+    with pytest.raises(FormatError, match="rate"):
+        robust_check(replaced(varying["scalar"], ("delays", 0, "rate"), rate))
+
+
+def test_a_rate_above_the_proven_one_is_refused_or_proven_true(varying):
+    """Every rate from 0 up, and unbounded: the decision of a rate < 1 has S_0, so a rate of
+    1 or more (no S term) is refused; below 1 the block has -(1 - mu) S_0 and is re-proven,
+    true, or not proven."""
+    cert = varying["scalar"]
+    outcomes = {}
+    for rate in ("0", "1/10", "1/2", "9/10", "99/100", "1", "2", "unbounded", None):
+        outcomes[rate] = _judge_varying(replaced(cert, ("delays", 0, "rate"), rate))
+    assert outcomes["1/2"] == "proven true"
+    assert all(outcomes[r] == "refused" for r in ("1", "2", "unbounded"))
+    # a certificate proven for an unbounded rate: stated for any other rate it is refused
+    # (its decision has no S_0), read at a constant delay likewise
+    two = varying["two"]
+    assert _judge_varying(replaced(two, ("delays", 1, "rate"), "1/2")) == "refused"
+
+
+def test_a_dropped_block_or_a_broken_reciprocally_convex_bound_is_not_proven(varying):
+    """A decision matrix dropped, a delay dropped (with its model term), or X_0 so large
+    that [[R_0, X_0], [X_0^T, R_0]] is indefinite (the reciprocally convex bound would not
+    hold): refused or not proven."""
+    cert = varying["scalar"]
+    with pytest.raises(FormatError, match="decision"):
+        robust_check(replaced(cert, ("decision", "Q0"), DELETE))
+    with pytest.raises(FormatError, match="decision"):
+        robust_check(replaced(cert, ("decision", "X0"), DELETE))
+    two = copy.deepcopy(varying["two"])
+    del two["delays"][1]
+    del two["model"]["B"][1]
+    assert _judge_varying(two) in ("refused", "not proven", "proven true")
+    forged = copy.deepcopy(cert)
+    R = np.array(forged["decision"]["R0"])
+    forged["decision"]["X0"] = (3 * R).tolist()
+    assert not robust_check(forged).verified
+    result = robust_check(forged)
+    assert any("reciprocally convex" in name for name in result.failed)
+
+
+def test_a_constant_certificate_cannot_state_rates_nor_a_varying_one_omit_them(varying, honest):
+    with pytest.raises(FormatError, match="rate"):
+        robust_check(replaced(varying["scalar"], ("delays", 0, "rate"), DELETE))
+    with pytest.raises(FormatError, match="rate"):
+        robust_check(replaced(honest["scalar_interval"], ("delays", 0, "rate"), "0"))
+    # the time-varying certificate read as the constant Jensen one: its decision differs
+    with pytest.raises(FormatError):
+        robust_check(replaced(varying["scalar"], ("functional",), "jensen-vertices"))
+
+
+def test_a_longer_time_varying_delay_is_not_proven(varying):
+    """Jensen + reciprocally convex stops below the constant-delay exact margin of b = -3
+    (0.6755 s): the factor raised to it is not proven."""
+    cert = varying["scalar"]
+    assert Fraction(cert["factor"]) < Fraction("0.6755")
+    assert not robust_check(replaced(cert, ("factor",), "0.68")).verified
