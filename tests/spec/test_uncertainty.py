@@ -30,6 +30,9 @@ NETWORK = {
 }
 RAW = {"system": {"A": [[-1]], "delays": [{"B": [[{"nominal": -2, "range": [-3, -1.2]}]],
                                            "tau": [0, 1]}]}}
+#: NETWORK with a time-varying delay range on its first link
+VARYING = copy.deepcopy(NETWORK)
+VARYING["coupling"]["edges"][0]["tau"] = {"range": [0, 0.3], "rate": 0.5}
 
 
 def _text(tree) -> str:
@@ -68,6 +71,52 @@ def test_a_raw_systems_entries_and_delays():
     box = loads(_text(RAW), file="raw.yaml").uncertainty
     assert [(p.key, p.kind) for p in box.parameters] == [
         ("system.delays[0].B[0][0]", "entry"), ("system.delays[0].tau", "delay")]
+
+
+def test_a_time_varying_delay_range_is_read_with_its_rate():
+    """{range, rate}: time-varying with the rate; unbounded; rate null or absent: constant
+    as the list; a raw system's delay the same; the nominal is the range's upper end."""
+    R = sp.Rational
+    spec = loads(_text(VARYING), file="net.yaml")
+    p = spec.uncertainty.by_name("tau[a-b]")
+    assert (p.lo, p.hi, p.nominal, p.rate, p.varying) == (0, R(3, 10), R(3, 10), R(1, 2), True)
+    assert spec.edges[0].delay.max == R(3, 10) and not spec.edges[0].delay.varying
+    assert "|tau a-b'(t)| <= 0.5" in spec.uncertainty.statement()
+    for rate, want in (("unbounded", "unbounded"), (None, None), (0, 0)):
+        tree = copy.deepcopy(VARYING)
+        tree["coupling"]["edges"][0]["tau"]["rate"] = rate
+        assert loads(_text(tree)).uncertainty.by_name("tau[a-b]").rate == want
+    tree = copy.deepcopy(VARYING)
+    del tree["coupling"]["edges"][0]["tau"]["rate"]
+    assert loads(_text(tree)).uncertainty.by_name("tau[a-b]").rate is None
+    raw = copy.deepcopy(RAW)
+    raw["system"]["delays"][0]["tau"] = {"range": [0.1, 1], "rate": 0.2}
+    p = loads(_text(raw)).uncertainty.by_name("tau[1]")
+    assert (p.key, p.lo, p.hi, p.rate) == ("system.delays[0].tau", R(1, 10), 1, R(1, 5))
+
+
+@pytest.mark.parametrize("tau, key, words", [
+    ({"range": [0, 0.3], "rate": -0.1}, "coupling.edges[0].tau.rate", "negative"),
+    ({"range": [0, 0.3], "rate": ".nan"}, "coupling.edges[0].tau.rate", "finite"),
+    ({"range": [0, 0.3], "rate": ".inf"}, "coupling.edges[0].tau.rate", "unbounded"),
+    ({"range": [0, 0.3], "rate": "fast"}, "coupling.edges[0].tau.rate", ""),
+    ({"range": [0, 0.3], "rate": [1]}, "coupling.edges[0].tau.rate", "number"),
+    ({"range": [0, 0.3], "rate": True}, "coupling.edges[0].tau.rate", "number"),
+    ({"range": [0.2, 0.2], "rate": 0.1}, "coupling.edges[0].tau.rate", "point delay"),
+    ({"range": [0.3, 0.1], "rate": 0.1}, "coupling.edges[0].tau.range", "exceeds"),
+    ({"range": [-1, 0.1], "rate": 0.1}, "coupling.edges[0].tau.range[0]", "negative"),
+    ({"range": [0, 1e9], "rate": 0.1}, "coupling.edges[0].tau.range[1]", "MAX_DELAY"),
+    ({"range": 0.3, "rate": 0.1}, "coupling.edges[0].tau.range", "interval"),
+    ({"range": [0, 0.3], "rate": 0.1, "max": 1}, "coupling.edges[0].tau.max", "unknown key"),
+])
+def test_a_bad_time_varying_range_is_one_located_line(tau, key, words):
+    tree = copy.deepcopy(NETWORK)
+    tree["coupling"]["edges"][0]["tau"] = tau
+    text = _text(tree).replace("'.nan'", ".nan").replace("'.inf'", ".inf")
+    with pytest.raises(SpecError) as err:
+        loads(text, file="net.yaml")
+    assert err.value.key == key and err.value.file == "net.yaml"
+    assert words in err.value.problem and "\n" not in str(err.value)
 
 
 def test_a_file_without_uncertainty_has_none():
@@ -141,7 +190,8 @@ HOSTILE = st.one_of(
     st.sampled_from(["1e999", "9**9**9", "nan", "-inf", "1/0", "x", "[", "{}", "a-b"]),
     st.lists(st.one_of(st.floats(allow_nan=True), st.integers(-5, 5), st.text(max_size=5)),
              max_size=4),
-    st.dictionaries(st.sampled_from(["nominal", "range", "min", "all", "a", "b"]),
+    st.dictionaries(st.sampled_from(["nominal", "range", "min", "all", "a", "b", "rate",
+                                     "max"]),
                     st.one_of(st.floats(-3, 3), st.lists(st.floats(-3, 3), max_size=3)),
                     max_size=3))
 
@@ -157,7 +207,10 @@ FIELDS = [("net", ("coupling", "edges", 0, "tau")), ("net", ("coupling", "edges"
           ("net", ("uncertainty", "measurement", "b", 1)),
           ("raw", ("system", "delays", 0, "B", 0, 0)),
           ("raw", ("system", "delays", 0, "B", 0, 0, "range")),
-          ("raw", ("system", "delays", 0, "tau")), ("raw", ("system", "A"))]
+          ("raw", ("system", "delays", 0, "tau")), ("raw", ("system", "A")),
+          ("tv", ("coupling", "edges", 0, "tau")), ("tv", ("coupling", "edges", 0, "tau", "rate")),
+          ("tv", ("coupling", "edges", 0, "tau", "range")),
+          ("tv", ("coupling", "edges", 0, "tau", "range", 1))]
 
 
 @settings(max_examples=150)
@@ -165,7 +218,7 @@ FIELDS = [("net", ("coupling", "edges", 0, "tau")), ("net", ("coupling", "edges"
 def test_fuzz_every_field(field, value):
     """A hostile value at any field of the grammar: a file, or one located SpecError."""
     which, path = field
-    tree = copy.deepcopy(NETWORK if which == "net" else RAW)
+    tree = copy.deepcopy({"net": NETWORK, "raw": RAW, "tv": VARYING}[which])
     node = tree
     for k in path[:-1]:
         node = node[k]
@@ -183,6 +236,7 @@ def test_fuzz_every_field(field, value):
     box = spec.uncertainty
     for p in box.parameters if box else ():
         assert p.lo < p.hi and p.lo <= p.nominal <= p.hi
+        assert p.rate is None or p.rate == "unbounded" or (p.kind == "delay" and p.rate >= 0)
 
 
 def test_the_command_line_prints_one_line_and_exits_2(tmp_path):
