@@ -120,3 +120,125 @@ def test_the_moment_functionals_close_the_scalar_gap_to_a_tenth():
     assert data["functional"] in ("Wirtinger", "Bessel-Legendre N=2")
     assert [t["order"] for t in data["tried"]][:2] == [0, 1]
     assert "functionals: Jensen" in report.to_text()
+
+
+# --------------------------------------------------------------- time-varying delays
+
+def _scalar(a, b, tau) -> str:
+    """x' = a x + b x(t - tau(t)) as a raw system file (b a number or an interval)."""
+    return (f"name: scalar\nsystem:\n  A: [[{a}]]\n  delays:\n    - {{B: [[{b}]], "
+            f"tau: {tau}}}\n")
+
+
+def _certified(text) -> float:
+    report = certify_robust(derive_uncertain(loads(text, file="s.yaml")))
+    assert report.certificate is not None, report.to_text()
+    return report.certified_margin
+
+
+def test_a_time_varying_delay_is_certified_below_the_three_halves_and_the_constant_margin():
+    """x' = -x(t - tau(t)): for delays varying at any rate the sharp bound is tau_max < 3/2
+    (Myshkis 1949, Yorke 1970, the "3/2-stability" theorem: J. I. Stavroulakis, "Stability
+    and oscillation of linear delay differential equations", arXiv, its sharp 3/2
+    constant); for a constant delay the exact margin pi/2. The certified bound never
+    exceeds them, and it does not grow with the rate."""
+    unbounded = _certified(_scalar(0, -1, "{range: [0, 1], rate: unbounded}"))
+    assert 1.0 < unbounded < 1.5
+    previous = math.inf
+    for mu in (0, 0.1, 0.5, 0.9, 2):
+        bound = _certified(_scalar(0, -1, f"{{range: [0, 1], rate: {mu}}}"))
+        assert unbounded * (1 - 2e-3) <= bound < math.pi / 2
+        assert bound <= previous * (1 + 2e-3)
+        previous = bound
+
+
+def test_a_rate_of_zero_certifies_no_more_than_the_constant_delay_claim():
+    """Rate 0 is a constant delay: the time-varying functional (Jensen + reciprocally
+    convex) certifies no more than the constant-delay robust claim (the best of Jensen,
+    Wirtinger, Bessel-Legendre N=2) on the scalar boxes, and both stay below the exact
+    robust margin arccos(-a/c)/sqrt(c^2 - a^2) (x' = -a x + b x(t - tau), c the largest
+    |b|)."""
+    for a, lo, hi in ((1, -3, -1.2), (0, -1.5, -0.5)):
+        b = f"{{range: [{lo}, {hi}]}}"
+        c = -lo
+        exact = math.acos(-a / c) / math.sqrt(c * c - a * a)
+        constant = _certified(_scalar(-a, b, "[0, 1]"))
+        varying = _certified(_scalar(-a, b, "{range: [0, 1], rate: 0}"))
+        assert varying <= constant * (1 + 2e-3) and constant < exact
+
+
+def test_a_time_varying_box_whose_constant_version_is_unstable_is_never_certified():
+    """b in [-3, -1.2], tau(t) in [0, 1]: unstable at b = -3 for the constant delay 1 >
+    0.6755 s (exact), so at every rate the box is not certified, its certified bound below
+    the exact constant margin, and the worst case (constant delays) is marked as an upper
+    bound of the time-varying margin."""
+    exact = math.acos(-1 / 3) / math.sqrt(8)
+    for rate in ("0", "0.3", "unbounded"):
+        u = derive_uncertain(loads(_scalar(-1, "{range: [-3, -1.2]}",
+                                           f"{{range: [0, 1], rate: {rate}}}"), file="s.yaml"))
+        report = certify_robust(u, worst=worst_margin(u, starts=0))
+        assert not report.box_certified and report.certified_margin < exact
+        assert report.worst.value == pytest.approx(exact, rel=1e-3)
+        assert "CONSTANT delays" in report.to_text()
+        data = report.to_json()
+        assert data["time_varying"][0]["rate"] == ("0" if rate == "0" else
+                                                   "3/10" if rate == "0.3" else "unbounded")
+        assert data["functional"] == "Jensen + reciprocally convex"
+
+
+def test_a_time_varying_certificate_is_sampled_stable_and_verified_against_its_file(tmp_path):
+    """Two links, one time-varying (rate 0.2), one constant, a weight interval: every corner
+    and random constant delays of the certified box are stable by the exact analysis; verify
+    proves it about its file, and refuses it for the file with a larger rate or with the
+    constant delay made time-varying."""
+    text = ("name: two links\nsystem:\n  A: [[-2, 0.5], [0, -1.5]]\n  delays:\n"
+            "    - {B: [[-0.5, 0], [0.2, -0.4]], tau: {range: [0, 0.6], rate: 0.2}}\n"
+            "    - {B: [[{range: [-0.5, -0.3]}, 0], [0, -0.6]], tau: [0, 0.4]}\n")
+    u = derive_uncertain(loads(text, file="two.yaml"))
+    report = certify_robust(u)
+    assert report.box_certified
+    rng = np.random.default_rng(1)
+    h = [hk for _, hk in report.bounds]
+    for point in list(u.uncertainty.vertices(u.uncertainty.matrix_parameters)):
+        for taus in ([0, 0], h, list(rng.random(2) * h)):
+            names = {"tau[1]": taus[0], "tau[2]": taus[1]}
+            assert spectral_abscissa(u.at({**point, **names})) < 0
+    cert = tmp_path / "c.json"
+    assert write_certificate(report, cert)
+    file = tmp_path / "two.yaml"
+    file.write_text(text)
+    assert verify_robust(cert, file).ok
+    faster = tmp_path / "faster.yaml"
+    faster.write_text(text.replace("rate: 0.2", "rate: 0.5"))
+    result = verify_robust(cert, faster)
+    assert not result.ok and "rate" in result.mismatch
+    varying = tmp_path / "varying.yaml"
+    varying.write_text(text.replace("tau: [0, 0.4]", "tau: {range: [0, 0.4], rate: 0.1}"))
+    assert not verify_robust(cert, varying).ok
+    # the constant-delay certificate of the same box does not cover the time-varying file
+    constant = tmp_path / "constant.yaml"
+    constant.write_text(text.replace("tau: {range: [0, 0.6], rate: 0.2}", "tau: [0, 0.6]"))
+    ccert = tmp_path / "cc.json"
+    assert write_certificate(certify_robust(derive_uncertain(load(constant))), ccert)
+    result = verify_robust(ccert, file)
+    assert not result.ok and "constant" in result.mismatch
+
+
+def test_a_known_time_varying_delay_is_certified_as_time_varying():
+    """The network grammar's {max, rate} beside an uncertain entry: the robust claim is the
+    time-varying one (its rate, [0, max]), never the constant one."""
+    u = derive_uncertain(loads(_scalar(-1, "{range: [-0.8, -0.2]}", "{max: 0.5, rate: 0.3}"),
+                               file="s.yaml"))
+    report = certify_robust(u)
+    assert report.varying and report.certificate["functional"] == "jensen-rcc-vertices"
+    assert "|tau_1" in report.theorem["statement"] and "<= 0.3" in report.theorem["statement"]
+
+
+def test_a_consensus_mode_with_time_varying_delays_is_refused_in_one_line():
+    text = (DATA / "robust" / "seed_measurement.yaml").read_text()
+    assert "tau: [0, 0.4]" in text
+    u = derive_uncertain(loads(text.replace("tau: [0, 0.4]", "tau: {range: [0, 0.4], rate: 0.2}",
+                                            1), file="x.yaml"))
+    report = certify_robust(u)
+    assert not report.ok and "constant delays only" in report.refused
+    assert "\n" not in report.refused
