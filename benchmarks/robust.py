@@ -4,18 +4,26 @@ functional over the box's vertices, the best of Jensen, Wirtinger and Bessel-Leg
 smallest exact delay margin over the box, `delaystab.exact_analysis.worst_case`), their
 ratio, the vertex count and the times.
 
-    python benchmarks/robust.py [--quick]
+    python benchmarks/robust.py [--quick] [--varying-only]
 
 Systems: the scalar closed forms x' = -a x + b x(t - tau), b in an interval (exact robust
 margin arccos(-a/c)/sqrt(c^2 - a^2) at the largest |b| = c), the files of tests/data/robust/,
 and the seed's three arms with independent link delays in [0, 0.4] s and +-20 % measurement
 gain on every agent (tests/data/robust/seed_measurement.yaml).
+
+Time-varying delays (the second table): the same boxes with every uncertain delay
+time-varying, tau_k(t) in its range with |tau_k'| <= mu, mu in `RATES` (and unbounded): the
+certified bound of the Jensen + reciprocally convex functional (`delaystab.kernel.
+robust_varying`) per rate, beside the constant-delay references: the exact constant margin
+(an upper bound of every time-varying margin) and, for x' = -x(t - tau(t)) at any rate, the
+sharp 3/2 of the Myshkis-Yorke theorem.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 import time
 from pathlib import Path
@@ -33,6 +41,14 @@ CASES = [("scalar a=1, b in [-3, -1.2]", SCALAR.format(a=-1, lo=-3, hi=-1.2), 1,
          ("scalar a=0, b in [-1.5, -0.5]", SCALAR.format(a=0, lo=-1.5, hi=-0.5), 0, 1.5),
          ("scalar a=2, b in [-1, 1.5]", SCALAR.format(a=-2, lo=-1, hi=1.5), None, None)]
 FILES = ["pinned_self_delayed", "pinned_weights", "seed_measurement"]
+#: the rate bounds of the time-varying table
+RATES = ("0", "0.1", "0.5", "0.9", "unbounded")
+#: x' = -x(t - tau): exact constant margin pi/2, and 3/2 at any rate (Myshkis-Yorke)
+SCALAR_POINT = "system:\n  A: [[0]]\n  delays:\n    - {B: [[-1]], tau: [0, 1]}\n"
+VARYING = [("x' = -x(t - tau), tau in [0, 1]", SCALAR_POINT, "pi/2 = 1.5708; any rate: 3/2"),
+           ("scalar a=1, b in [-3, -1.2]", SCALAR.format(a=-1, lo=-3, hi=-1.2), "0.675511"),
+           ("pinned_self_delayed", None, "worst found 0.420294"),
+           ("pinned_weights", None, "-")]
 
 
 def row(name, u, exact=None, starts=16):
@@ -51,11 +67,35 @@ def row(name, u, exact=None, starts=16):
           f"{report.vertices} | {t_worst:.1f} | {report.seconds:.1f} | {note[:60]} |")
 
 
+def varying_table() -> None:
+    """The certified bound of the largest delay per rate bound mu (every uncertain delay
+    time-varying with |tau'| <= mu), and the time of each certification."""
+    print("| system | " + " | ".join(f"mu = {mu}" for mu in RATES) +
+          " | constant reference [s] | certify time [s] |")
+    print("|---|" + "---:|" * len(RATES) + "---|---:|")
+    for name, text, reference in VARYING:
+        if text is None:
+            text = (ROOT / "tests" / "data" / "robust" / f"{name}.yaml").read_text()
+        cells, seconds = [], 0.0
+        for mu in RATES:
+            varied = re.sub(r"tau: \[([^\]]*)\]", rf"tau: {{range: [\1], rate: {mu}}}", text)
+            report = certify_robust(derive_uncertain(loads(varied, file=name)))
+            seconds += report.seconds
+            c = report.certified_margin
+            cells.append("-" if c is None else "inf" if math.isinf(c) else f"{c:.6g}")
+        print(f"| {name} | " + " | ".join(cells) + f" | {reference} | {seconds:.1f} |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="4 random starts instead of 16")
+    ap.add_argument("--varying-only", action="store_true",
+                    help="only the time-varying table")
     args = ap.parse_args()
     starts = 4 if args.quick else 16
+    if args.varying_only:
+        varying_table()
+        return
     print("| system | certified tau_max [s] | functional | worst found [s] | exact [s] | ratio "
           "| vertices | worst-case time [s] | certify time [s] | |")
     print("|---|---:|---|---:|---:|---:|---:|---:|---:|---|")
@@ -65,6 +105,8 @@ def main() -> None:
     for name in FILES:
         row(name, derive_uncertain(load(ROOT / "tests" / "data" / "robust" / f"{name}.yaml")),
             None, starts)
+    print()
+    varying_table()
 
 
 if __name__ == "__main__":
