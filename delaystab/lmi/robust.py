@@ -331,8 +331,9 @@ def certify_file(spec, *, solver: str = "auto", values=None, **others) -> Robust
         if name in flags and value is not None and value != "file":
             raise SpecError("a robust certificate is one functional over the box (Jensen, "
                             "Wirtinger or Bessel-Legendre N=2, one block per delay, the "
-                            "best proven kept): no other claim or criterion",
-                            key=flags[name])
+                            "best proven kept; Jensen + reciprocally convex for time-varying "
+                            "delay ranges, their rates from the file): no other claim or "
+                            "criterion", key=flags[name])
     if values:
         from ..spec.network_file import with_values
         spec = with_values(spec, values)
