@@ -29,6 +29,14 @@ cheap candidates (a parameter confined to one block of a decomposition, a shared
 direction) gives fewer corners without a functional of another form. A system with a zero
 root for every delay (a network's consensus mode, no agent pinned) is not certified: the
 functional proves asymptotic stability of every point.
+
+Time-varying delays (a range with a rate, `delaystab.model.uncertainty.Parameter.rate`):
+one functional only, Jensen with the reciprocally convex combination
+(`delaystab.kernel.robust_varying`): 2^m vertex blocks of (2 K + 2) n rows, the constant
+delays of the file in it with rate 0. The worst case found by the exact analysis is over
+constant delays (those are among the time-varying ones): an upper bound of the time-varying
+robust margin, so certified / worst found is not a certified-vs-true gap there. A consensus
+mode with time-varying delays is refused (the consensus functional proves constant delays).
 """
 
 from __future__ import annotations
@@ -67,6 +75,8 @@ SECONDS_PER_WORK = 4 / (64 * 21 ** 3)
 MORE_SOLVES = 8
 #: the printed names of the functionals, by Legendre order
 FUNCTIONAL_NAMES = {0: "Jensen", 1: "Wirtinger", 2: "Bessel-Legendre N=2"}
+#: the printed name of the time-varying functional
+VARYING_NAME = "Jensen + reciprocally convex"
 
 
 @dataclass(frozen=True)
@@ -86,6 +96,9 @@ class RobustReport:
     growth: per functional (`Growth`), the vertex blocks and rows its proof costs.
     order: the Legendre order of the certificate kept (0 Jensen, 1 Wirtinger, 2), or None.
     tried: per functional tried (order, the largest factor proven or None, solves).
+    varying: per delayed term (label, rate bound: None constant, a Fraction, "unbounded")
+        when a delay is time-varying, else (): the worst case found is then over constant
+        delays only, an upper bound of the time-varying margin.
     """
 
     name: str
@@ -102,10 +115,14 @@ class RobustReport:
     order: int | None = None
     tried: tuple = ()
     growth: tuple = ()
+    varying: tuple = ()
 
     @property
     def ok(self) -> bool:
         return self.box_certified
+
+    def functional_name(self, order) -> str:
+        return VARYING_NAME if self.varying else FUNCTIONAL_NAMES[order]
 
     @property
     def certified_margin(self) -> float | None:
@@ -147,11 +164,18 @@ class RobustReport:
                                              else "NOT certified"))
         if self.growth:
             lines.append("  vertex blocks: " + "; ".join(g.text() for g in self.growth))
+        if self.varying:
+            lines.append("  time-varying delays: " + ", ".join(
+                f"{lab} {_rate_text(rate)}" for lab, rate in self.varying))
+            lines.append("  worst found: over CONSTANT delays (the exact analysis), an upper "
+                         "bound of the time-varying margin; the ratio is not a "
+                         "certified-vs-true gap")
         if self.tried:
             lines.append("  functionals: " + ", ".join(
-                f"{FUNCTIONAL_NAMES[o]} r = " + ("-" if r is None else f"{float(r):.6g}")
+                f"{self.functional_name(o)} r = " + ("-" if r is None else f"{float(r):.6g}")
                 for o, r, _ in self.tried) + (
-                f" (kept: {FUNCTIONAL_NAMES[self.order]})" if self.order is not None else ""))
+                f" (kept: {self.functional_name(self.order)})" if self.order is not None
+                else ""))
         return "\n".join(lines)
 
     def to_json(self) -> dict:
@@ -165,9 +189,13 @@ class RobustReport:
                 "worst": None if self.worst is None else self.worst.to_json(),
                 "vertices": self.vertices, "seconds": self.seconds, "solves": self.solves,
                 "refused": self.refused,
-                "functional": None if self.order is None else FUNCTIONAL_NAMES[self.order],
+                "functional": None if self.order is None else self.functional_name(self.order),
                 "order": self.order,
-                "tried": [{"functional": FUNCTIONAL_NAMES[o], "order": o,
+                "time_varying": [{"label": lab, "rate": None if rate is None else str(rate)}
+                                 for lab, rate in self.varying],
+                "worst_over": "constant delays (an upper bound of the time-varying margin)"
+                if self.varying else "the box",
+                "tried": [{"functional": self.functional_name(o), "order": o,
                            "factor": None if r is None else str(r), "solves": n}
                           for o, r, n in self.tried],
                 "growth": [g.to_json() for g in self.growth],
@@ -185,6 +213,8 @@ class Growth:
     delay_ends: int
     blocks: int
     rows: int
+    #: the functional's name (`FUNCTIONAL_NAMES`, `VARYING_NAME`)
+    name: str = ""
 
     @property
     def work(self) -> int:
@@ -198,23 +228,33 @@ class Growth:
     def text(self) -> str:
         count = f"2^{self.m}" + (f" x 2^{self.delay_ends}" if self.delay_ends else "")
         cost = "<1 s" if self.seconds < 1 else f"~{self.seconds:.2g} s"
-        return (f"{FUNCTIONAL_NAMES[self.order]} {count} = {self.blocks} of {self.rows} rows "
+        return (f"{self.name} {count} = {self.blocks} of {self.rows} rows "
                 f"({cost} a solve)")
 
     def to_json(self) -> dict:
-        return {"functional": FUNCTIONAL_NAMES[self.order], "order": self.order,
+        return {"functional": self.name, "order": self.order,
                 "parameters": self.m, "delay_ends": self.delay_ends, "blocks": self.blocks,
                 "rows": self.rows, "work": self.work, "seconds_per_solve": self.seconds}
 
 
 def growth(system: RobustSystem) -> tuple[Growth, ...]:
-    """Per functional (Jensen, Wirtinger, N = 2), the blocks and rows of its proof."""
+    """Per functional (Jensen, Wirtinger, N = 2; the time-varying one alone when a delay
+    varies), the blocks and rows of its proof."""
     out = []
+    if system.rates:                      # time-varying: the one functional
+        return (Growth(0, len(system.names), 0, robust_vertex_count(system, 0),
+                       robust_rows(system, 0), VARYING_NAME),)
     for order in range(ROBUST_MAX_ORDER + 1):
         blocks = robust_vertex_count(system, order)
         ends = 0 if not order else sum(1 for c in system.c if c > 0)
-        out.append(Growth(order, len(system.names), ends, blocks, robust_rows(system, order)))
+        out.append(Growth(order, len(system.names), ends, blocks, robust_rows(system, order),
+                          FUNCTIONAL_NAMES[order]))
     return tuple(out)
+
+
+def _rate_text(rate) -> str:
+    return "constant" if rate is None else "any rate" if rate == "unbounded" else \
+        f"|rate| <= {float(rate):.6g}"
 
 
 def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str,
@@ -222,11 +262,16 @@ def _certificate(system: RobustSystem, r: Fraction, values: dict, name: str,
     def rows(M):
         return [[str(v) for v in row] for row in M]
     head = {"functional": "bessel-legendre-vertices", "order": order} if order else {}
+    delays = [{"label": lab, "bound": str(c)} for lab, c in zip(system.labels, system.c)]
+    if system.rates:
+        head = {"functional": "jensen-rcc-vertices"}
+        for item, rate in zip(delays, system.rates):
+            item["rate"] = None if rate is None else str(rate)
     return {
         "format": robust_format, "name": name, **head,
         "box": [{"name": nm, "lo": str(a), "hi": str(b)}
                 for nm, a, b in zip(system.names, system.lo, system.hi)],
-        "delays": [{"label": lab, "bound": str(c)} for lab, c in zip(system.labels, system.c)],
+        "delays": delays,
         "model": {"n": system.n,
                   "A": [{"monomial": list(m), "matrix": rows(C)} for m, C in system.A],
                   "B": [[{"monomial": list(m), "matrix": rows(C)} for m, C in b]
@@ -253,7 +298,13 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
     nominal = u.at({})
     S = nominal.A + sum(t.B for t in nominal.terms)
     sv = np.linalg.svd(S, compute_uv=False)
+    varying = tuple(zip(system.labels, system.rates))
     if sv.min() <= 1e-9 * max(1.0, sv.max()):
+        if varying:
+            return _refused(u, "a zero characteristic root for every delay (a consensus mode: "
+                            "no agent pinned, or A + sum B_k singular) with time-varying "
+                            "delays: the consensus functional proves constant delays only",
+                            worst, vertices, t0, varying)
         cert, reason = _lasalle(u, system)
         if cert is None:
             return _refused(u, "a zero characteristic root for every delay (a consensus mode: "
@@ -283,7 +334,7 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
         hi = min(R_MAX, worst.value / float(c_max))     # nothing is certified beyond it
     hi = max(hi, 1e-6)
     best, tried, solves = None, [], 0
-    for order in range(ROBUST_MAX_ORDER + 1):
+    for order in range(ROBUST_MAX_ORDER + 1 if not varying else 1):
         if order and costs[order].work > AFFORDABLE_WORK:
             break
         if best is not None and best[1] >= hi * (1 - rtol):
@@ -307,12 +358,12 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
     if best is None:
         return RobustReport(u.name, None, False, (), None, None, worst, vertices, seconds,
                             "the vertex LMIs are infeasible or not proven at every factor "
-                            "tried", solves, None, tuple(tried), costs)
+                            "tried", solves, None, tuple(tried), costs, varying)
     order, r, cert, checked = best
     bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
     return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst,
                         robust_vertex_count(system, order), seconds, None, solves, order,
-                        tuple(tried), costs)
+                        tuple(tried), costs, varying)
 
 
 def _lasalle(u, system: RobustSystem):
@@ -345,9 +396,9 @@ def _lasalle(u, system: RobustSystem):
     return cert, None
 
 
-def _refused(u, reason, worst, vertices, t0) -> RobustReport:
+def _refused(u, reason, worst, vertices, t0, varying=()) -> RobustReport:
     return RobustReport(u.name, None, False, (), None, None, worst, vertices,
-                        time.perf_counter() - t0, reason)
+                        time.perf_counter() - t0, reason, varying=varying)
 
 
 def certify_file(spec, *, solver: str = "auto", values=None, note=None,
@@ -365,8 +416,9 @@ def certify_file(spec, *, solver: str = "auto", values=None, note=None,
         if name in flags and value is not None and value != "file":
             raise SpecError("a robust certificate is one functional over the box (Jensen, "
                             "Wirtinger or Bessel-Legendre N=2, one block per delay, the "
-                            "best proven kept): no other claim or criterion",
-                            key=flags[name])
+                            "best proven kept; Jensen + reciprocally convex for time-varying "
+                            "delay ranges, their rates from the file): no other claim or "
+                            "criterion", key=flags[name])
     if values:
         from ..spec.network_file import with_values
         spec = with_values(spec, values)
