@@ -37,6 +37,10 @@ delays of the file in it with rate 0. The worst case found by the exact analysis
 constant delays (those are among the time-varying ones): an upper bound of the time-varying
 robust margin, so certified / worst found is not a certified-vs-true gap there. A consensus
 mode with time-varying delays is refused (the consensus functional proves constant delays).
+
+Size: about 440 lines: one request (file -> robust system -> the functionals in turn, each a
+bisection of the factor) with its report, its cost statement (`growth`) and the certificate
+it writes; the proofs are the kernel's.
 """
 
 from __future__ import annotations
