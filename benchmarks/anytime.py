@@ -12,8 +12,8 @@ Networks (network files as a user writes them, into a temporary directory):
 
 Each command is a fresh process (``python -m delaystab certify FILE --json ...``, process
 start included, about 2-3 s) with a wall limit of twice its budget plus 60 s (fixed
-criteria: ``--fixed-limit``). The default table's columns: the wall seconds and the ratio for
-each budget ("crossing-set" rows count: they are proven certificates too; the LMI-only ratio
+criteria: ``--fixed-limit``). The default table's columns: the wall seconds, the ratio and
+the command's peak resident memory [GB] for each budget ("crossing-set" rows count: they are proven certificates too; the LMI-only ratio
 is printed after a slash). The fixed criteria's: ``--method M --kind range`` (Jensen,
 Wirtinger, Bessel-Legendre N=2), their ratio and wall seconds; ``--sparsity agent`` is added
 for networks past 48 states (the full matrices are out of reach there). "> L s": stopped at
@@ -60,15 +60,31 @@ QUICK = (("path", 16), ("ring", 64))
 FIXED = (("jensen", None), ("wirtinger", None), ("bessel-legendre", 2))
 
 
+#: runs a command and prints its peak resident memory [KiB] (getrusage of its own children:
+#: the one command) on stderr's last line
+PEAK = ("import resource, subprocess, sys; r = subprocess.run(sys.argv[1:]); "
+        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr); "
+        "sys.exit(r.returncode)")
+#: the peak resident memory [GB] of the last `run`
+peak_gb = [float("nan")]
+
+
 def run(args, limit):
-    """(wall seconds, parsed JSON or None, status) of ``delaystab certify ARGS --json``."""
+    """(wall seconds, parsed JSON or None, status) of ``delaystab certify ARGS --json``; its
+    peak resident memory in `peak_gb`."""
     t0 = time.perf_counter()
+    peak_gb[0] = float("nan")
     try:
-        out = subprocess.run([sys.executable, "-m", "delaystab", "certify", *args, "--json"],
+        out = subprocess.run([sys.executable, "-c", PEAK, sys.executable, "-m", "delaystab",
+                              "certify", *args, "--json"],
                              cwd=ROOT, capture_output=True, text=True, timeout=limit)
     except subprocess.TimeoutExpired:
         return time.perf_counter() - t0, None, f"> {limit:g} s"
     wall = time.perf_counter() - t0
+    try:
+        peak_gb[0] = int(out.stderr.strip().splitlines()[-1]) / 2 ** 20
+    except (IndexError, ValueError):
+        pass
     try:
         return wall, json.loads(out.stdout), "ok"
     except json.JSONDecodeError:
@@ -106,7 +122,7 @@ def main(argv=None):
         cases = [(n, p) for n in args.networks for p in (args.sizes or SIZES[n])]
         budgets, fixed = args.budgets, () if args.no_fixed else FIXED
     head = f"{'network':12} {'states':>6} {'exact h':>9}"
-    head += "".join(f" {f'budget {b:g}: s':>15} {'ratio all/LMI':>14}" for b in budgets)
+    head += "".join(f" {f'budget {b:g}: s':>15} {'ratio all/LMI':>14} {'GB':>5}" for b in budgets)
     head += "".join(f" {_label(m, o) + ' s':>12} {'ratio':>7}" for m, o in fixed)
     print(head, flush=True)
     with tempfile.TemporaryDirectory() as tmp:
@@ -119,11 +135,12 @@ def main(argv=None):
             for b in budgets:
                 wall, data, status = run([str(f), "--budget", f"{b:g}"], 2 * b + 60)
                 if data is None:
-                    cells.append(f" {status:>15} {'-':>14}")
+                    cells.append(f" {status:>15} {'-':>14} {'-':>5}")
                     continue
                 margin = data["exact"]["delay_margin"]
                 r = ratios(data)
-                cells.append(f" {wall:>15.1f} {('-' if r is None else f'{r[0]:.4f}/{r[1]:.4f}'):>14}")
+                cells.append(f" {wall:>15.1f} {('-' if r is None else f'{r[0]:.4f}/{r[1]:.4f}'):>14}"
+                             f" {peak_gb[0]:>5.2f}")
             for m, o in fixed:
                 extra = ["--method", m, "--kind", "range"] + ([] if o is None else ["--order", str(o)])
                 if p * dof > 48:
