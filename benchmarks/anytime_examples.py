@@ -8,9 +8,11 @@ checkout. For every YAML file under examples/ (symbolic ones with the values of
 process, one after the other, ``--repeat`` times (the median wall time is kept). Printed per
 file: the best certified delay margin of each (the largest upper end of a verified
 certificate that covers [0, h] or every delay: crossing-set, delay-independent and range
-rows; "inf" for every delay), the wall seconds of each, their ratio, and whether the current
-default certifies at least the baseline's (within 1e-9 relative). The summary line counts the
-files where it certifies less and the total wall time of each.
+rows; "inf" for every delay; "-" for none, and for a robust file, whose table has no such
+row), the wall seconds of each, their ratio, and whether the current default certifies at
+least the baseline's (within 1e-9 relative). The summary line counts the files where it
+certifies less and the total wall time of each over the files the baseline reads (a file of
+a newer grammar, which the baseline refuses with exit 2, is left out of the totals).
 
 Run:  python benchmarks/anytime_examples.py [--baseline COMMIT] [--repeat 1] [FILE ...]
 """
@@ -88,7 +90,7 @@ def main(argv=None) -> int:
         subprocess.run(["git", "worktree", "add", "-q", "--detach", str(base), args.baseline],
                        cwd=ROOT, check=True)
         try:
-            rows, worse, totals = [], 0, [0.0, 0.0]
+            rows, worse, skipped, totals = [], 0, 0, [0.0, 0.0]
             print(f"baseline {args.baseline} vs this checkout; best certified margin [s], "
                   f"wall [s] (median of {args.repeat})")
             print(f"{'file':38s} {'baseline':>12s} {'now':>12s} {'base s':>8s} {'now s':>8s} "
@@ -104,17 +106,22 @@ def main(argv=None) -> int:
                         runs[key].append(wall)
                         found[key] = (best_margin(data), code)
                 b, n = (statistics.median(runs[k]) for k in ("base", "now"))
-                totals[0] += b
-                totals[1] += n
+                unread = found["base"][1] == 2        # a grammar the baseline did not have
+                if unread:
+                    skipped += 1
+                else:
+                    totals[0] += b
+                    totals[1] += n
                 ok = at_least(found["now"][0], found["base"][0])
                 worse += not ok
                 fmt = (lambda x: "-" if x is None else f"{x:.8g}")
                 print(f"{str(rel):38s} {fmt(found['base'][0]):>12s} {fmt(found['now'][0]):>12s} "
-                      f"{b:8.2f} {n:8.2f} {n / b:6.2f}  {'yes' if ok else 'NO'}", flush=True)
+                      f"{b:8.2f} {n:8.2f} {n / b:6.2f}  {'yes' if ok else 'NO'}"
+                      f"{' (the baseline cannot read it: exit 2)' if unread else ''}", flush=True)
                 rows.append((rel, ok))
             print(f"{len(rows)} files: the current default certifies less on {worse}; total "
-                  f"wall {totals[0]:.1f} s (baseline) vs {totals[1]:.1f} s (now), ratio "
-                  f"{totals[1] / totals[0]:.2f}")
+                  f"wall of the {len(rows) - skipped} files both read {totals[0]:.1f} s "
+                  f"(baseline) vs {totals[1]:.1f} s (now), ratio {totals[1] / totals[0]:.2f}")
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(base)], cwd=ROOT)
     return 1 if worse else 0
