@@ -228,19 +228,20 @@ def robust_section(spec, values, quick: bool) -> dict | None:
     if not getattr(spec, "uncertainty", None):
         return None
     from ..exact_analysis.worst_case import comparison_margin
-    from ..lmi.robust import FUNCTIONAL_NAMES, certify_robust
+    from ..lmi.robust import certify_robust
     from ..spec.network_file import with_values
     from ..symbolic.uncertain import derive_uncertain
     u = derive_uncertain(with_values(spec, values or {}))
     worst = comparison_margin(u, **({"starts": 4} if quick else {}))
     report = certify_robust(u, worst=worst)
-    kept = None if report.order is None else FUNCTIONAL_NAMES[report.order]
+    kept = None if report.order is None else report.functional_name(report.order)
     c, w = report.certified_margin, worst.value
     finite = c is not None and c != float("inf") and w != float("inf")
     return {"every_delay": c == float("inf"), "gap_seconds": w - c if finite else None,"dde": u.to_text(), "box": u.uncertainty.statement(),
             "entering": [{"parameter": p, "interval": i, "how": h} for p, i, h in u.entering()],
             "certified": report.certified_margin, "worst": worst.value,
             "compared": "exact" if worst.quantity == "exact margin" else "worst found",
+            "varying": bool(report.varying),
             "worst_point": {k: float(v) for k, v in worst.point.items()},
             "gap": report.gap, "vertices": report.vertices, "box_certified": report.box_certified,
             "functional": kept if kept or report.certified_margin is None else "consensus",

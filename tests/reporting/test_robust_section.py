@@ -55,3 +55,23 @@ system:
     path = tmp_path / "two.yaml"
     path.write_text(text)
     assert "certified / exact" in render(build(str(path), quick=True))
+
+
+def test_a_time_varying_box_names_its_functional_and_what_the_worst_case_is_over(tmp_path):
+    """A delay with a rate bound: the section names the time-varying functional and says that
+    the worst case is over constant delays (an upper bound, not a true gap)."""
+    text = """name: one time-varying delay
+system:
+  A: [[-1]]
+  delays:
+    - {B: [[-0.5]], tau: {range: [0, 1], rate: 0.5}}
+"""
+    path = tmp_path / "varying.yaml"
+    path.write_text(text)
+    section = robust_section(load(path), None, True)
+    assert section["varying"] and section["functional"] == "Jensen + reciprocally convex"
+    page = render(build(str(path), quick=True))
+    assert "found over constant delays" in page
+    constant = tmp_path / "constant.yaml"
+    constant.write_text(text.replace("{range: [0, 1], rate: 0.5}", "[0, 1]"))
+    assert not robust_section(load(constant), None, True)["varying"]
