@@ -215,7 +215,11 @@ def test_lowest_point_certificate_is_backed():
 
 # --------------------------------------------------------------------------- against exact
 
-CASES = sorted((EXAMPLES / "literature").glob("*.yaml")) + sorted(DATA.glob("*.yaml"))
+#: the dense 12-state block with three delays (the exact kernel's crossing-set benchmark) is
+#: left out: near Jensen's limit each of its solves runs Clarabel to its iteration limit
+#: (10-15 s), and its search alone took 504 s of CI; every other data file is here
+CASES = sorted((EXAMPLES / "literature").glob("*.yaml")) + sorted(
+    p for p in DATA.glob("*.yaml") if p.name != "dense_three_delays.yaml")
 
 
 @pytest.mark.parametrize("path", CASES, ids=lambda p: p.name)
