@@ -32,7 +32,7 @@ imports these names from `delaystab.kernel` and nothing from its modules
   (`commensurate_pieces`); the explicit consensus certificate (`check_consensus`); the
   frequency cover of an L2 gain (`Transfer`, `tail_bound`, `interval_bounded`); the robust
   claim's model and programme (`RobustSystem`, `robust_program`, its size `robust_rows`,
-  `robust_vertex_count`, `ROBUST_MAX_ORDER`); the
+  `robust_vertex_count`, `ROBUST_MAX_ORDER`, a group's restriction `restrict_robust`); the
   crossing set (`ray`, `derive_crossings`, `MAX_MULTIPLE`, `MAX_STATES`, `ball_bounds`,
   `decimal_outward`).
 
@@ -63,6 +63,7 @@ from .robust import read as robust_read
 from .robust import program as robust_program
 from .robust import MAX_ORDER as ROBUST_MAX_ORDER, rows as robust_rows
 from .robust import vertex_count as robust_vertex_count
+from .robust_decoupled import restrict as restrict_robust
 from .switching import program as switched_program, systems as mode_systems
 from .system import (CertSystem, consensus_basis, fmpq_of, fractions_from_fmpq, full, in_span,
                      rational_nullspace, reduce)
@@ -81,5 +82,6 @@ DEFINITIONS = (
     "rational_nullspace", "reduce", "mode_systems", "switched_program", "commensurate_pieces",
     "check_consensus", "Transfer", "interval_bounded", "tail_bound", "MAX_MULTIPLE",
     "MAX_STATES", "ball_bounds", "decimal_outward", "derive_crossings", "ray", "RobustSystem",
-    "robust_program", "ROBUST_MAX_ORDER", "robust_rows", "robust_vertex_count")
+    "robust_program", "ROBUST_MAX_ORDER", "robust_rows", "robust_vertex_count",
+    "restrict_robust")
 __all__ = list(CHECKING + DEFINITIONS)

@@ -80,6 +80,10 @@ of the time-varying one), the strict reader of its certificate (box, monomial mo
 order, decision) and the theorem; split further it would separate a claim's reader from the
 functionals it reads.
 
+Decoupled systems (``"functional": "decoupled"``): when the states split into groups that
+no monomial matrix couples, the claim is the direct sum of one ordinary certificate per
+group; the theorem, its proof and the checks are `delaystab.kernel.robust_decoupled`'s.
+
 `program` builds these blocks (one "vertex j" block per vertex, and P, S_k, R_k > 0) in an
 arithmetic backend, for the solver (floats) and the proof (balls); `check` reads a robust
 certificate strictly, proves every block and states the theorem.
@@ -109,6 +113,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from . import robust_decoupled as decoupled
 from . import robust_varying as varying
 from .consensus import check as consensus_checks
 from .model import FormatError, matrix, rational
@@ -289,7 +294,7 @@ class RobustResult:
 
 #: the functionals a robust certificate may state
 FUNCTIONALS = ("jensen-vertices", "bessel-legendre-vertices", "measurement-lasalle",
-               "jensen-rcc-vertices")
+               "jensen-rcc-vertices", decoupled.FUNCTIONAL)
 #: the functional of time-varying delays (`delaystab.kernel.robust_varying`)
 VARYING = "jensen-rcc-vertices"
 
@@ -319,6 +324,10 @@ def read(data) -> tuple[RobustSystem, Fraction, dict]:
         raise FormatError("functional: expected one of " + ", ".join(FUNCTIONALS))
     if data.get("functional") == "measurement-lasalle":
         return _read_lasalle(data)
+    if data.get("functional") == decoupled.FUNCTIONAL:     # the whole model, its groups
+        system = _system(data)
+        return system, rational(data.get("factor"), "factor"), {
+            "groups": decoupled.read_groups(data.get("groups"), system.n)}
     allowed = {"format", "box", "delays", "model", "factor", "decision", "name", "functional",
                "order"}
     for key in data:
@@ -403,11 +412,14 @@ def _system(data, order: int = 0) -> RobustSystem:
         raise FormatError(f"model.n: expected a number of states in 1..{MAX_STATES}")
     Bs = _list(model["B"], "model.B", MAX_DELAYS)
     size = ((len(Bs) + 2) if not order else (len(Bs) * (2 + order) + 1)) * n
-    tv = data.get("functional") == VARYING
+    whole = data.get("functional") == decoupled.FUNCTIONAL   # its parts bound the work
+    tv = data.get("functional") == VARYING or whole and isinstance(data.get("delays"), list) \
+        and bool(data["delays"]) and isinstance(data["delays"][0], dict) and \
+        "rate" in data["delays"][0]
     if tv:
         size = (2 * len(Bs) + 2) * n
     count = 2 ** len(names) * (2 ** len(Bs) if order else 1)
-    if size > MAX_ROWS or count * size ** 3 > MAX_WORK:
+    if not whole and size > MAX_ROWS or not whole and count * size ** 3 > MAX_WORK:
         raise FormatError(f"model: {count} vertices of {size} rows is more than the "
                           f"kernel proves (MAX_ROWS {MAX_ROWS}, MAX_WORK {MAX_WORK:.0e})")
     A = _monomials(model["A"], "model.A", n, names)
@@ -448,6 +460,11 @@ def check(data) -> RobustResult:
     rigorous float intervals for large blocks), and state the theorem; or, for the
     ``measurement-lasalle`` functional, the form M_0 Delta(theta) and the nominal explicit
     certificate, exactly (module docstring)."""
+    if isinstance(data, dict) and data.get("functional") == decoupled.FUNCTIONAL:
+        ok, claim, failed, blocks, _, _ = decoupled.check(
+            data, _system, read, check,
+            lambda s, r: theorem(s, r)["statement"].partition(": one Lyapunov")[0])
+        return RobustResult(ok, claim, failed, blocks)
     system, r, values = read(data)
     if r is None:
         results = lasalle_checks(system, values["masks"], values["D"])

@@ -55,8 +55,8 @@ import numpy as np
 
 from ..certificates.robust import robust_system
 from ..errors import NotCertifiable
-from ..kernel import (ROBUST_MAX_ORDER, RobustSystem, robust_check, robust_format,
-                      robust_program, robust_rows, robust_vertex_count)
+from ..kernel import (ROBUST_MAX_ORDER, RobustSystem, restrict_robust, robust_check,
+                      robust_format, robust_program, robust_rows, robust_vertex_count)
 from .search import Certifier, largest
 
 #: relative tolerance of the certified factor's bisection
@@ -120,6 +120,7 @@ class RobustReport:
     tried: tuple = ()
     growth: tuple = ()
     varying: tuple = ()
+    decoupled: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -168,6 +169,8 @@ class RobustReport:
                                              else "NOT certified"))
         if self.growth:
             lines.append("  vertex blocks: " + "; ".join(g.text() for g in self.growth))
+        if self.decoupled:
+            lines.append("  split: " + self.decoupled)
         if self.varying:
             lines.append("  time-varying delays: " + ", ".join(
                 f"{lab} {_rate_text(rate)}" for lab, rate in self.varying))
@@ -203,6 +206,7 @@ class RobustReport:
                            "factor": None if r is None else str(r), "solves": n}
                           for o, r, n in self.tried],
                 "growth": [g.to_json() for g in self.growth],
+                "decoupled": self.decoupled,
                 "theorem": None if self.theorem is None else self.theorem["statement"]}
 
 
@@ -322,9 +326,15 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
         bounds = tuple((lab, math.inf) for lab in system.labels)
         return RobustReport(u.name, None, True, bounds, cert, checked.theorem, worst,
                             vertices, time.perf_counter() - t0, None, 0, growth=costs[:1])
+    split = groups(system)
+    split = split if len(split) > 1 else None
     if note is not None:
-        note("vertex blocks: " + "; ".join(g.text() for g in costs))
-    if costs[0].work > MAX_WORK:              # refused before any solve, with its cost
+        note("vertex blocks: " + "; ".join(g.text() for g in costs) + (
+            "" if split is None else "; " + _split_text(system, split, len(
+                {_key(restrict_robust(system, g)) for g in split}), costs)))
+    largest_work = costs[0].work if split is None else max(
+        growth(restrict_robust(system, g))[0].work for g in split)
+    if largest_work > MAX_WORK:              # refused before any solve, with its cost
         return dataclasses.replace(_refused(u, (
             f"the box's vertex blocks, {costs[0].text()}, are beyond the affordable work "
             f"({costs[0].work:.3g} blocks x rows^3 > MAX_WORK = {MAX_WORK:.0e}): fix or "
@@ -337,6 +347,25 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
     if open_top:
         hi = min(R_MAX, worst.value / float(c_max))     # nothing is certified beyond it
     hi = max(hi, 1e-6)
+    if split is not None:
+        return _certify_split(u, system, split, costs, worst, hi, open_top, solver, rtol, t0)
+    best, tried, solves = _best(system, costs, hi, open_top, solver, rtol, u.name, varying)
+    seconds = time.perf_counter() - t0
+    if best is None:
+        return RobustReport(u.name, None, False, (), None, None, worst, vertices, seconds,
+                            "the vertex LMIs are infeasible or not proven at every factor "
+                            "tried", solves, None, tuple(tried), costs, varying)
+    order, r, cert, checked = best
+    bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
+    return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst,
+                        robust_vertex_count(system, order), seconds, None, solves, order,
+                        tuple(tried), costs, varying)
+
+
+def _best(system, costs, hi, open_top, solver, rtol, name, varying):
+    """(order, r, certificate, kernel result) of the best functional proven for ``system``
+    (None), the functionals tried and the solves: each a bisection of the factor up to
+    ``hi``, the moment ones from the lower order's factor up while affordable."""
     best, tried, solves = None, [], 0
     for order in range(ROBUST_MAX_ORDER + 1 if not varying else 1):
         if order and costs[order].work > AFFORDABLE_WORK:
@@ -351,23 +380,93 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
         solves += certifier.solves
         r = found.points[0] if found is not None and found.verified else None
         if r is not None and (best is None or r > best[1]):
-            cert = _certificate(system, r, found.values, u.name, order)
+            cert = _certificate(system, r, found.values, name, order)
             checked = robust_check(cert)                 # the kernel's own reading and proof
             if checked.verified:
                 best = (order, r, cert, checked)
             else:
                 r = None
         tried.append((order, r, certifier.solves))
+    return best, tried, solves
+
+
+def groups(system: RobustSystem) -> tuple:
+    """The connected components of the states' coupling graph: the union of the non-zero
+    patterns of every monomial matrix of A and of every B_k (each group sorted)."""
+    parent = list(range(system.n))
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+    for b in (system.A,) + tuple(system.B):
+        for _, C in b:
+            for i, j in zip(*np.nonzero(C != 0)):
+                parent[root(int(i))] = root(int(j))
+    out: dict = {}
+    for i in range(system.n):
+        out.setdefault(root(i), []).append(i)
+    return tuple(tuple(g) for g in sorted(out.values()))
+
+
+def _certify_split(u, system, split, costs, worst, hi, open_top, solver, rtol, t0):
+    """The decoupled certificate (`delaystab.kernel.robust_decoupled`): each group's
+    restricted system certified by `_best` (identical restrictions solved once), the factor
+    the least of theirs."""
+    varying = tuple(zip(system.labels, system.rates))
+    solved: dict = {}
+    parts, tried, solves = [], [], 0
+    for g in split:
+        part = restrict_robust(system, g)
+        key = _key(part)
+        if key not in solved:
+            solved[key] = _best(part, growth(part), hi, open_top, solver, rtol,
+                                f"{u.name} (states {list(g)})", varying)
+            tried += solved[key][1]
+            solves += solved[key][2]
+        parts.append(solved[key][0])
     seconds = time.perf_counter() - t0
-    if best is None:
-        return RobustReport(u.name, None, False, (), None, None, worst, vertices, seconds,
-                            "the vertex LMIs are infeasible or not proven at every factor "
-                            "tried", solves, None, tuple(tried), costs, varying)
-    order, r, cert, checked = best
+    blocks = _split_text(system, split, len(solved), costs)
+    if any(p is None for p in parts):
+        return RobustReport(u.name, None, False, (), None, None, worst, 0, seconds,
+                            "the vertex LMIs of a decoupled block are infeasible or not "
+                            "proven at every factor tried", solves, None, tuple(tried), costs,
+                            varying, blocks)
+    r = min(p[1] for p in parts)
+    cert = _certificate(system, r, {}, u.name)
+    del cert["decision"]
+    cert.update(functional="decoupled", groups=[list(g) for g in split],
+                parts=[p[2] for p in parts])
+    checked = robust_check(cert)                     # the kernel's own reading and proof
+    if not checked.verified:
+        return RobustReport(u.name, None, False, (), None, None, worst, 0, seconds,
+                            "the kernel did not prove the decoupled certificate (" + ", ".join(
+                                checked.failed[:3]) + ")", solves, None, tuple(tried), costs,
+                            varying, blocks)
     bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
+    orders = {p[0] for p in parts}
     return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst,
-                        robust_vertex_count(system, order), seconds, None, solves, order,
-                        tuple(tried), costs, varying)
+                        checked.theorem["vertices"], seconds, None, solves,
+                        min(orders), tuple(tried), costs, varying, blocks)
+
+
+def _key(part: RobustSystem) -> str:
+    """The exact model of a restricted system as text (equal text: the same system)."""
+    return repr((part.n, [(m, C.tolist()) for m, C in part.A],
+                 [[(m, C.tolist()) for m, C in b] for b in part.B]))
+
+
+def _split_text(system, split, distinct, costs) -> str:
+    """How the decoupling divides the work: the blocks, and Jensen's blocks x rows^3 of the
+    distinct restricted systems against the whole system's."""
+    sizes = sorted({len(g) for g in split})
+    parts = [restrict_robust(system, g) for g in split]
+    work = sum({_key(p): growth(p)[0].work for p in parts}.values())
+    return (f"{len(split)} decoupled blocks of " + "/".join(map(str, sizes)) + " states "
+            f"({distinct} distinct, each solved once): Jensen 2^{len(system.names)} vertex "
+            f"blocks each; work {work:.3g} blocks x rows^3 against {costs[0].work:.3g} for "
+            "the whole system")
 
 
 def _lasalle(u, system: RobustSystem):
