@@ -416,16 +416,18 @@ def _certify_split(u, system, split, costs, worst, hi, open_top, solver, rtol, t
     the least of theirs."""
     varying = tuple(zip(system.labels, system.rates))
     solved: dict = {}
-    parts, tried, solves = [], [], 0
+    parts, solves = [], 0
     for g in split:
         part = restrict_robust(system, g)
         key = _key(part)
         if key not in solved:
             solved[key] = _best(part, growth(part), hi, open_top, solver, rtol,
                                 f"{u.name} (states {list(g)})", varying)
-            tried += solved[key][1]
             solves += solved[key][2]
         parts.append(solved[key][0])
+    # the functionals tried: the limiting block's (unproven first, then the least factor)
+    tried = tuple(min(solved.values(), key=lambda s: (s[0] is not None,
+                                                      s[0][1] if s[0] else 0))[1])
     seconds = time.perf_counter() - t0
     blocks = _split_text(system, split, len(solved), costs)
     if any(p is None for p in parts):
@@ -464,7 +466,8 @@ def _split_text(system, split, distinct, costs) -> str:
     parts = [restrict_robust(system, g) for g in split]
     work = sum({_key(p): growth(p)[0].work for p in parts}.values())
     return (f"{len(split)} decoupled blocks of " + "/".join(map(str, sizes)) + " states "
-            f"({distinct} distinct, each solved once): Jensen 2^{len(system.names)} vertex "
+            f"({distinct} distinct, each solved once; the functionals listed are the limiting "
+            f"block's): Jensen 2^{len(system.names)} vertex "
             f"blocks each; work {work:.3g} blocks x rows^3 against {costs[0].work:.3g} for "
             "the whole system")
 
