@@ -435,3 +435,86 @@ def test_a_longer_time_varying_delay_is_not_proven(varying):
     cert = varying["scalar"]
     assert Fraction(cert["factor"]) < Fraction("0.6755")
     assert not robust_check(replaced(cert, ("factor",), "0.68")).verified
+
+
+@pytest.fixture(scope="module")
+def decoupled_certs():
+    """Decoupled certificates: two pinned 2-DOF arms (two identical joint blocks) and two
+    scalar blocks that differ."""
+    out = {}
+    for name in ("pinned_pair_2dof", "two_blocks_differ"):
+        report = certify_robust(derive_uncertain(load(DATA / "robust" / f"{name}.yaml")))
+        assert report.certificate["functional"] == "decoupled"
+        out[name] = report.certificate
+    return out
+
+
+def test_the_decoupled_certificates_are_proven_and_true(decoupled_certs):
+    for cert in decoupled_certs.values():
+        assert judge(cert) == "proven true"
+
+
+def test_every_field_of_a_decoupled_certificate_mutated(decoupled_certs):
+    seen = {judge(m) for _, m in mutants(decoupled_certs["two_blocks_differ"])}
+    assert seen <= {"refused", "not proven", "proven true"} and "refused" in seen
+
+
+@pytest.mark.parametrize("groups", [[[0, 2], [1, 2, 3]], [[0, 2], [1]], [[2, 0], [1, 3]],
+                                    [[0, 1, 2, 3]], [[0, 2], [1, 3], []], [[0, 2], [1, 4]],
+                                    [[0, 2], [1, True]], "x"])
+def test_decoupled_groups_are_read_strictly(decoupled_certs, groups):
+    """Overlapping, missing an index, unsorted, one group, an empty group, out of range."""
+    cert = dict(decoupled_certs["pinned_pair_2dof"], groups=groups)
+    with pytest.raises(FormatError):
+        robust_check(cert)
+
+
+def _set(cert, path, value):
+    out = copy.deepcopy(cert)
+    node = out
+    for k in path[:-1]:
+        node = node[k]
+    node[path[-1]] = value
+    return out
+
+
+def test_a_cross_entry_in_the_whole_model_is_not_proven(decoupled_certs):
+    """A coupling entry between the two joint groups: the parts still prove their blocks,
+    the whole is not their direct sum."""
+    cert = decoupled_certs["pinned_pair_2dof"]
+    mutant = _set(cert, ("model", "A", 0, "matrix", 0, 1), "1/10")
+    result = robust_check(mutant)
+    assert not result.verified and "decouple" in " ".join(result.failed)
+
+
+def test_a_part_that_is_not_the_restriction_is_not_proven(decoupled_certs):
+    """A part of a milder system (its entry changed, or the whole's changed under it), of a
+    narrower box or of shorter delays: each proves something else."""
+    cert = decoupled_certs["two_blocks_differ"]
+    part_box = ("parts", 1, "box", 0, "hi")
+    for path, value in [(("parts", 1, "model", "B", 0, 0, "matrix", 0, 0), "-1"),
+                        (("model", "B", 0, 0, "matrix", 1, 1), "-3"),
+                        (part_box, "-1"),
+                        (("parts", 1, "delays", 0, "bound"), "1/4")]:
+        mutant = _set(cert, path, value)
+        try:
+            result = robust_check(mutant)
+        except FormatError:
+            continue
+        assert not result.verified, path
+
+
+def test_a_part_below_the_claimed_factor_or_a_dropped_part_is_refused(decoupled_certs):
+    cert = decoupled_certs["two_blocks_differ"]
+    low = Fraction(cert["parts"][1]["factor"])
+    assert not robust_check(_set(cert, ("factor",), str(low * 2))).verified
+    assert not robust_check(_set(cert, ("parts", 0, "factor"), str(low / 2))).verified
+    with pytest.raises(FormatError):
+        robust_check(dict(cert, parts=cert["parts"][:1]))
+    nested = copy.deepcopy(cert)
+    nested["parts"][0] = copy.deepcopy(cert)
+    with pytest.raises(FormatError):
+        robust_check(nested)
+    consensus = _set(cert, ("parts", 0, "functional"), "measurement-lasalle")
+    with pytest.raises(FormatError):
+        robust_check(consensus)
