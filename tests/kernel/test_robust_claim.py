@@ -518,3 +518,13 @@ def test_a_part_below_the_claimed_factor_or_a_dropped_part_is_refused(decoupled_
     consensus = _set(cert, ("parts", 0, "functional"), "measurement-lasalle")
     with pytest.raises(FormatError):
         robust_check(consensus)
+
+
+def test_a_part_that_does_not_prove_fails_the_whole(decoupled_certs):
+    """A part's decision matrix negated: that part's blocks fail, and so does the claim."""
+    cert = decoupled_certs["two_blocks_differ"]
+    mutant = copy.deepcopy(cert)
+    P = mutant["parts"][1]["decision"]["P"]
+    mutant["parts"][1]["decision"]["P"] = [[-v for v in row] for row in P]
+    result = robust_check(mutant)
+    assert not result.verified and any(f.startswith("part 1: ") for f in result.failed)
