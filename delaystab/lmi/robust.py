@@ -23,10 +23,13 @@ one block of (K + 2) n rows, K the delayed terms and n the states. The moment fu
 (order N >= 1) add a factor 2^K (each delay at 0 and at its bound, the functional being
 affine in the delays) and N K n rows per block. `growth` states these counts before any
 solve (the report's ``growth``); a box whose Jensen blocks x rows^3 exceed `MAX_WORK` is
-refused before solving, with the count and the estimated seconds of one solve. No structural
-reduction of the count is made: the kernel enumerates every corner itself, and none of the
-cheap candidates (a parameter confined to one block of a decomposition, a shared rank-one
-direction) gives fewer corners without a functional of another form. A system with a zero
+refused before solving, with the count and the estimated seconds of one solve. The corners
+are not reduced (the kernel enumerates every corner itself), the rows are: when the states'
+coupling graph (the union of the non-zero patterns of every monomial matrix) has J > 1
+components, each restricted system is certified alone (identical ones once) and the
+certificate is the kernel's decoupled claim (`delaystab.kernel.robust_decoupled`: the direct
+sum, exact, the factor the least block's); `MAX_WORK` then applies to the largest block. A
+system with a zero
 root for every delay (a network's consensus mode, no agent pinned) is not certified: the
 functional proves asymptotic stability of every point.
 
@@ -38,9 +41,9 @@ constant delays (those are among the time-varying ones): an upper bound of the t
 robust margin, so certified / worst found is not a certified-vs-true gap there. A consensus
 mode with time-varying delays is refused (the consensus functional proves constant delays).
 
-Size: about 440 lines: one request (file -> robust system -> the functionals in turn, each a
+Size: about 550 lines: one request (file -> robust system -> the functionals in turn, each a
 bisection of the factor) with its report, its cost statement (`growth`) and the certificate
-it writes; the proofs are the kernel's.
+it writes, and its split into decoupled blocks; the proofs are the kernel's.
 """
 
 from __future__ import annotations

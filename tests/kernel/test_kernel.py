@@ -304,8 +304,10 @@ def test_the_kernel_is_small():
     # 2,610 with its moment functionals, Wirtinger and N = 2 at the delays' ends, 350 lines;
     # about 2,720 with its time-varying functional, Jensen and the reciprocally convex
     # combination with a rate per delay, kernel/robust_varying.py, 56 lines, and the reading
-    # of the rates and the theorem in kernel/robust.py, 49 lines)
-    assert code < 2740, code
+    # of the rates and the theorem in kernel/robust.py, 49 lines; about 2,830 with the
+    # decoupled robust claim, the direct sum of one certificate per group of states,
+    # kernel/robust_decoupled.py, 85 lines, and its hook in kernel/robust.py, 15)
+    assert code < 2840, code
 
 
 def test_canonical_form_and_hash():
