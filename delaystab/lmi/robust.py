@@ -463,14 +463,15 @@ def _key(part: RobustSystem) -> str:
 
 
 def _split_text(system, split, distinct, costs) -> str:
-    """How the decoupling divides the work: the blocks, and Jensen's blocks x rows^3 of the
-    distinct restricted systems against the whole system's."""
+    """How the decoupling divides the work: the blocks, and the first functional's (Jensen's,
+    or the time-varying one's) blocks x rows^3 of the distinct restricted systems against
+    the whole system's."""
     sizes = sorted({len(g) for g in split})
     parts = [restrict_robust(system, g) for g in split]
     work = sum({_key(p): growth(p)[0].work for p in parts}.values())
     return (f"{len(split)} decoupled blocks of " + "/".join(map(str, sizes)) + " states "
             f"({distinct} distinct, each solved once; the functionals listed are the limiting "
-            f"block's): Jensen 2^{len(system.names)} vertex "
+            f"block's): {costs[0].name} 2^{len(system.names)} vertex "
             f"blocks each; work {work:.3g} blocks x rows^3 against {costs[0].work:.3g} for "
             "the whole system")
 

@@ -75,3 +75,23 @@ def test_one_cross_entry_keeps_the_system_whole():
     report = certify_robust(u)
     assert report.certificate is not None and report.decoupled is None
     assert report.certificate.get("functional") != "decoupled"
+
+
+def test_a_time_varying_delay_is_split_and_bound_to_its_rate(tmp_path):
+    """The pair with tau(t) in [0, 0.3] s, |tau'| <= 0.5: split into time-varying blocks,
+    proven against the file; a constant-delay part put in its place is not (its rates are
+    not the whole's)."""
+    text = PAIR.read_text().replace("tau: [0, 0.3]", "tau: {range: [0, 0.3], rate: 0.5}")
+    model = tmp_path / "varying.yaml"
+    model.write_text(text)
+    report = certify_robust(derive_uncertain(load(model)))
+    cert = report.certificate
+    assert report.box_certified and cert["functional"] == "decoupled"
+    assert {p["functional"] for p in cert["parts"]} == {"jensen-rcc-vertices"}
+    path = tmp_path / "varying.cert.json"
+    write_certificate(report, path)
+    assert verify_robust(path, model).ok
+    constant = certify_robust(derive_uncertain(load(PAIR))).certificate["parts"][0]
+    mixed = dict(cert, parts=[constant, cert["parts"][1]],
+                 factor=min(constant["factor"], cert["parts"][1]["factor"], key=Fraction))
+    assert not robust.robust_check(mixed).verified
