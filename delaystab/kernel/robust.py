@@ -463,7 +463,9 @@ def check(data) -> RobustResult:
     if isinstance(data, dict) and data.get("functional") == decoupled.FUNCTIONAL:
         ok, claim, failed, blocks, _, _ = decoupled.check(
             data, _system, read, check,
-            lambda s, r: theorem(s, r)["statement"].partition(": one Lyapunov")[0])
+            lambda s, r: theorem(s, r)["statement"].partition(": one Lyapunov")[0],
+            lambda s, part: vertex_count(s, order_of(part)) * rows(s, order_of(part)) ** 3,
+            MAX_WORK)
         return RobustResult(ok, claim, failed, blocks)
     system, r, values = read(data)
     if r is None:

@@ -86,11 +86,12 @@ def read_groups(value, n) -> tuple:
     return tuple(tuple(g) for g in value)
 
 
-def check(data, read_system, read_part, check_part, statement):
+def check(data, read_system, read_part, check_part, statement, work, most):
     """(verified, theorem, failed, blocks, system, factor) of a decoupled certificate:
     ``read_system(data)`` the whole model, ``read_part`` / ``check_part`` the ordinary
     reader and check of one part, ``statement(system, r)`` what the whole system's claim
-    says (module docstring)."""
+    says, ``work(system, part)`` one part's proof work (blocks x rows^3), at most ``most``
+    for all parts together, refused before any is proven (module docstring)."""
     for key in data:
         if key not in ("format", "box", "delays", "model", "factor", "name", "functional",
                        "groups", "parts"):
@@ -101,17 +102,19 @@ def check(data, read_system, read_part, check_part, statement):
     parts = data.get("parts")
     if not isinstance(parts, list) or len(parts) != len(groups):
         raise FormatError("parts: expected one robust certificate per group")
-    results, failed = [], []
+    read = []
     for j, part in enumerate(parts):
         if not isinstance(part, dict) or part.get("functional", "jensen-vertices") not in \
                 PART_FUNCTIONALS:
             raise FormatError(f"parts[{j}]: expected a robust certificate of one of "
                               + ", ".join(PART_FUNCTIONALS))
         try:
-            stated, r_j, _ = read_part(part)
+            read.append(read_part(part)[:2])
         except FormatError as err:
             raise FormatError(f"parts[{j}].{err}") from None
-        results.append((stated, r_j, check_part(part)))
+    if sum(work(stated, part) for (stated, _), part in zip(read, parts)) > most:
+        raise FormatError(f"parts: more proof work than the kernel does ({most:.0e})")
+    results = [(stated, r_j, check_part(part)) for (stated, r_j), part in zip(read, parts)]
     checks = [("the states' groups decouple every monomial matrix", decoupled(system, groups))]
     for j, (g, (stated, r_j, res)) in enumerate(zip(groups, results)):
         checks.append((f"part {j}: its model is the restriction to its group",

@@ -335,12 +335,14 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
         note("vertex blocks: " + "; ".join(g.text() for g in costs) + (
             "" if split is None else "; " + _split_text(system, split, len(
                 {_key(restrict_robust(system, g)) for g in split}), costs)))
-    largest_work = costs[0].work if split is None else max(
-        growth(restrict_robust(system, g))[0].work for g in split)
-    if largest_work > MAX_WORK:              # refused before any solve, with its cost
+    first = costs[0] if split is None else max(
+        (growth(restrict_robust(system, g))[0] for g in split), key=lambda g: g.work)
+    if first.work > MAX_WORK:              # refused before any solve, with its cost
         return dataclasses.replace(_refused(u, (
-            f"the box's vertex blocks, {costs[0].text()}, are beyond the affordable work "
-            f"({costs[0].work:.3g} blocks x rows^3 > MAX_WORK = {MAX_WORK:.0e}): fix or "
+            f"the box's vertex blocks, {first.text()}" + ("" if split is None else
+                                                          " for the largest decoupled block")
+            + f", are beyond the affordable work ({first.work:.3g} blocks x rows^3 > "
+            f"MAX_WORK = {MAX_WORK:.0e}): fix or "
             "narrow some parameters"), worst, vertices, t0), growth=costs)
     c_max = max(system.c)
     if c_max == 0:

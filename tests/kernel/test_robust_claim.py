@@ -528,3 +528,27 @@ def test_a_part_that_does_not_prove_fails_the_whole(decoupled_certs):
     mutant["parts"][1]["decision"]["P"] = [[-v for v in row] for row in P]
     result = robust_check(mutant)
     assert not result.verified and any(f.startswith("part 1: ") for f in result.failed)
+
+
+def test_a_decoupled_certificate_too_large_to_prove_is_refused_before_any_work():
+    """Two parts of 10 states and 16 parameters: each within the kernel's work bound
+    (2^16 blocks of 30 rows), together beyond it: refused before any block is proven."""
+    names = [f"p{i}" for i in range(16)]
+    box = [{"name": n, "lo": "0", "hi": "1"} for n in names]
+
+    def cert(n, groups=None, parts=None):
+        eye = [[str(-int(i == j)) for j in range(n)] for i in range(n)]
+        zero = [["0"] * n for _ in range(n)]
+        out = {"format": "delaystab-robust-certificate/1", "box": box,
+               "delays": [{"label": "tau", "bound": "1"}], "factor": "1",
+               "model": {"n": n, "A": [{"monomial": [], "matrix": eye}],
+                         "B": [[{"monomial": [], "matrix": zero}]]}}
+        if parts is None:
+            out["decision"] = {k: np.eye(n).tolist() for k in ("P", "S0", "R0")}
+        else:
+            out.update(functional="decoupled", groups=groups, parts=parts)
+        return out
+    part = cert(10)
+    whole = cert(20, [list(range(10)), list(range(10, 20))], [part, part])
+    with pytest.raises(FormatError, match="more proof work than the kernel does"):
+        robust_check(whole)
