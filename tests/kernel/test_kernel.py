@@ -306,7 +306,7 @@ def test_the_kernel_is_small():
     # combination with a rate per delay, kernel/robust_varying.py, 56 lines, and the reading
     # of the rates and the theorem in kernel/robust.py, 49 lines; about 2,830 with the
     # decoupled robust claim, the direct sum of one certificate per group of states,
-    # kernel/robust_decoupled.py, 85 lines, and its hook in kernel/robust.py, 15)
+    # kernel/robust_decoupled.py, 87 lines, and its hook in kernel/robust.py, 17)
     assert code < 2840, code
 
 
