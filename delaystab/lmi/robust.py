@@ -452,10 +452,10 @@ def _certify_split(u, system, split, costs, worst, hi, open_top, solver, rtol, t
                                 checked.failed[:3]) + ")", solves, None, tuple(tried), costs,
                             varying, blocks)
     bounds = tuple((lab, float(r * c)) for lab, c in zip(system.labels, system.c))
-    orders = {p[0] for p in parts}
+    limiting = min(parts, key=lambda p: p[1])[0]       # the limiting block's functional
     return RobustReport(u.name, r, r >= 1, bounds, cert, checked.theorem, worst,
                         checked.theorem["vertices"], seconds, None, solves,
-                        min(orders), tuple(tried), costs, varying, blocks)
+                        limiting, tuple(tried), costs, varying, blocks)
 
 
 def _key(part: RobustSystem) -> str:
