@@ -74,7 +74,7 @@ tau_k' <= mu_k) or "unbounded"; the functional, its theorem and its proof are
 combination, independent of tau_k(t), so the 2^m vertices of the box alone). This module
 reads the rates and states the theorem.
 
-Size: about 600 lines, a third of them this docstring: four functionals of one claim
+Size: about 630 lines, a third of them this docstring: four functionals of one claim
 (Jensen, the moment functionals of order 1..2, the consensus one, and the reader and theorem
 of the time-varying one), the strict reader of its certificate (box, monomial model, delays,
 order, decision) and the theorem; split further it would separate a claim's reader from the

@@ -331,12 +331,12 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
                             vertices, time.perf_counter() - t0, None, 0, growth=costs[:1])
     split = groups(system)
     split = split if len(split) > 1 else None
+    parts = None if split is None else [restrict_robust(system, g) for g in split]
     if note is not None:
         note("vertex blocks: " + "; ".join(g.text() for g in costs) + (
-            "" if split is None else "; " + _split_text(system, split, len(
-                {_key(restrict_robust(system, g)) for g in split}), costs)))
+            "" if split is None else "; " + _split_text(system, split, parts, costs)))
     first = costs[0] if split is None else max(
-        (growth(restrict_robust(system, g))[0] for g in split), key=lambda g: g.work)
+        (growth(part)[0] for part in parts), key=lambda g: g.work)
     if first.work > MAX_WORK:              # refused before any solve, with its cost
         return dataclasses.replace(_refused(u, (
             f"the box's vertex blocks, {first.text()}" + ("" if split is None else
@@ -353,7 +353,8 @@ def certify_robust(u, *, worst=None, solver: str = "auto", rtol: float = RTOL,
         hi = min(R_MAX, worst.value / float(c_max))     # nothing is certified beyond it
     hi = max(hi, 1e-6)
     if split is not None:
-        return _certify_split(u, system, split, costs, worst, hi, open_top, solver, rtol, t0)
+        return _certify_split(u, system, split, parts, costs, worst, hi, open_top, solver,
+                              rtol, t0)
     best, tried, solves = _best(system, costs, hi, open_top, solver, rtol, u.name, varying)
     seconds = time.perf_counter() - t0
     if best is None:
@@ -398,32 +399,27 @@ def _best(system, costs, hi, open_top, solver, rtol, name, varying):
 def groups(system: RobustSystem) -> tuple:
     """The connected components of the states' coupling graph: the union of the non-zero
     patterns of every monomial matrix of A and of every B_k (each group sorted)."""
-    parent = list(range(system.n))
-
-    def root(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
+    from scipy.sparse.csgraph import connected_components
+    pattern = np.zeros((system.n, system.n), dtype=bool)
     for b in (system.A,) + tuple(system.B):
         for _, C in b:
-            for i, j in zip(*np.nonzero(C != 0)):
-                parent[root(int(i))] = root(int(j))
+            pattern |= np.asarray(C != 0)
+    _, label = connected_components(pattern, directed=False)
     out: dict = {}
-    for i in range(system.n):
-        out.setdefault(root(i), []).append(i)
+    for i, c in enumerate(label):
+        out.setdefault(int(c), []).append(i)
     return tuple(tuple(g) for g in sorted(out.values()))
 
 
-def _certify_split(u, system, split, costs, worst, hi, open_top, solver, rtol, t0):
+def _certify_split(u, system, split, restricted, costs, worst, hi, open_top, solver, rtol,
+                   t0):
     """The decoupled certificate (`delaystab.kernel.robust_decoupled`): each group's
     restricted system certified by `_best` (identical restrictions solved once), the factor
     the least of theirs."""
     varying = tuple(zip(system.labels, system.rates))
     solved: dict = {}
     parts, solves = [], 0
-    for g in split:
-        part = restrict_robust(system, g)
+    for g, part in zip(split, restricted):
         key = _key(part)
         if key not in solved:
             solved[key] = _best(part, growth(part), hi, open_top, solver, rtol,
@@ -434,7 +430,7 @@ def _certify_split(u, system, split, costs, worst, hi, open_top, solver, rtol, t
     tried = tuple(min(solved.values(), key=lambda s: (s[0] is not None,
                                                       s[0][1] if s[0] else 0))[1])
     seconds = time.perf_counter() - t0
-    blocks = _split_text(system, split, len(solved), costs)
+    blocks = _split_text(system, split, restricted, costs)
     if any(p is None for p in parts):
         return RobustReport(u.name, None, False, (), None, None, worst, 0, seconds,
                             "the vertex LMIs of a decoupled block are infeasible or not "
@@ -464,15 +460,15 @@ def _key(part: RobustSystem) -> str:
                  [[(m, C.tolist()) for m, C in b] for b in part.B]))
 
 
-def _split_text(system, split, distinct, costs) -> str:
+def _split_text(system, split, parts, costs) -> str:
     """How the decoupling divides the work: the blocks, and the first functional's (Jensen's,
     or the time-varying one's) blocks x rows^3 of the distinct restricted systems against
     the whole system's."""
     sizes = sorted({len(g) for g in split})
-    parts = [restrict_robust(system, g) for g in split]
-    work = sum({_key(p): growth(p)[0].work for p in parts}.values())
+    distinct = {_key(p): growth(p)[0].work for p in parts}
+    work = sum(distinct.values())
     return (f"{len(split)} decoupled blocks of " + "/".join(map(str, sizes)) + " states "
-            f"({distinct} distinct, each solved once; the functionals listed are the limiting "
+            f"({len(distinct)} distinct, each solved once; the functionals listed are the limiting "
             f"block's): {costs[0].name} 2^{len(system.names)} vertex "
             f"blocks each; work {work:.3g} blocks x rows^3 against {costs[0].work:.3g} for "
             "the whole system")
